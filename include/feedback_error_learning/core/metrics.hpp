@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file metrics.hpp
+/// Error metrics over a sampled signal history (the samples are held over Ts).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "feedback_error_learning/core/types.hpp"
+
+namespace fel {
+
+/// One metric request, e.g. {name: "l2", kind: kL2, signal: "e", channel: -1 (all)}.
+struct MetricSpec {
+  enum class Kind { kL2, kRms, kMaxAbs, kSettlingTime, kFinalValue };
+  std::string name;
+  Kind kind = Kind::kL2;
+  std::string signal = "e";  ///< a trace signal: e, u_fb, u_ff, u, y, w, r, fb_reference
+  int channel = -1;          ///< -1: Euclidean norm over channels
+  double from = 0.0;         ///< window start [s]
+  double to = -1.0;          ///< window end [s]; < 0 means the horizon
+  double band = 0.0;         ///< settling band (|signal| <= band), kSettlingTime only
+  void validate() const;
+  static Kind parseKind(const std::string& s);
+  static std::string kindName(Kind k);
+};
+
+/// A per-step history of one vector signal.
+class SignalHistory {
+ public:
+  SignalHistory() = default;
+  SignalHistory(int channels, double Ts, size_t reserve = 0);
+  void push(const Vec& v);
+  size_t size() const { return n_; }
+  int channels() const { return m_; }
+  double Ts() const { return Ts_; }
+  double at(size_t k, int ch) const { return data_[k * static_cast<size_t>(m_) + static_cast<size_t>(ch)]; }
+  /// |v_k| in the metric's sense: |v_k[channel]| or the Euclidean norm over channels.
+  double magnitude(size_t k, int channel) const;
+
+  /// sqrt(sum |v_k|^2 Ts) over the window [from, to) (Noguchi's ||e||_{L2,[0,T]}).
+  double l2(double from, double to, int channel = -1) const;
+  double rms(double from, double to, int channel = -1) const;
+  double maxAbs(double from, double to, int channel = -1) const;
+  /// Settling time measured from `from`: the time after `from` of the last sample in
+  /// [from, to) outside the band, plus Ts; 0 if always inside; (to - from) if the last sample is
+  /// outside (not settled within the window).
+  double settlingTime(double from, double to, double band, int channel = -1) const;
+  double evaluate(const MetricSpec& spec, double horizon) const;
+
+ private:
+  void window(double from, double to, size_t& k0, size_t& k1) const;
+  int m_ = 0;
+  double Ts_ = 0.0;
+  size_t n_ = 0;
+  std::vector<double> data_;
+};
+
+}  // namespace fel

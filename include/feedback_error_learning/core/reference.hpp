@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file reference.hpp
+/// Reference signals r(t) with their derivatives (analytic where they exist).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "feedback_error_learning/core/types.hpp"
+
+namespace fel {
+
+/// One sample of a (vector) reference.
+struct ReferenceSample {
+  Vec r, r_dot, r_ddot;
+};
+
+/// A scalar reference channel r(t).
+class ReferenceChannel {
+ public:
+  virtual ~ReferenceChannel() = default;
+  virtual std::string type() const = 0;
+  /// r, r', r'' at time t [s]. Discontinuous signals (step, square) give 0 derivatives.
+  virtual void sample(double t, double& r, double& r_dot, double& r_ddot) const = 0;
+  /// Peak |r|, |r'|, |r''| (used e.g. to normalise NN inputs); 0 when unknown.
+  virtual void peaks(double& r, double& r_dot, double& r_ddot) const;
+  virtual std::unique_ptr<ReferenceChannel> clone() const = 0;
+};
+
+/// r(t) = offset + amplitude sin(2 pi f t + phase).
+class SineReference : public ReferenceChannel {
+ public:
+  struct Params {
+    double amplitude = 1.0, frequency = 1.0 /*Hz*/, phase = 0.0 /*rad*/, offset = 0.0;
+    void validate() const;
+  };
+  explicit SineReference(Params p);
+  std::string type() const override { return "sine"; }
+  void sample(double t, double& r, double& r_dot, double& r_ddot) const override;
+  void peaks(double& r, double& r_dot, double& r_ddot) const override;
+  std::unique_ptr<ReferenceChannel> clone() const override { return std::make_unique<SineReference>(*this); }
+  const Params& params() const { return p_; }
+
+ private:
+  Params p_;
+};
+
+/// r(t) = value.
+class ConstantReference : public ReferenceChannel {
+ public:
+  explicit ConstantReference(double value) : value_(value) {}
+  std::string type() const override { return "constant"; }
+  void sample(double, double& r, double& r_dot, double& r_ddot) const override {
+    r = value_; r_dot = 0.0; r_ddot = 0.0;
+  }
+  void peaks(double& r, double& r_dot, double& r_ddot) const override {
+    r = std::abs(value_); r_dot = 0.0; r_ddot = 0.0;
+  }
+  std::unique_ptr<ReferenceChannel> clone() const override { return std::make_unique<ConstantReference>(*this); }
+
+ private:
+  double value_;
+};
+
+/// A vector reference: one channel per output.
+class Reference {
+ public:
+  Reference() = default;
+  explicit Reference(std::vector<std::unique_ptr<ReferenceChannel>> channels);
+  Reference(const Reference& o);
+  Reference& operator=(const Reference& o);
+  Reference(Reference&&) = default;
+  Reference& operator=(Reference&&) = default;
+
+  int size() const { return static_cast<int>(channels_.size()); }
+  ReferenceSample sample(double t) const;
+  const ReferenceChannel& channel(int i) const { return *channels_.at(static_cast<size_t>(i)); }
+
+ private:
+  std::vector<std::unique_ptr<ReferenceChannel>> channels_;
+};
+
+}  // namespace fel

@@ -1,0 +1,13 @@
+# Learning status of the compensator.
+Header header
+uint64 step                  # k of the last update
+string law                   # active law id
+string gain_type             # fixed / variable / forgetting, or empty
+bool learning_enabled        # false: parameters frozen (offline use of what was learned)
+uint64 updates               # parameter updates so far
+uint32 theta_rows            # Theta is theta_rows x theta_cols, row-major in theta
+uint32 theta_cols
+float64[] theta              # learned parameters
+float64 e_rms                # RMS of e over the status window [output unit]
+float64 u_fb_rms             # RMS of u_fb over the status window [input unit]
+float64 epsilon_norm         # |learning error| at the last update (law-specific)

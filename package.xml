@@ -1,0 +1,41 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>feedback_error_learning</name>
+  <version>0.1.0</version>
+  <description>
+    Feedback error learning (FEL) for ROS 1: a simulated plant, a feedback controller and a
+    learning feedforward compensator as separate nodes. Reproduces linear FEL, PIT-FEL and
+    Virtual FEL (Noguchi 2011) and neural-network FEL for a servo motor (Morita 2022).
+  </description>
+  <maintainer email="fel@example.org">feedback_error_learning developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <depend>roscpp</depend>
+  <depend>rosbag</depend>
+  <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>rosgraph_msgs</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>eigen</depend>
+  <depend>yaml-cpp</depend>
+  <depend>nlohmann-json-dev</depend>
+  <build_depend>libcli11-dev</build_depend>
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
+  <exec_depend>roslaunch</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+
+  <test_depend>rostest</test_depend>
+  <test_depend>gtest</test_depend>
+  <test_depend>python3-scipy</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
+</package>

@@ -1,0 +1,44 @@
+#!/usr/bin/env python3
+"""Counts JUnit XML test results under a directory: prints one line per file and the summary
+line 'N passed, N failed' (failed = failures + errors, counted per <testcase>). A result file
+that cannot be parsed, or a test binary that crashed before writing one (catkin then writes a
+'MISSING-RESULT' failure), counts as failed. Exit status 1 when anything failed or nothing ran."""
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+
+def main():
+    root = Path(sys.argv[1] if len(sys.argv) > 1 else "build/test_results")
+    passed = failed = skipped = 0
+    failures = []
+    for f in sorted(root.rglob("*.xml")):
+        try:
+            tree = ET.parse(f)
+        except ET.ParseError as e:
+            failed += 1
+            failures.append(f"{f.name}: unreadable result file ({e})")
+            continue
+        p = fl = sk = 0
+        for case in tree.iter("testcase"):
+            name = f"{case.get('classname', '')}.{case.get('name', '')}"
+            if case.find("failure") is not None or case.find("error") is not None:
+                fl += 1
+                failures.append(f"{f.name}: {name}")
+            elif case.find("skipped") is not None or case.get("status") == "notrun":
+                sk += 1
+            else:
+                p += 1
+        print(f"{f.relative_to(root)}: {p} passed, {fl} failed, {sk} skipped")
+        passed, failed, skipped = passed + p, failed + fl, skipped + sk
+    for x in failures:
+        print(f"FAILED: {x}")
+    line = f"{passed} passed, {failed} failed"
+    if skipped:
+        line += f", {skipped} skipped"
+    print(line)
+    return 1 if failed or passed == 0 else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# The README's test command: installs what is missing, builds, runs every test (unit,
+# reproduction, script cross-checks, rostest) and prints "N passed, N failed"; exits non-zero
+# on any failure.
+set -uo pipefail
+source "$(dirname "$0")/env.sh"
+"${FEL_ROOT}/scripts/build.sh" || { echo "0 passed, 1 failed"; exit 1; }
+results="${FEL_BUILD}/test_results"
+rm -rf "${results}"
+# catkin's run_tests runs every registered test and writes JUnit XML per test binary.
+make -C "${FEL_BUILD}" -j1 run_tests 2>&1 | tee "${FEL_BUILD}/run_tests.log" \
+  | grep -E '^\[ *(RUN|OK|FAILED|PASSED) *\]|^\[==========\]|FAILURE|error:|Ran [0-9]+ test|^OK|^FAIL' || true
+/usr/bin/python3 "${FEL_ROOT}/scripts/count_results.py" "${results}"

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "feedback_error_learning/core/plant.hpp"
+
+#include <cmath>
+
+namespace fel {
+
+void Plant::setParameter(const std::string& name, double) {
+  throw Error("plant '" + type() + "' has no run-time parameter '" + name + "'");
+}
+
+double Plant::parameter(const std::string& name) const {
+  throw Error("plant '" + type() + "' has no run-time parameter '" + name + "'");
+}
+
+OdePlant::OdePlant(Vec x0, int substeps) : x_(x0), x0_(std::move(x0)), substeps_(substeps) {
+  require(substeps >= 1, "substeps must be >= 1");
+}
+
+void OdePlant::setState(const Vec& x) {
+  require(x.size() == x_.size(), "plant state has size " + std::to_string(x.size()) +
+                                     ", expected " + std::to_string(x_.size()));
+  x_ = x;
+}
+
+void OdePlant::step(const Vec& u, double Ts) {
+  require(u.size() == numInputs(), "plant input has size " + std::to_string(u.size()) +
+                                       ", expected " + std::to_string(numInputs()));
+  require(Ts > 0.0, "plant step: Ts must be > 0");
+  const double h = Ts / substeps_;
+  const double t0 = t_;
+  for (int i = 0; i < substeps_; ++i) {
+    const double t = t0 + i * h;
+    const Vec k1 = derivative(t, x_, u);
+    const Vec k2 = derivative(t + 0.5 * h, x_ + 0.5 * h * k1, u);
+    const Vec k3 = derivative(t + 0.5 * h, x_ + 0.5 * h * k2, u);
+    const Vec k4 = derivative(t + h, x_ + h * k3, u);
+    x_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+  t_ = t0 + Ts;
+}
+
+void LtiPlant::Params::validate() const {
+  ss.validate();
+  require(ss.numStates() > 0, "plant: an LTI plant needs at least one state");
+  require(ss.D.cwiseAbs().maxCoeff() == 0.0,
+          "plant: must be strictly proper (D = 0): y_k may not depend on u_k");
+  require(x0.size() == 0 || x0.size() == ss.numStates(),
+          "plant.x0: has " + std::to_string(x0.size()) + " entries, the plant has " +
+              std::to_string(ss.numStates()) + " states");
+  require(substeps >= 1, "plant.substeps: must be >= 1");
+}
+
+LtiPlant::LtiPlant(Params p)
+    : OdePlant(p.x0.size() ? p.x0 : Vec::Zero(p.ss.numStates()), p.substeps), p_(std::move(p)) {
+  p_.validate();
+  // dy/dt = C A x + C B u is known without u when C B = 0 (relative degree >= 2 in every row).
+  rate_available_ = (p_.ss.C * p_.ss.B).cwiseAbs().maxCoeff() == 0.0;
+}
+
+Vec LtiPlant::outputRate() const {
+  if (!rate_available_) return Vec();
+  return p_.ss.C * p_.ss.A * x_;
+}
+
+Vec LtiPlant::derivative(double t, const Vec& x, const Vec& u) const {
+  const Vec d = disturbance(t);
+  if (d.size()) return p_.ss.A * x + p_.ss.B * (u + d);
+  return p_.ss.A * x + p_.ss.B * u;
+}
+
+void LtiPlant::step(const Vec& u, double Ts) {
+  if (p_.integrator == Integrator::kRk4) {
+    OdePlant::step(u, Ts);
+    return;
+  }
+  require(u.size() == numInputs(), "plant input has size " + std::to_string(u.size()) +
+                                       ", expected " + std::to_string(numInputs()));
+  if (zoh_.Ts != Ts) zoh_ = discretizeZoh(p_.ss, Ts);
+  // The disturbance is held at its value at the start of the period (ZOH), like u.
+  const Vec d = disturbance(t_);
+  x_ = zoh_.Ad * x_ + zoh_.Bd * (d.size() ? Vec(u + d) : u);
+  t_ += Ts;
+}
+
+}  // namespace fel

@@ -1,0 +1,98 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// fel_sim run <experiment.yaml> [--out DIR] [--set key=value]... [--decimation N]
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "feedback_error_learning/config/factory.hpp"
+#include "feedback_error_learning/config/outputs.hpp"
+#include "subcommand.hpp"
+
+namespace fel {
+namespace sim {
+namespace {
+
+struct RunOptions {
+  std::string file;
+  std::string out = "out";
+  std::vector<std::string> sets;
+  int decimation = 0;
+  bool theta = false;
+  bool quiet = false;
+  bool fail_on_divergence = false;
+};
+
+std::string stem(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  std::string b = slash == std::string::npos ? path : path.substr(slash + 1);
+  const auto dot = b.find_last_of('.');
+  return dot == std::string::npos ? b : b.substr(0, dot);
+}
+
+void makeDirs(const std::string& dir) {
+  std::string cur;
+  for (size_t i = 0; i <= dir.size(); ++i) {
+    if (i == dir.size() || dir[i] == '/') {
+      if (!cur.empty()) ::mkdir(cur.c_str(), 0755);
+    }
+    if (i < dir.size()) cur += dir[i];
+  }
+  struct stat st;
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+    throw std::runtime_error(dir + ": cannot create the output directory");
+}
+
+int runExperiment(const RunOptions& o) {
+  YAML::Node root = config::loadYamlFile(o.file);
+  for (const auto& s : o.sets) config::applyOverride(root, s);
+  // Everything is parsed and validated before anything runs or is written.
+  config::Experiment ex = config::loadExperiment(root, stem(o.file));
+  const int dec = o.decimation > 0 ? o.decimation : ex.decimation;
+  Simulation sim = ex.makeSimulation();
+  const int theta_size = o.theta ? static_cast<int>(sim.compensator().active().status().theta.size()) : 0;
+  config::TraceWriter trace(ex.plant->numOutputs(), ex.plant->numInputs(), ex.plant->numStates(), dec, theta_size);
+  const auto t0 = std::chrono::steady_clock::now();
+  const SimulationResult r = sim.run([&](const StepSignals& s) {
+    if (theta_size) {
+      const Mat th = sim.compensator().active().status().theta;
+      const Vec v = Eigen::Map<const Vec>(th.data(), th.size());
+      trace.add(s, &v);
+    } else {
+      trace.add(s);
+    }
+  });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  makeDirs(o.out);
+  config::writeFileAtomic(o.out + "/trace.csv", trace.csv());
+  config::writeFileAtomic(o.out + "/summary.json",
+                          config::summaryJson(ex.name, r, ex.yaml, wall).dump(2) + "\n");
+  if (!o.quiet) {
+    std::printf("%s: %llu steps (%.3f s simulated) in %.2f s wall%s\n", ex.name.c_str(), r.steps,
+                static_cast<double>(r.steps) * ex.sim.Ts, wall,
+                r.diverged ? ", DIVERGED" : "");
+    for (const auto& kv : r.metrics) std::printf("  %-24s %.6g\n", kv.first.c_str(), kv.second);
+    std::printf("  wrote %s/trace.csv (%zu rows) and %s/summary.json\n", o.out.c_str(), trace.rows(),
+                o.out.c_str());
+  }
+  return (r.diverged && o.fail_on_divergence) ? kExitFailed : kExitOk;
+}
+
+const bool kRegistered = registerSubcommand("run", [](CLI::App& app) -> Runner {
+  auto o = std::make_shared<RunOptions>();
+  app.description("Run one experiment YAML offline; write trace.csv and summary.json");
+  app.add_option("experiment", o->file, "experiment YAML (config/experiments/*.yaml)")->required();
+  app.add_option("--out,-o", o->out, "output directory (created if missing)");
+  app.add_option("--set,-s", o->sets, "override a key: --set compensator.law=pit_fel (repeatable)");
+  app.add_option("--decimation,-d", o->decimation, "write every N-th step to trace.csv (default: simulation.decimation)");
+  app.add_flag("--theta", o->theta, "also write the active law's parameters to trace.csv");
+  app.add_flag("--quiet,-q", o->quiet, "print nothing on success");
+  app.add_flag("--fail-on-divergence", o->fail_on_divergence, "exit 1 if the run diverged");
+  return [o] { return runExperiment(*o); };
+});
+
+}  // namespace
+}  // namespace sim
+}  // namespace fel
