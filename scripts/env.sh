@@ -7,3 +7,5 @@ FEL_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 FEL_BUILD="${FEL_BUILD:-${FEL_ROOT}/build}"
 FEL_JOBS="${FEL_JOBS:-$(nproc)}"
 export FEL_ROOT FEL_BUILD FEL_JOBS
+export CCACHE_BASEDIR="$(dirname "${FEL_ROOT}")"
+export CCACHE_DIR="${CCACHE_DIR:-/root/.ccache}"
