@@ -98,14 +98,18 @@ void Compensator::reset() {
 
 LawInput Compensator::input(double t, const ReferenceSample& ref) const {
   LawInput in;
+  inputInto(t, ref, in);
+  return in;
+}
+
+void Compensator::inputInto(double t, const ReferenceSample& ref, LawInput& in) const {
   in.t = t;
   in.r = ref.r;
   in.r_dot = ref.r_dot;
   in.r_ddot = ref.r_ddot;
-  in.w = prefilter_.output(ref.r);
-  in.w_derivs = prefilter_.derivatives(ref.r, max_order_);
-  in.xi_w = prefilter_.state();
-  return in;
+  prefilter_.outputInto(ref.r, in.w);
+  prefilter_.derivativesInto(ref.r, max_order_, in.w_derivs);
+  prefilter_.stateInto(in.xi_w);
 }
 
 LawOutput Compensator::output(const LawInput& in) {

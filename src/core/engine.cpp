@@ -8,6 +8,7 @@ namespace fel {
 
 namespace {
 const char* const kSignals[] = {"r", "w", "fb_reference", "u_ff", "e", "u_fb", "u", "y"};
+enum SignalIndex { kR, kW, kFbRef, kUff, kE, kUfb, kU, kY };
 }
 
 void SimulationParams::validate() const {
@@ -59,7 +60,7 @@ Simulation::Simulation(SimulationParams p, std::unique_ptr<Plant> plant, Referen
   for (const char* s : kSignals) {
     const std::string name(s);
     const int width = (name == "u_ff" || name == "u_fb" || name == "u") ? plant_->numInputs() : m;
-    hist_[name] = SignalHistory(width, p_.Ts, n);
+    hist_.emplace_back(width, p_.Ts, n);
   }
 }
 
@@ -84,29 +85,32 @@ bool Simulation::stepOnce() {
   s.t = t;
   s.y = plant_->output();
   const Vec y_dot = plant_->outputRate();
-  s.ref = reference_.sample(t);
-  const LawInput in = compensator_.input(t, s.ref);
+  reference_.sampleInto(t, s.ref);
+  compensator_.inputInto(t, s.ref, in_);
+  const LawInput& in = in_;
   const LawOutput out = compensator_.output(in);
   s.w = in.w;
   s.fb_reference = out.fb_reference;
   s.u_ff = out.u_ff;
-  ControllerInput ci;
+  ControllerInput& ci = ci_;
   ci.e = out.fb_reference - s.y;
   if (out.fb_reference_dot.size() == ci.e.size() && y_dot.size() == ci.e.size())
     ci.e_dot = out.fb_reference_dot - y_dot;
+  else
+    ci.e_dot.resize(0);
   s.e = ci.e;
   s.u_fb = controller_->output(ci);
   s.u = s.u_fb + s.u_ff;
   s.x = plant_->state();
 
-  hist_["r"].push(s.ref.r);
-  hist_["w"].push(s.w);
-  hist_["fb_reference"].push(s.fb_reference);
-  hist_["u_ff"].push(s.u_ff);
-  hist_["e"].push(s.e);
-  hist_["u_fb"].push(s.u_fb);
-  hist_["u"].push(s.u);
-  hist_["y"].push(s.y);
+  hist_[kR].push(s.ref.r);
+  hist_[kW].push(s.w);
+  hist_[kFbRef].push(s.fb_reference);
+  hist_[kUff].push(s.u_ff);
+  hist_[kE].push(s.e);
+  hist_[kUfb].push(s.u_fb);
+  hist_[kU].push(s.u);
+  hist_[kY].push(s.y);
 
   const double bound = p_.divergence_bound;
   auto bad = [bound](const Vec& v) { return !v.allFinite() || (v.size() && v.cwiseAbs().maxCoeff() > bound); };
@@ -139,7 +143,7 @@ SimulationResult Simulation::result() const {
   r.diverged_at = diverged_at_;
   r.steps = k_;
   for (const auto& m : p_.metrics) {
-    double v = hist_.at(m.signal).evaluate(m, p_.horizon);
+    double v = history(m.signal).evaluate(m, p_.horizon);
     if (diverged_) v = std::numeric_limits<double>::infinity();
     r.metrics.emplace_back(m.name, v);
   }
@@ -148,9 +152,9 @@ SimulationResult Simulation::result() const {
 }
 
 const SignalHistory& Simulation::history(const std::string& signal) const {
-  auto it = hist_.find(signal);
-  require(it != hist_.end(), "simulation: no history for signal '" + signal + "'");
-  return it->second;
+  for (size_t i = 0; i < hist_.size(); ++i)
+    if (signal == kSignals[i]) return hist_[i];
+  throw Error("simulation: no history for signal '" + signal + "'");
 }
 
 }  // namespace fel

@@ -5,6 +5,7 @@ namespace fel {
 
 LtiBlock::LtiBlock(const StateSpace& ss, double Ts) : ss_(ss), d_(discretizeZoh(ss, Ts)) {
   x_ = Vec::Zero(ss.numStates());
+  tmp_ = Vec::Zero(ss.numStates());
 }
 
 Vec LtiBlock::output(const Vec& u) const {
@@ -16,7 +17,16 @@ Vec LtiBlock::output(const Vec& u) const {
 void LtiBlock::step(const Vec& u) {
   require(u.size() == numInputs(), "LTI block: input has size " + std::to_string(u.size()) +
                                        ", expected " + std::to_string(numInputs()));
-  x_ = d_.Ad * x_ + d_.Bd * u;
+  tmp_.noalias() = d_.Ad * x_;
+  tmp_.noalias() += d_.Bd * u;
+  x_.swap(tmp_);
+}
+
+void LtiBlock::stepScalar(double u) {
+  require(numInputs() == 1, "LTI block: stepScalar needs a single-input block");
+  tmp_.noalias() = d_.Ad * x_;
+  tmp_ += d_.Bd.col(0) * u;
+  x_.swap(tmp_);
 }
 
 void LtiBlock::setState(const Vec& x) {

@@ -79,7 +79,10 @@ void LtiPlant::step(const Vec& u, double Ts) {
   if (zoh_.Ts != Ts) zoh_ = discretizeZoh(p_.ss, Ts);
   // The disturbance is held at its value at the start of the period (ZOH), like u.
   const Vec d = disturbance(t_);
-  x_ = zoh_.Ad * x_ + zoh_.Bd * (d.size() ? Vec(u + d) : u);
+  tmp_.noalias() = zoh_.Ad * x_;
+  if (d.size()) tmp_.noalias() += zoh_.Bd * (u + d);
+  else tmp_.noalias() += zoh_.Bd * u;
+  x_.swap(tmp_);
   t_ += Ts;
 }
 

@@ -18,6 +18,7 @@ Prefilter::Prefilter(Params p, double Ts) : p_(std::move(p)) {
   p_.validate();
   for (const auto& l : p_.L) {
     lead_.push_back(l.leading());
+    monic_.push_back(l.monic().ascending(l.degree()));
     if (l.degree() == 0) {
       ch_.emplace_back();
       continue;
@@ -36,19 +37,31 @@ int Prefilter::numStates() const {
 }
 
 Vec Prefilter::output(const Vec& r) const {
-  require(r.size() == size(), "prefilter: reference has size " + std::to_string(r.size()) +
-                                  ", expected " + std::to_string(size()));
-  Vec w(size());
+  Vec w;
+  outputInto(r, w);
+  return w;
+}
+
+void Prefilter::outputInto(const Vec& r, Vec& w) const {
+  if (r.size() != size())
+    throw Error("prefilter: reference has size " + std::to_string(r.size()) + ", expected " +
+                std::to_string(size()));
+  w.resize(size());
   for (int i = 0; i < size(); ++i) {
     const auto ui = static_cast<size_t>(i);
     w(i) = p_.L[ui].degree() == 0 ? r(i) / lead_[ui] : ch_[ui].state()(0) / lead_[ui];
   }
-  return w;
 }
 
 Mat Prefilter::derivatives(const Vec& r, int max_order) const {
-  require(r.size() == size(), "prefilter: reference has wrong size");
-  Mat d = Mat::Zero(max_order + 1, size());
+  Mat d;
+  derivativesInto(r, max_order, d);
+  return d;
+}
+
+void Prefilter::derivativesInto(const Vec& r, int max_order, Mat& d) const {
+  if (r.size() != size()) throw Error("prefilter: reference has wrong size");
+  d.setZero(max_order + 1, size());
   for (int i = 0; i < size(); ++i) {
     const auto ui = static_cast<size_t>(i);
     const int rho = p_.L[ui].degree();
@@ -58,36 +71,40 @@ Mat Prefilter::derivatives(const Vec& r, int max_order) const {
       continue;
     }
     const Vec& x = ch_[ui].state();
-    const Polynomial lm = p_.L[ui].monic();
+    const std::vector<double>& lm = monic_[ui];
     for (int j = 0; j <= std::min(max_order, rho); ++j) {
       if (j < rho) {
         d(j, i) = x(j) / c;
       } else {
         double s = r(i);
-        for (int k = 0; k < rho; ++k) s -= lm.coeff(k) * x(k);
+        for (int k = 0; k < rho; ++k) s -= lm[static_cast<size_t>(k)] * x(k);
         d(j, i) = s / c;
       }
     }
   }
-  return d;
 }
 
 Vec Prefilter::state() const {
-  Vec xi(numStates());
+  Vec xi;
+  stateInto(xi);
+  return xi;
+}
+
+void Prefilter::stateInto(Vec& xi) const {
+  xi.resize(numStates());
   int o = 0;
   for (const auto& b : ch_) {
     if (b.numStates() == 0) continue;
     xi.segment(o, b.numStates()) = b.state();
     o += b.numStates();
   }
-  return xi;
 }
 
 void Prefilter::step(const Vec& r) {
-  require(r.size() == size(), "prefilter: reference has wrong size");
+  if (r.size() != size()) throw Error("prefilter: reference has wrong size");
   for (int i = 0; i < size(); ++i) {
     auto& b = ch_[static_cast<size_t>(i)];
-    if (b.numStates()) b.step(r.segment(i, 1));
+    if (b.numStates()) b.stepScalar(r(i));
   }
 }
 

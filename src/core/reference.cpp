@@ -50,10 +50,17 @@ Reference& Reference::operator=(const Reference& o) {
 }
 
 ReferenceSample Reference::sample(double t) const {
-  const int m = size();
-  ReferenceSample s{Vec(m), Vec(m), Vec(m)};
-  for (int i = 0; i < m; ++i) channels_[static_cast<size_t>(i)]->sample(t, s.r(i), s.r_dot(i), s.r_ddot(i));
+  ReferenceSample s;
+  sampleInto(t, s);
   return s;
+}
+
+void Reference::sampleInto(double t, ReferenceSample& s) const {
+  const int m = size();
+  s.r.resize(m);
+  s.r_dot.resize(m);
+  s.r_ddot.resize(m);
+  for (int i = 0; i < m; ++i) channels_[static_cast<size_t>(i)]->sample(t, s.r(i), s.r_dot(i), s.r_ddot(i));
 }
 
 }  // namespace fel

@@ -56,6 +56,8 @@ class Compensator {
 
   /// The law input at step k for reference sample `ref`.
   LawInput input(double t, const ReferenceSample& ref) const;
+  /// In-place input() (no allocation once `in` is sized).
+  void inputInto(double t, const ReferenceSample& ref, LawInput& in) const;
   LawOutput output(const LawInput& in);
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts);
 

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -99,7 +100,10 @@ class Simulation {
   bool diverged_ = false;
   double diverged_at_ = -1.0;
   StepSignals last_;
-  std::map<std::string, SignalHistory> hist_;
+  LawInput in_;          // per-step scratch, reused so the loop does not allocate
+  ControllerInput ci_;
+  /// Histories of r, w, fb_reference, u_ff, e, u_fb, u, y (in that order, see kSignals).
+  std::vector<SignalHistory> hist_;
 };
 
 }  // namespace fel

@@ -33,6 +33,8 @@ class LtiBlock {
   Vec stateOutput() const { return d_.C * x_; }
   /// x_{k+1} = Ad x_k + Bd u_k.
   void step(const Vec& u);
+  /// step() for a single-input block, without building a vector.
+  void stepScalar(double u);
   const Vec& state() const { return x_; }
   void setState(const Vec& x);
   void reset() { x_.setZero(numStates()); }
@@ -41,6 +43,7 @@ class LtiBlock {
   StateSpace ss_;
   DiscreteStateSpace d_;
   Vec x_;
+  Vec tmp_;  // scratch for the allocation-free step
 };
 
 }  // namespace fel

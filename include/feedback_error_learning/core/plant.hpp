@@ -108,6 +108,7 @@ class LtiPlant : public OdePlant {
  private:
   Params p_;
   DiscreteStateSpace zoh_;  // cached for the last Ts
+  Vec tmp_;                 // scratch for the allocation-free ZOH step
   bool rate_available_ = false;
 };
 

@@ -39,6 +39,10 @@ class Prefilter {
   /// Derivatives of w channel-wise: row j of the result holds d^j w / dt^j for
   /// j = 0..max_order; order j <= deg l_i is exact (j = deg l_i uses r_k), higher orders are 0.
   Mat derivatives(const Vec& r, int max_order) const;
+  /// In-place forms of output(), derivatives() and state() (no allocation once sized).
+  void outputInto(const Vec& r, Vec& w) const;
+  void derivativesInto(const Vec& r, int max_order, Mat& d) const;
+  void stateInto(Vec& xi) const;
   /// The stacked state xi_w (size numStates()).
   Vec state() const;
   void step(const Vec& r);
@@ -48,6 +52,7 @@ class Prefilter {
   Params p_;
   std::vector<LtiBlock> ch_;   // state-only realizations of 1/l_i^monic
   std::vector<double> lead_;   // c_i
+  std::vector<std::vector<double>> monic_;  // ascending coefficients of l_i^monic (no leading 1)
 };
 
 }  // namespace fel

@@ -75,6 +75,8 @@ class Reference {
 
   int size() const { return static_cast<int>(channels_.size()); }
   ReferenceSample sample(double t) const;
+  /// In-place sample (no allocation once `s` is sized).
+  void sampleInto(double t, ReferenceSample& s) const;
   const ReferenceChannel& channel(int i) const { return *channels_.at(static_cast<size_t>(i)); }
 
  private:
