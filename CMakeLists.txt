@@ -54,6 +54,14 @@ target_include_directories(${PROJECT_NAME}_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(${PROJECT_NAME}_core PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${FEL_WARNINGS})
+# Debian's ROS headers live in /usr/include, so the include path cannot keep them out: this
+# check fails the build when a core file includes anything but std, Eigen and core headers.
+add_custom_target(${PROJECT_NAME}_core_include_check
+  COMMAND ${CMAKE_COMMAND}
+    "-DROOTS=${CMAKE_CURRENT_SOURCE_DIR}/include/${PROJECT_NAME}/core\;${CMAKE_CURRENT_SOURCE_DIR}/src/core"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_core_includes.cmake
+  COMMENT "Checking that the core includes no ROS or file-format headers")
+add_dependencies(${PROJECT_NAME}_core ${PROJECT_NAME}_core_include_check)
 
 # ---------------------------------------------------------------------------------------------
 # 2. Configuration and file formats (yaml-cpp, nlohmann-json): experiment YAML -> core Params,
@@ -159,8 +167,7 @@ if(CATKIN_ENABLE_TESTING)
     get_filename_component(name ${py} NAME_WE)
     set(xml ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-${name}.xml)
     catkin_run_tests_target(pytest ${name} pytest-${name}.xml
-      COMMAND /usr/bin/python3 ${py} --junit ${xml} --fel-sim ${CMAKE_BINARY_DIR}/fel_sim
-              --source ${CMAKE_CURRENT_SOURCE_DIR}
+      COMMAND "/usr/bin/python3 ${py} --junit ${xml} --fel-sim ${CMAKE_BINARY_DIR}/fel_sim --source ${CMAKE_CURRENT_SOURCE_DIR}"
       DEPENDENCIES fel_sim)
   endforeach()
   # rostest integration tests: test/ros/*.test, with their gtest sources test/ros/*.cpp
