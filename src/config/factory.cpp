@@ -282,7 +282,7 @@ Compensator makeCompensator(const ConfigNode& n, const LawContext& ctx_in) {
 
 SimulationParams makeSimulationParams(const ConfigNode& n) {
   n.allowKeys({"Ts", "horizon", "mode", "decimation", "divergence_bound", "events", "metrics",
-               "realtime", "lockstep", "description", "thesis"});
+               "realtime", "lockstep", "description", "thesis", "save_parameters"});
   SimulationParams p;
   p.Ts = n.get("Ts", 1e-3);
   p.horizon = n["horizon"].asDouble();
@@ -320,7 +320,7 @@ SimulationParams makeSimulationParams(const ConfigNode& n) {
     if (!ms.isSequence()) ms.fail("expected a list of metrics");
     for (size_t i = 0; i < ms.size(); ++i) {
       const ConfigNode m = ms.at(i);
-      m.allowKeys({"name", "kind", "signal", "channel", "from", "to", "band"});
+      m.allowKeys({"name", "kind", "signal", "channel", "from", "to", "band", "scale"});
       MetricSpec s;
       s.name = m["name"].asString();
       s.kind = m["kind"].wrap([&] { return MetricSpec::parseKind(m["kind"].asString()); });
@@ -329,6 +329,7 @@ SimulationParams makeSimulationParams(const ConfigNode& n) {
       s.from = m.get("from", 0.0);
       s.to = m.get("to", -1.0);
       s.band = m.get("band", 0.0);
+      s.scale = m.get("scale", 1.0);
       p.metrics.push_back(s);
     }
   } else {

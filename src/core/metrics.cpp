@@ -11,7 +11,8 @@ void MetricSpec::validate() const {
   require(from >= 0.0, "simulation.metrics." + name + ".from: must be >= 0");
   require(to < 0.0 || to > from, "simulation.metrics." + name + ".to: must be > from");
   require(channel >= -1, "simulation.metrics." + name + ".channel: must be >= 0 (or -1 for the norm)");
-  require(kind != Kind::kSettlingTime || band > 0.0,
+  require(std::isfinite(scale), "simulation.metrics." + name + ".scale: must be finite");
+  require((kind != Kind::kSettlingTime && kind != Kind::kSteadyStateMaxAbs) || band > 0.0,
           "simulation.metrics." + name + ".band: a settling-time metric needs band > 0");
 }
 
@@ -21,7 +22,10 @@ MetricSpec::Kind MetricSpec::parseKind(const std::string& s) {
   if (s == "max_abs") return Kind::kMaxAbs;
   if (s == "settling_time") return Kind::kSettlingTime;
   if (s == "final_value") return Kind::kFinalValue;
-  throw Error("unknown metric kind '" + s + "' (expected l2, rms, max_abs, settling_time, final_value)");
+  if (s == "steady_state_max_abs") return Kind::kSteadyStateMaxAbs;
+  if (s == "peak") return Kind::kPeak;
+  throw Error("unknown metric kind '" + s +
+              "' (expected l2, rms, max_abs, settling_time, final_value, steady_state_max_abs, peak)");
 }
 
 std::string MetricSpec::kindName(Kind k) {
@@ -31,6 +35,8 @@ std::string MetricSpec::kindName(Kind k) {
     case Kind::kMaxAbs: return "max_abs";
     case Kind::kSettlingTime: return "settling_time";
     case Kind::kFinalValue: return "final_value";
+    case Kind::kSteadyStateMaxAbs: return "steady_state_max_abs";
+    case Kind::kPeak: return "peak";
   }
   return "?";
 }
@@ -101,19 +107,47 @@ double SignalHistory::settlingTime(double from, double to, double band, int chan
   return 0.0;
 }
 
+double SignalHistory::steadyStateMaxAbs(double from, double to, double band, int channel) const {
+  size_t k0, k1;
+  window(from, to, k0, k1);
+  if (k1 == k0) return 0.0;
+  const double ts = settlingTime(from, to, band, channel);
+  const double len = static_cast<double>(k1 - k0) * Ts_;
+  // Settled: the max after the last exit from the band; never settled: the second half.
+  const double start = ts < len ? from + ts : from + 0.5 * len;
+  return maxAbs(start, to, channel);
+}
+
+double SignalHistory::peak(double from, double to, int channel) const {
+  size_t k0, k1;
+  window(from, to, k0, k1);
+  double best = 0.0, val = 0.0;
+  for (size_t k = k0; k < k1; ++k) {
+    const double v = magnitude(k, channel);
+    if (!(v <= best)) {
+      best = v;
+      val = channel >= 0 ? at(k, channel) : v;
+    }
+  }
+  return val;
+}
+
 double SignalHistory::evaluate(const MetricSpec& s, double horizon) const {
   const double to = s.to < 0 ? horizon : s.to;
   switch (s.kind) {
-    case MetricSpec::Kind::kL2: return l2(s.from, to, s.channel);
-    case MetricSpec::Kind::kRms: return rms(s.from, to, s.channel);
-    case MetricSpec::Kind::kMaxAbs: return maxAbs(s.from, to, s.channel);
+    case MetricSpec::Kind::kL2: return s.scale * l2(s.from, to, s.channel);
+    case MetricSpec::Kind::kRms: return s.scale * rms(s.from, to, s.channel);
+    case MetricSpec::Kind::kMaxAbs: return s.scale * maxAbs(s.from, to, s.channel);
     case MetricSpec::Kind::kSettlingTime: return settlingTime(s.from, to, s.band, s.channel);
     case MetricSpec::Kind::kFinalValue: {
       size_t k0, k1;
       window(s.from, to, k0, k1);
       if (k1 == 0) return 0.0;
-      return s.channel >= 0 ? at(k1 - 1, s.channel) : magnitude(k1 - 1, -1);
+      return s.scale * (s.channel >= 0 ? at(k1 - 1, s.channel) : magnitude(k1 - 1, -1));
     }
+    case MetricSpec::Kind::kSteadyStateMaxAbs:
+      return s.scale * steadyStateMaxAbs(s.from, to, s.band, s.channel);
+    case MetricSpec::Kind::kPeak: return s.scale * peak(s.from, to, s.channel);
   }
   return 0.0;
 }

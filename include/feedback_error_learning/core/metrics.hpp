@@ -12,14 +12,18 @@ namespace fel {
 
 /// One metric request, e.g. {name: "l2", kind: kL2, signal: "e", channel: -1 (all)}.
 struct MetricSpec {
-  enum class Kind { kL2, kRms, kMaxAbs, kSettlingTime, kFinalValue };
+  /// kSteadyStateMaxAbs: max |signal| after the settling time (band) in [from, to), or over
+  /// the second half of the window if it never settles (Morita's "max steady-state error").
+  /// kPeak: the signed sample of largest magnitude in [from, to) (Morita Tables 7.1/7.2).
+  enum class Kind { kL2, kRms, kMaxAbs, kSettlingTime, kFinalValue, kSteadyStateMaxAbs, kPeak };
   std::string name;
   Kind kind = Kind::kL2;
   std::string signal = "e";  ///< a trace signal: e, u_fb, u_ff, u, y, w, r, fb_reference
   int channel = -1;          ///< -1: Euclidean norm over channels
   double from = 0.0;         ///< window start [s]
   double to = -1.0;          ///< window end [s]; < 0 means the horizon
-  double band = 0.0;         ///< settling band (|signal| <= band), kSettlingTime only
+  double band = 0.0;         ///< settling band (|signal| <= band), kSettlingTime / kSteadyStateMaxAbs
+  double scale = 1.0;        ///< the result is multiplied by this (e.g. 180/pi for degrees; not for times)
   void validate() const;
   static Kind parseKind(const std::string& s);
   static std::string kindName(Kind k);
@@ -46,6 +50,10 @@ class SignalHistory {
   /// [from, to) outside the band, plus Ts; 0 if always inside; (to - from) if the last sample is
   /// outside (not settled within the window).
   double settlingTime(double from, double to, double band, int channel = -1) const;
+  /// See MetricSpec::Kind::kSteadyStateMaxAbs.
+  double steadyStateMaxAbs(double from, double to, double band, int channel = -1) const;
+  /// Signed value of the sample with the largest |v| in [from, to) (channel >= 0, or the norm).
+  double peak(double from, double to, int channel = -1) const;
   double evaluate(const MetricSpec& spec, double horizon) const;
 
  private:

@@ -50,6 +50,22 @@ int runExperiment(const RunOptions& o) {
   for (const auto& s : o.sets) config::applyOverride(root, s);
   // Everything is parsed and validated before anything runs or is written.
   config::Experiment ex = config::loadExperiment(root, stem(o.file));
+  // simulation.save_parameters: [{law, file}] -- a law's parameters written at the end of the
+  // run (e.g. the 40 s training run of Morita Ch. 5.4.1 writes the trained weights).
+  std::vector<std::pair<std::string, std::string>> saves;
+  {
+    const config::ConfigNode sp = config::ConfigNode(root, "")["simulation"].optional("save_parameters");
+    if (sp.defined()) {
+      if (!sp.isSequence()) sp.fail("expected a list of {law, file}");
+      for (size_t i = 0; i < sp.size(); ++i) {
+        const config::ConfigNode e = sp.at(i);
+        e.allowKeys({"law", "file"});
+        const std::string law = e["law"].asString();
+        if (!ex.compensator.hasLaw(law)) e["law"].fail("law '" + law + "' is not configured under compensator.laws");
+        saves.emplace_back(law, e["file"].asString());
+      }
+    }
+  }
   const int dec = o.decimation > 0 ? o.decimation : ex.decimation;
   Simulation sim = ex.makeSimulation();
   const int theta_size = o.theta ? static_cast<int>(sim.compensator().active().status().theta.size()) : 0;
@@ -69,6 +85,12 @@ int runExperiment(const RunOptions& o) {
   config::writeFileAtomic(o.out + "/trace.csv", trace.csv());
   config::writeFileAtomic(o.out + "/summary.json",
                           config::summaryJson(ex.name, r, ex.yaml, wall).dump(2) + "\n");
+  for (const auto& sv : saves) {
+    const auto slash = sv.second.find_last_of('/');
+    if (slash != std::string::npos && slash > 0) makeDirs(sv.second.substr(0, slash));
+    config::saveParameters(sv.second, sv.first, sim.compensator().law(sv.first).parameters());
+    if (!o.quiet) std::printf("  saved the parameters of %s to %s\n", sv.first.c_str(), sv.second.c_str());
+  }
   if (!o.quiet) {
     std::printf("%s: %llu steps (%.3f s simulated) in %.2f s wall%s\n", ex.name.c_str(), r.steps,
                 static_cast<double>(r.steps) * ex.sim.Ts, wall,

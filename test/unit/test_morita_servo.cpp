@@ -1,0 +1,494 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Unit tests of the Morita (2022) blocks: the DC servo (Ch. 4, 7.4.2, 7.4.3), the pole-placement
+// PID (Ch. 2.3), the bipolar network and its gradients (Ch. 3.2), the NN laws (Ch. 5, 7).
+// The exact claims 1-4 of spec §11 are here (they are arithmetic / open-loop facts).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <cstdio>
+
+#include "feedback_error_learning/config/factory.hpp"
+#include "feedback_error_learning/config/outputs.hpp"
+#include "feedback_error_learning/core/dc_servo.hpp"
+#include "feedback_error_learning/core/nn_laws.hpp"
+#include "feedback_error_learning/core/pid.hpp"
+
+using namespace fel;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+const double kJM = 2.25e-7;
+
+Vec vec1(double v) {
+  Vec x(1);
+  x << v;
+  return x;
+}
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Plant
+// ---------------------------------------------------------------------------------------------
+
+// Spec §11 claim 1 (Morita Ch. 4, eq. (4.3), Table 4.1): theta/V = 55.249/(s(0.017032 s + 1)) at
+// J_L = J_M and 55.249/(s(0.093677 s + 1)) at J_L = 10 J_M.
+TEST(MoritaDcServo, Ch4TransferFunctionCoefficients) {
+  DcServoPlant::Params p;
+  DcServoPlant plant(p);
+  double A, B;
+  plant.transferFunction(25.0, A, B);
+  EXPECT_NEAR(A, 55.249, 5e-4);
+  EXPECT_NEAR(B, 0.017032, 5e-7);
+  plant.setParameter("J_L", 10 * kJM);
+  plant.transferFunction(25.0, A, B);
+  EXPECT_NEAR(A, 55.249, 5e-4);
+  // Exactly 2.475e-6 * 12.4 / 0.0181^2 = 0.0936785; the spec prints 0.093677 (5 digits).
+  EXPECT_NEAR(B, 0.093677, 2e-6);
+  EXPECT_NEAR(B, 2.475e-6 * 12.4 / (0.0181 * 0.0181), 1e-15);
+}
+
+// The simulated plant follows its transfer function: under a constant V the speed is
+// A V (1 - exp(-t/B)) (Ch. 4, (4.3) integrated by RK4 at 1 ms).
+TEST(MoritaDcServo, Ch4Rk4StepResponseMatchesTransferFunction) {
+  for (double ratio : {1.0, 10.0, 50.0}) {
+    DcServoPlant::Params p;
+    p.J_L = ratio * kJM;
+    DcServoPlant plant(p);
+    double A, B;
+    plant.transferFunction(25.0, A, B);
+    const double V = 0.3;
+    for (int k = 0; k < 100; ++k) plant.step(vec1(V), 1e-3);
+    const double t = 0.1;
+    const double w = A * V * (1.0 - std::exp(-t / B));
+    const double th = A * V * (t - B * (1.0 - std::exp(-t / B)));
+    EXPECT_NEAR(plant.state()(1), w, 1e-6 * std::abs(w)) << "J_L = " << ratio << " J_M";
+    EXPECT_NEAR(plant.output()(0), th, 1e-6 * std::abs(th));
+    EXPECT_NEAR(plant.outputRate()(0), plant.state()(1), 0.0);
+  }
+}
+
+// Spec §11 claim 3 (Ch. 7.4.2): R(30 degC) = 12.642 Ohm, R(60 degC) = 14.093 Ohm; the winding
+// reaches 63.2 % of T_e - T_b at t = tau_h = 1.69 s (heating (7.2')) and decays by (7.3').
+TEST(MoritaDcServo, Ch7WindingResistanceAndThermalTimeConstant) {
+  DcServoPlant::Params p;
+  p.target_temperature = 60.0;
+  DcServoPlant plant(p);
+  EXPECT_NEAR(plant.resistance(30.0), 12.642, 5e-4);
+  EXPECT_NEAR(plant.resistance(60.0), 14.0926, 5e-4);
+  const int n = static_cast<int>(std::lround(1.69 / 1e-3));
+  for (int k = 0; k < n; ++k) plant.step(vec1(0.0), 1e-3);
+  const double frac = (plant.windingTemperature() - 25.0) / (60.0 - 25.0);
+  EXPECT_NEAR(frac, 1.0 - std::exp(-1.0), 1e-9);
+  EXPECT_NEAR(frac, 0.632, 5e-4);
+  // Cooling: T_e back to T_b; after another tau_h the excess is 36.8 % of what it was.
+  const double excess = plant.windingTemperature() - 25.0;
+  plant.setParameter("target_temperature", 25.0);
+  for (int k = 0; k < n; ++k) plant.step(vec1(0.0), 1e-3);
+  EXPECT_NEAR((plant.windingTemperature() - 25.0) / excess, std::exp(-1.0), 1e-9);
+  // The resistance at the winding temperature enters (4.3): B grows with R.
+  double A, B30, B25;
+  plant.transferFunction(30.0, A, B30);
+  plant.transferFunction(25.0, A, B25);
+  EXPECT_NEAR(B30 / B25, 12.642 / 12.4, 1e-4);
+}
+
+// Spec §11 claim 4 (Ch. 7.4.3): D(t) = 0.01 sin(150.8 t) is a 24.0 Hz input disturbance: the
+// open-loop speed response to it has the amplitude |A/(j w B + 1)| 0.01 of the plant's TF.
+TEST(MoritaDcServo, Ch7DisturbanceIs24HzAtThePlantInput) {
+  EXPECT_NEAR(150.8 / (2 * kPi), 24.0, 0.001);
+  YAML::Node y = YAML::Load("{type: dc_servo, J_L_ratio: 10, disturbance: {amplitude: 0.01, omega: 150.8}}");
+  auto plant = config::makePlant(config::ConfigNode(y, "plant"));
+  double A = 1 / 0.0181, B = 11 * kJM * 12.4 / (0.0181 * 0.0181);
+  double peak = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    plant->step(vec1(0.0), 1e-3);
+    if (k >= 2000) peak = std::max(peak, std::abs(plant->state()(1)));
+  }
+  const double w = 150.8;
+  const double expected = 0.01 * A / std::sqrt(1.0 + w * w * B * B);
+  EXPECT_NEAR(peak, expected, 0.01 * expected);
+}
+
+TEST(MoritaDcServo, PreconditionsAndParameters) {
+  DcServoPlant::Params p;
+  p.K_t = 0.0;
+  EXPECT_THROW(DcServoPlant{p}, Error);
+  p = DcServoPlant::Params();
+  p.tau_h = -1.0;
+  EXPECT_THROW(DcServoPlant{p}, Error);
+  p = DcServoPlant::Params();
+  p.substeps = 0;
+  EXPECT_THROW(DcServoPlant{p}, Error);
+  DcServoPlant plant{DcServoPlant::Params()};
+  EXPECT_THROW(plant.setParameter("J_L", -1.0), Error);
+  EXPECT_THROW(plant.setParameter("friction", 1.0), Error);
+  EXPECT_THROW(plant.parameter("friction"), Error);
+  EXPECT_THROW(plant.setParameter("winding_temperature", -300.0), Error);
+  plant.setParameter("J_L", 3e-6);
+  EXPECT_DOUBLE_EQ(plant.parameter("J_L"), 3e-6);
+  plant.setParameter("winding_temperature", 40.0);
+  EXPECT_DOUBLE_EQ(plant.parameter("winding_temperature"), 40.0);
+  plant.reset();
+  EXPECT_DOUBLE_EQ(plant.parameter("winding_temperature"), 25.0);
+  EXPECT_THROW(plant.step(Vec::Zero(2), 1e-3), Error);
+  // YAML errors name the key.
+  auto bad = [](const char* s) { return config::makePlant(config::ConfigNode(YAML::Load(s), "plant")); };
+  EXPECT_THROW(bad("{type: dc_servo, J_L: 1e-6, J_L_ratio: 2}"), config::ConfigError);
+  EXPECT_THROW(bad("{type: dc_servo, inductance: 1e-3}"), config::ConfigError);
+  EXPECT_THROW(bad("{type: dc_servo, disturbance: {amplitude: 0.01}}"), config::ConfigError);
+  try {
+    bad("{type: dc_servo, tau_h: 0}");
+    FAIL();
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("tau_h"), std::string::npos) << e.what();
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Pole-placement PID (Ch. 2.3)
+// ---------------------------------------------------------------------------------------------
+
+// (2.56)-(2.58) at J = 2 J_M with alpha = 0.05, zeta = 1, omega_n = 700: K_p = 166.2,
+// K_i = 5287, K_d = 0.424; the continuous closed loop has its poles at -alpha w_n, -w_n, -w_n.
+TEST(MoritaPid, Ch2PolePlacementGainsAndClosedLoopPoles) {
+  const double A = 1 / 0.0181, B = 2 * kJM * 12.4 / (0.0181 * 0.0181);
+  const PidGains g = polePlacementPid(A, B, 0.05, 1.0, 700.0);
+  EXPECT_NEAR(g.Kp, 166.2, 0.05);
+  EXPECT_NEAR(g.Ki, 5287.0, 1.0);
+  EXPECT_NEAR(g.Kd, 0.424, 0.0005);
+  // Independent check: the loop's state matrix (theta, omega, int theta) with r = 0,
+  // u = -Kp theta - Ki int theta - Kd omega, V = u, theta'' = (1/B)(A u - omega).
+  Mat M(3, 3);
+  M << 0, 1, 0,
+      -A * g.Kp / B, -(1 + A * g.Kd) / B, -A * g.Ki / B,
+      1, 0, 0;
+  Eigen::EigenSolver<Mat> es(M);
+  std::vector<double> re;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(es.eigenvalues()(i).imag(), 0.0, 2.0);  // double root: tiny split
+    re.push_back(es.eigenvalues()(i).real());
+  }
+  std::sort(re.begin(), re.end());
+  EXPECT_NEAR(re[0], -700.0, 2.0);
+  EXPECT_NEAR(re[1], -700.0, 2.0);
+  EXPECT_NEAR(re[2], -35.0, 1e-6);
+  // And the characteristic polynomial (2.51) equals the target (2.52).
+  const Polynomial target = Polynomial::fromRoots({{-35, 0}, {-700, 0}, {-700, 0}});
+  EXPECT_TRUE(Polynomial::near(pidClosedLoopPolynomial(A, B, g), target, 1e-9));
+  // A complex pair: zeta = 0.7.
+  const PidGains g2 = polePlacementPid(A, B, 1.0, 0.7, 300.0);
+  int found = 0;
+  for (auto r : pidClosedLoopPolynomial(A, B, g2).roots())
+    found += std::abs(r - std::complex<double>(-210.0, 300.0 * std::sqrt(1 - 0.49))) < 1e-6;
+  EXPECT_EQ(found, 1);
+  EXPECT_THROW(polePlacementPid(A, 0.0, 0.05, 1, 700), Error);
+  EXPECT_THROW(polePlacementPid(A, B, -1, 1, 700), Error);
+  EXPECT_THROW(polePlacementPid(A, B, 0.05, 1, 0), Error);
+}
+
+TEST(MoritaPid, DiscretePidTermsAndOptions) {
+  PidController::Params p;
+  p.gains = {2.0, 10.0, 0.5};
+  PidController c(p, 0.01);
+  ControllerInput in;
+  in.e = vec1(1.0);
+  // k = 0: forward-Euler integral is 0, backward difference (1 - 0)/Ts.
+  EXPECT_NEAR(c.output(in)(0), 2.0 + 0.0 + 0.5 * 100.0, 1e-12);
+  c.step(in);
+  EXPECT_NEAR(c.output(in)(0), 2.0 + 10.0 * 0.01 + 0.0, 1e-12);
+  p.derivative = PidController::Derivative::kRate;
+  PidController r(p, 0.01);
+  EXPECT_THROW(r.output(in), Error);
+  in.e_dot = vec1(3.0);
+  EXPECT_NEAR(r.output(in)(0), 2.0 + 1.5, 1e-12);
+  p.derivative = PidController::Derivative::kFiltered;
+  p.tau = 0.0;
+  EXPECT_THROW(PidController(p, 0.01), Error);
+  auto make = [](const char* s) {
+    return config::makeController(config::ConfigNode(YAML::Load(s), "feedback_controller"), 1e-3, 1);
+  };
+  EXPECT_THROW(make("{type: pole_placement_pid, A: 55, B: 0.017, K_t: 0.0181, alpha: 0.05, zeta: 1, omega_n: 700}"),
+               config::ConfigError);
+  EXPECT_THROW(make("{type: pole_placement_pid, K_t: 0.0181, R: 12.4, J: 4.5e-7, zeta: 1, omega_n: 700}"),
+               config::ConfigError);
+  EXPECT_THROW(make("{type: pole_placement_pid, A: 55, B: 0.017, alpha: 0.05, zeta: 1, omega_n: 700, derivative: magic}"),
+               config::ConfigError);
+  auto ok = make("{type: pole_placement_pid, K_t: 0.0181, R: 12.4, J: 4.5e-7, alpha: 0.05, zeta: 1, omega_n: 700}");
+  EXPECT_NEAR(dynamic_cast<PidController&>(*ok).params().gains.Kp, 166.2, 0.05);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The network (Ch. 3.2): forward pass, gradients against finite differences, momentum update
+// ---------------------------------------------------------------------------------------------
+namespace {
+BipolarNetwork randomNet(bool biases, std::uint64_t seed) {
+  BipolarNetwork::Params p;
+  p.hidden = 5;
+  p.outputs = 2;
+  p.hidden_bias = biases;
+  p.output_bias = biases;
+  p.seed = seed;
+  BipolarNetwork n(p);
+  // Random weights through the blocks interface (W, V != 0 so every gradient is non-trivial).
+  UniformRng rng(seed + 100);
+  auto b = n.blocks();
+  for (auto& kv : b)
+    for (int i = 0; i < kv.second.size(); ++i) kv.second.data()[i] = 2.0 * rng.next() - 1.0;
+  n.setBlocks(b);
+  return n;
+}
+double cost(const BipolarNetwork& n, const Vec& x, const Vec& t) {
+  return 0.5 * (n.output(x) - t).squaredNorm();
+}
+}  // namespace
+
+TEST(MoritaNetwork, Ch3GradientsMatchFiniteDifferences) {
+  for (bool biases : {false, true}) {
+    BipolarNetwork n = randomNet(biases, 7);
+    Vec x(3);
+    x << 0.3, -0.8, 0.5;
+    Vec t(2);
+    t << 0.4, -0.2;
+    const Vec u_fb = t - n.output(x);  // the teaching error of FEL: t - z = u_fb
+    Mat gW, gV;
+    n.gradient(x, u_fb, gW, gV);
+    const double h = 1e-6;
+    for (const char* name : {"W", "V"}) {
+      const Mat& g = std::string(name) == "W" ? gW : gV;
+      auto b = n.blocks();
+      for (int i = 0; i < g.rows(); ++i)
+        for (int j = 0; j < g.cols(); ++j) {
+          auto bp = b, bm = b;
+          bp[name](i, j) += h;
+          bm[name](i, j) -= h;
+          BipolarNetwork np = n, nm = n;
+          np.setBlocks(bp);
+          nm.setBlocks(bm);
+          const double fd = (cost(np, x, t) - cost(nm, x, t)) / (2 * h);
+          EXPECT_NEAR(g(i, j), fd, 1e-8) << name << "(" << i << "," << j << ") biases=" << biases;
+        }
+    }
+  }
+}
+
+TEST(MoritaNetwork, Ch5MomentumUpdateAndInitialisation) {
+  BipolarNetwork::Params p;
+  p.hidden = 4;
+  p.seed = 3;
+  BipolarNetwork n(p);
+  // Spec §4.4: W = V = dV = 0, dW = 700 U[0, 1), seeded.
+  EXPECT_EQ(n.W().cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(n.V().cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(n.dV().cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GE(n.dW().minCoeff(), 0.0);
+  EXPECT_LT(n.dW().maxCoeff(), 700.0);
+  EXPECT_GT(n.dW().maxCoeff() - n.dW().minCoeff(), 1.0);
+  EXPECT_EQ(BipolarNetwork(p).dW(), n.dW());
+  p.seed = 4;
+  EXPECT_NE(BipolarNetwork(p).dW(), n.dW());
+  // First update: V = 0 so dE/dW = 0 and W = alpha dW(0) (spec §4.4).
+  const Mat dW0 = n.dW();
+  Vec x(3);
+  x << 0.5, 0.2, -0.1;
+  n.step(x, vec1(0.3), 0.004, 0.001);
+  EXPECT_TRUE(n.W().isApprox(0.001 * dW0, 1e-12));
+  // (5.1)-(5.4) by hand at the next step.
+  BipolarNetwork m = n;
+  Mat gW, gV;
+  m.gradient(x, vec1(0.3), gW, gV);
+  const Mat dV = -0.004 * gV + 0.001 * m.dV(), dW = -0.004 * gW + 0.001 * m.dW();
+  const Mat V1 = m.V() + dV, W1 = m.W() + dW;
+  m.step(x, vec1(0.3), 0.004, 0.001);
+  EXPECT_TRUE(m.V().isApprox(V1, 1e-14));
+  EXPECT_TRUE(m.W().isApprox(W1, 1e-14));
+  // The output moves toward the teaching signal (u_fb > 0 raises u_n).
+  EXPECT_GT(m.output(x)(0), n.output(x)(0));
+  EXPECT_THROW(n.output(Vec::Zero(2)), Error);
+  p.hidden = 0;
+  EXPECT_THROW(BipolarNetwork{p}, Error);
+  EXPECT_NEAR(BipolarNetwork::f(0.7), 2.0 / (1.0 + std::exp(-0.7)) - 1.0, 1e-15);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Laws
+// ---------------------------------------------------------------------------------------------
+namespace {
+LawInput refInput(double t) {
+  LawInput in;
+  const double a = kPi / 2, w = 2 * kPi;
+  in.t = t;
+  in.r = vec1(a * std::sin(w * t));
+  in.r_dot = vec1(a * w * std::cos(w * t));
+  in.r_ddot = vec1(-a * w * w * std::sin(w * t));
+  return in;
+}
+NnFelLaw::Params lawParams(NnFelLaw::Mode m) {
+  NnFelLaw::Params p;
+  p.mode = m;
+  p.input_scale = Vec(3);
+  p.input_scale << kPi / 2, kPi / 2 * 2 * kPi, kPi / 2 * 4 * kPi * kPi;
+  return p;
+}
+}  // namespace
+
+TEST(MoritaLaws, Ch5ModesUpdateAsSpecified) {
+  NnFelLaw online(lawParams(NnFelLaw::Mode::kOnline));
+  NnFelLaw offline(lawParams(NnFelLaw::Mode::kOffline));
+  auto ip = lawParams(NnFelLaw::Mode::kIntegrated);
+  ip.learn.n_epsilon = 4;
+  ip.learn.epsilon = 0.01;
+  NnFelLaw integ(ip);
+  EXPECT_EQ(online.id(), "nn_online");
+  EXPECT_EQ(offline.id(), "nn_offline");
+  EXPECT_EQ(integ.id(), "nn_integrated");
+  const auto off0 = offline.parameters();
+  for (int k = 0; k < 50; ++k) {
+    const LawInput in = refInput(k * 1e-3);
+    LawFeedback fb{vec1(k % 2 ? 0.02 : 0.001), vec1(0.1), vec1(0.1), vec1(0.0)};
+    for (NnFelLaw* l : {&online, &offline, &integ}) {
+      const LawOutput o = l->output(in);
+      EXPECT_EQ(o.fb_reference(0), in.r(0));  // fb_reference = r (no prefilter)
+      l->update(in, o, fb, 1e-3);
+    }
+    EXPECT_EQ(online.lastUpdates(), 1);
+    EXPECT_EQ(offline.lastUpdates(), 0);
+    EXPECT_EQ(integ.lastUpdates(), k % 2 ? 4 : 0);  // |e| = 0.02 > eps: N_eps updates; else none
+  }
+  for (const auto& kv : offline.parameters()) EXPECT_EQ(kv.second, off0.at(kv.first)) << kv.first;
+  EXPECT_NE(online.parameters().at("W"), off0.at("W"));
+  // Learning disabled: no updates in any mode.
+  online.setLearningEnabled(false);
+  const auto on0 = online.parameters();
+  online.update(refInput(0.1), online.output(refInput(0.1)), {vec1(1), vec1(1), vec1(1), vec1(0)}, 1e-3);
+  EXPECT_EQ(online.parameters().at("V"), on0.at("V"));
+}
+
+// The integrated method loads trained w but starts with v = 0 (spec §5.3 step 1); reset()
+// returns to the loaded weights; setParameters is an exact round trip (also through a file).
+TEST(MoritaLaws, Ch5TrainedWeightsLoadSaveAndReset) {
+  NnFelLaw online(lawParams(NnFelLaw::Mode::kOnline));
+  for (int k = 0; k < 200; ++k) {
+    const LawInput in = refInput(k * 1e-3);
+    online.update(in, online.output(in), {vec1(0.01), vec1(0.05 * std::sin(k * 0.01)), vec1(0), vec1(0)}, 1e-3);
+  }
+  const auto trained = online.parameters();
+  const std::string file = std::string(FEL_BINARY_DIR) + "/test_morita_weights.json";
+  config::saveParameters(file, "nn_online", trained);
+  const auto loaded = config::loadParameters(file);
+  for (const auto& kv : trained) EXPECT_TRUE(loaded.at(kv.first).isApprox(kv.second, 1e-15)) << kv.first;
+
+  NnFelLaw integ(lawParams(NnFelLaw::Mode::kIntegrated));
+  integ.loadTrained(loaded);
+  EXPECT_EQ(integ.network().V().cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(integ.network().W(), trained.at("W"));
+  EXPECT_EQ(integ.output(refInput(0.3)).u_ff(0), 0.0);  // u_n = f(0) = 0
+  NnFelLaw offline(lawParams(NnFelLaw::Mode::kOffline));
+  offline.loadTrained(loaded);  // offline keeps v
+  EXPECT_NEAR(offline.output(refInput(0.3)).u_ff(0), online.output(refInput(0.3)).u_ff(0), 1e-15);
+  // Exact round trip and reset to the loaded weights.
+  integ.setParameters(trained);
+  EXPECT_EQ(integ.network().V(), trained.at("V"));
+  integ.reset();
+  EXPECT_EQ(integ.network().V().cwiseAbs().maxCoeff(), 0.0);
+  // Bad blocks: nothing changes.
+  auto bad = trained;
+  bad["W"] = Mat::Zero(3, 3);
+  EXPECT_THROW(integ.setParameters(bad), Error);
+  EXPECT_EQ(integ.network().W(), trained.at("W"));
+  EXPECT_THROW(integ.setParameters({{"theta", Mat::Zero(1, 1)}}), Error);
+  EXPECT_THROW(integ.setParameters({{"input_scale", Mat::Zero(3, 1)}}), Error);
+  // Clone is deep.
+  auto c = online.clone();
+  online.reset();
+  EXPECT_EQ(c->parameters().at("W"), trained.at("W"));
+  std::remove(file.c_str());
+}
+
+TEST(MoritaLaws, CascadeSignsAndBlocks) {
+  NnCascadeLaw::Params p;
+  p.nn1 = lawParams(NnFelLaw::Mode::kIntegrated);
+  p.nn1.learn.epsilon = -1.0;
+  p.nn1.learn.n_epsilon = 1;
+  NnCascadeLaw neg(p);
+  p.plant_sign = 1.0;
+  p.error_gain = 0.0;
+  NnCascadeLaw pos(p);
+  EXPECT_EQ(neg.id(), "nn_cascade");
+  for (int k = 0; k < 300; ++k) {
+    const LawInput in = refInput(k * 1e-3);
+    LawFeedback fb{vec1(1e-3 * std::sin(0.05 * k)), vec1(0.05), vec1(0), vec1(0)};
+    for (NnCascadeLaw* l : {&neg, &pos}) l->update(in, l->output(in), fb, 1e-3);
+  }
+  // u_ff = u_n - u_s (negative) and u_n + u_s (positive): update() recomputes both outputs.
+  for (NnCascadeLaw* l : {&neg, &pos}) {
+    const LawInput in = refInput(0.301);
+    const LawOutput o = l->output(in);
+    l->update(in, o, {vec1(1e-4), vec1(0.05), vec1(0), vec1(0)}, 1e-3);
+    const double sign = l == &neg ? -1.0 : 1.0;
+    EXPECT_NEAR(o.u_ff(0), l->lastUn() + sign * l->lastUs(), 1e-15);
+    EXPECT_NE(l->lastUs(), 0.0);
+  }
+  EXPECT_NE(neg.upper().V().cwiseAbs().maxCoeff(), 0.0);
+  const auto b = neg.parameters();
+  EXPECT_EQ(b.count("nn1.W") + b.count("nn2.V") + b.count("nn2.error_scale"), 3u);
+  NnCascadeLaw copy(p);
+  copy.setParameters(b);
+  EXPECT_EQ(copy.upper().V(), neg.upper().V());
+  EXPECT_THROW(copy.setParameters({{"nn3.W", Mat::Zero(1, 1)}}), Error);
+  p.nn1.mode = NnFelLaw::Mode::kOnline;
+  EXPECT_THROW(NnCascadeLaw{p}, Error);
+}
+
+// Config errors for the laws name the key.
+TEST(MoritaLaws, YamlErrors) {
+  const char* base = R"(
+simulation: {Ts: 0.001, horizon: 0.01}
+plant: {type: dc_servo}
+reference: {type: sine, amplitude: 1.5707963267948966, frequency: 1.0}
+feedback_controller: {type: pid, Kp: 166.2, Ki: 5287, Kd: 0.424}
+compensator:
+  law: nn_online
+  laws:
+)";
+  auto load = [&](const std::string& laws) {
+    return config::loadExperiment(YAML::Load(std::string(base) + laws), "t");
+  };
+  EXPECT_NO_THROW(load("    nn_online: {hidden: 4, input_scaling: normalised}\n"));
+  EXPECT_THROW(load("    nn_online: {hiden: 4}\n"), config::ConfigError);
+  EXPECT_THROW(load("    nn_online: {eta: -1}\n"), config::ConfigError);
+  EXPECT_THROW(load("    nn_online: {}\n    nn_offline: {}\n"), config::ConfigError);  // needs weights_file
+  EXPECT_THROW(load("    nn_online: {}\n    nn_offline: {weights_file: /nonexistent.json}\n"), config::ConfigError);
+  EXPECT_THROW(load("    nn_online: {n_epsilon: 3}\n"), config::ConfigError);  // integrated-only key
+  EXPECT_THROW(load("    nn_online: {}\n    nn_integrated: {epsilon: 1e-6, epsilon_deg: 1e-4}\n"), config::ConfigError);
+  EXPECT_THROW(load("    nn_online: {input_scaling: [1, 2]}\n"), config::ConfigError);
+  EXPECT_THROW(load("    nn_online: {}\n    nn_cascade: {form: sideways}\n"), config::ConfigError);
+  EXPECT_THROW(load("    nn_online: {}\n    nn_cascade: {nn2: {n_epsilon: 2}}\n"), config::ConfigError);
+  try {
+    load("    nn_online: {alpha: 1.5}\n");
+    FAIL();
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("compensator.laws.nn_online"), std::string::npos) << e.what();
+  }
+}
+
+// The metrics added for Morita's tables: steady-state max after settling and the signed peak.
+TEST(MoritaMetrics, SteadyStateMaxAndSignedPeak) {
+  SignalHistory h(1, 0.1);
+  // 0..9: |e| = 1 (outside 0.5), 10..19: 0.2 then 0.1, 20: -0.7 spike, 21..29: 0.05
+  for (int k = 0; k < 30; ++k) {
+    double v = k < 10 ? 1.0 : k < 15 ? 0.2 : k < 20 ? 0.1 : k == 20 ? -0.7 : 0.05;
+    h.push(vec1(v));
+  }
+  EXPECT_NEAR(h.settlingTime(0.0, 3.0, 0.5), 2.1, 1e-12);
+  EXPECT_NEAR(h.steadyStateMaxAbs(0.0, 3.0, 0.5), 0.05, 1e-12);   // after the last exit (k = 20)
+  EXPECT_NEAR(h.steadyStateMaxAbs(0.0, 1.95, 0.5), 0.2, 1e-12);   // settled at 1.0
+  EXPECT_NEAR(h.steadyStateMaxAbs(0.0, 0.95, 0.5), 1.0, 1e-12);   // never settled: second half
+  EXPECT_NEAR(h.peak(1.5, 3.0, 0), -0.7, 1e-12);
+  MetricSpec m{"p", MetricSpec::Kind::kPeak, "e", 0, 1.5, 3.0, 0.0};
+  m.scale = 10.0;
+  EXPECT_NEAR(h.evaluate(m, 3.0), -7.0, 1e-12);
+  EXPECT_EQ(MetricSpec::parseKind("steady_state_max_abs"), MetricSpec::Kind::kSteadyStateMaxAbs);
+  MetricSpec bad{"s", MetricSpec::Kind::kSteadyStateMaxAbs, "e", 0, 0.0, -1.0, 0.0};
+  EXPECT_THROW(bad.validate(), Error);
+}
