@@ -52,6 +52,7 @@ struct LawStatus {
   Mat theta;              ///< the learned parameters as one matrix (rows x cols), may be empty
   double epsilon_norm = 0.0;  ///< |learning error| at the last update (law-specific)
   unsigned long long updates = 0;
+  std::map<std::string, double> values;  ///< law-specific scalars (e.g. "block_b_y2_abs")
 };
 
 class LearningLaw {
