@@ -2,6 +2,9 @@
 #include "feedback_error_learning/config/factory.hpp"
 
 #include <algorithm>
+#include <set>
+
+#include "feedback_error_learning/core/parallel_pid.hpp"
 
 namespace fel {
 namespace config {
@@ -12,6 +15,21 @@ template <typename F>
 std::map<std::string, F>& registry() {
   static std::map<std::string, F> r;
   return r;
+}
+
+// Names registered more than once (by two blocks in different files): a lookup of such a name
+// fails loudly instead of silently using whichever registration ran last.
+template <typename F>
+std::set<std::string>& duplicates() {
+  static std::set<std::string> d;
+  return d;
+}
+
+template <typename F>
+bool add(const std::string& name, F f) {
+  if (registry<F>().count(name)) duplicates<F>().insert(name);
+  registry<F>()[name] = std::move(f);
+  return true;
 }
 
 template <typename F>
@@ -34,15 +52,17 @@ const F& lookup(const ConfigNode& type_node, const char* what) {
   auto it = r.find(t);
   if (it == r.end())
     type_node.fail("unknown " + std::string(what) + " '" + t + "' (expected one of: " + join(names<F>()) + ")");
+  if (duplicates<F>().count(t))
+    type_node.fail(std::string(what) + " '" + t + "' is registered by two different blocks (a name clash in the build)");
   return it->second;
 }
 
 }  // namespace
 
-bool registerPlant(const std::string& type, PlantFactory f) { registry<PlantFactory>()[type] = std::move(f); return true; }
-bool registerController(const std::string& type, ControllerFactory f) { registry<ControllerFactory>()[type] = std::move(f); return true; }
-bool registerReference(const std::string& type, ReferenceFactory f) { registry<ReferenceFactory>()[type] = std::move(f); return true; }
-bool registerLaw(const std::string& id, LawFactory f) { registry<LawFactory>()[id] = std::move(f); return true; }
+bool registerPlant(const std::string& type, PlantFactory f) { return add(type, std::move(f)); }
+bool registerController(const std::string& type, ControllerFactory f) { return add(type, std::move(f)); }
+bool registerReference(const std::string& type, ReferenceFactory f) { return add(type, std::move(f)); }
+bool registerLaw(const std::string& id, LawFactory f) { return add(id, std::move(f)); }
 std::vector<std::string> plantTypes() { return names<PlantFactory>(); }
 std::vector<std::string> controllerTypes() { return names<ControllerFactory>(); }
 std::vector<std::string> referenceTypes() { return names<ReferenceFactory>(); }
@@ -217,11 +237,42 @@ const bool kRegistered = registerPlant("lti", makeLtiPlant) &&
 // ---------------------------------------------------------------------------------------------
 std::unique_ptr<Plant> makePlant(const ConfigNode& n) {
   (void)kRegistered;
-  return lookup<PlantFactory>(n["type"], "plant type")(n);
+  std::unique_ptr<Plant> plant = lookup<PlantFactory>(n["type"], "plant type")(n);
+  // plant.disturbance: an additive input disturbance d(t), one reference channel per plant input
+  // (the same forms as the reference section). A plant factory that parses its own disturbance
+  // keeps it.
+  if (n.has("disturbance") && !plant->hasInputDisturbance()) {
+    const ConfigNode dn = n["disturbance"];
+    const Reference d = makeReference(dn);
+    if (d.size() != plant->numInputs())
+      dn.fail("has " + std::to_string(d.size()) + " channels, the plant has " +
+              std::to_string(plant->numInputs()) + " inputs (use channels: [...])");
+    plant->setInputDisturbance([d](double t) { return d.sample(t).r; });
+  }
+  return plant;
 }
 
 std::unique_ptr<FeedbackController> makeController(const ConfigNode& n, double Ts, int channels) {
-  return lookup<ControllerFactory>(n["type"], "controller type")(n, Ts, channels);
+  if (!n.has("disturbance_observer"))
+    return lookup<ControllerFactory>(n["type"], "controller type")(n, Ts, channels);
+  // feedback_controller.disturbance_observer wraps the controller described by the other keys.
+  const ConfigNode dn = n["disturbance_observer"];
+  dn.allowKeys({"nominal", "cutoff", "order"});
+  YAML::Node inner_yaml = YAML::Clone(n.yaml());
+  inner_yaml.remove("disturbance_observer");
+  const ConfigNode inner(inner_yaml, n.path());
+  std::unique_ptr<FeedbackController> c = lookup<ControllerFactory>(inner["type"], "controller type")(inner, Ts, channels);
+  DisturbanceObserver::Params p;
+  const TfMatrix nominal = parseTfMatrix(dn["nominal"]);
+  if (nominal.rows() != nominal.cols()) dn["nominal"].fail("expected one transfer function or {diag: [...]}");
+  for (int i = 0; i < nominal.rows(); ++i) {
+    for (int j = 0; j < nominal.cols(); ++j)
+      if (i != j && !nominal(i, j).num().isZero()) dn["nominal"].fail("must be diagonal (one SISO nominal model per channel)");
+    p.nominal.push_back(nominal(i, i));
+  }
+  p.cutoff = dn["cutoff"].asDouble();
+  p.order = dn.get("order", 0);
+  return dn.wrap([&] { return std::unique_ptr<FeedbackController>(new DisturbanceObserver(p, std::move(c), Ts)); });
 }
 
 Reference makeReference(const ConfigNode& n) {

@@ -98,6 +98,8 @@ bool Simulation::stepOnce() {
     ci.e_dot = out.fb_reference_dot - y_dot;
   else
     ci.e_dot.resize(0);
+  ci.y = s.y;
+  ci.u_ff = s.u_ff;
   s.e = ci.e;
   s.u_fb = controller_->output(ci);
   s.u = s.u_fb + s.u_ff;

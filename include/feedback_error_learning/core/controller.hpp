@@ -17,6 +17,11 @@ namespace fel {
 struct ControllerInput {
   Vec e;      ///< fb_reference_k - y_k
   Vec e_dot;  ///< d/dt of e (fb_reference rate - output rate) when both are known; else empty
+  /// Optional loop signals for controllers that need more than e (e.g. the disturbance
+  /// observer): the plant output y_k and the feedforward u_ff_k that will be added to u_fb_k.
+  /// Empty when the caller does not provide them.
+  Vec y;
+  Vec u_ff;
 };
 
 class FeedbackController {

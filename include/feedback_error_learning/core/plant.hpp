@@ -47,6 +47,8 @@ class Plant {
   virtual std::vector<std::string> parameterNames() const { return {}; }
 
   void setInputDisturbance(InputDisturbance d) { disturbance_ = std::move(d); }
+  /// True when an input disturbance is configured.
+  bool hasInputDisturbance() const { return static_cast<bool>(disturbance_); }
   double time() const { return t_; }
 
   virtual std::unique_ptr<Plant> clone() const = 0;

@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file parallel_pid.hpp
+/// Parallel PID with a filtered derivative, output limits and anti-windup, and the disturbance
+/// observer (DOB) wrapper of the textbook spec §4.6 / §5.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "feedback_error_learning/core/controller.hpp"
+
+namespace fel {
+
+/// Per channel i (e_i -> u_i, a diagonal controller):
+///   C_i(s) = K_p + K_i / s + K_d s / (tau s + 1),
+/// realised with two states, the integral x_I (= K_i int e) and the derivative filter
+/// x_f (tau x_f' = e - x_f), so u = K_p e + x_I + (K_d / tau)(e - x_f). Both are advanced
+/// exactly for e held over the period (ZOH): x_I += Ts K_i e, x_f <- a x_f + (1 - a) e with
+/// a = exp(-Ts/tau). Unsaturated, the controller therefore equals LtiController of C_i(s).
+///
+/// Output limits u_min <= u_fb <= u_max (per channel; +/-inf = none) apply to the controller's
+/// own output u_fb; a compensator's u_ff is added after them. Anti-windup when saturated:
+///  - none:             the integral runs on;
+///  - back_calculation: x_I' = K_i e + K_b (sat(u) - u), the correction held over the period
+///                      (discrete back-calculation); K_b [1/s] defaults to K_i / K_p = 1/T_i
+///                      (Astrom-Hagglund's T_t = T_i); 0 < K_b Ts <= 1 is required so that the
+///                      discrete correction does not overshoot;
+///  - clamping:         conditional integration: the integral is frozen for the period while
+///                      the output is saturated and K_i e would drive it further into the limit.
+/// Per-step order: u_k = output(in_k) (const, direct feedthrough K_p e_k), then step(in_k).
+class ParallelPid : public FeedbackController {
+ public:
+  enum class AntiWindup { kNone, kBackCalculation, kClamping };
+  struct Params {
+    Vec Kp, Ki, Kd;         ///< per channel (same size m >= 1)
+    double tau = 0.01;      ///< derivative filter time constant [s], > 0 when any K_d != 0
+    Vec u_min, u_max;       ///< per channel, u_min < u_max; empty = unlimited
+    AntiWindup anti_windup = AntiWindup::kNone;
+    double Kb = -1.0;       ///< back-calculation gain [1/s]; < 0 = default K_i/K_p per channel
+    void validate(double Ts) const;
+  };
+  ParallelPid(Params p, double Ts);
+  std::string type() const override { return "parallel_pid"; }
+  int numInputs() const override { return static_cast<int>(p_.Kp.size()); }
+  int numOutputs() const override { return static_cast<int>(p_.Kp.size()); }
+  Vec output(const ControllerInput& in) const override;
+  void step(const ControllerInput& in) override;
+  void reset() override;
+  /// [x_I (m entries), x_f (m entries)].
+  Vec state() const override;
+  std::unique_ptr<FeedbackController> clone() const override { return std::make_unique<ParallelPid>(*this); }
+  const Params& params() const { return p_; }
+  /// The unsaturated output K_p e + x_I + (K_d/tau)(e - x_f).
+  Vec unsaturated(const Vec& e) const;
+
+ private:
+  Params p_;
+  double Ts_;
+  double a_ = 0.0;  // exp(-Ts/tau)
+  Vec kb_;          // effective back-calculation gains
+  Vec xi_, xf_;
+};
+
+/// Disturbance observer around any feedback controller (textbook spec §4.6, §5.2-5.4), per
+/// channel i with the nominal plant P_n,i (strictly proper, minimum phase) and the low-pass
+/// Q(s) = (g/(s+g))^r, r >= the relative degree of P_n,i (so Q/P_n is proper):
+///   d^_i = Q P_n,i^{-1} y_i - Q u_i,     u_fb = C(e) - d^.
+/// With a plant P = P_n and an input disturbance d (y = P (u + d)), d^ = Q d: inside the band
+/// of Q the disturbance is cancelled, and for r = relative degree and a constant d the loop
+/// C/(1 - Q) has an integrator, so a step disturbance is rejected without steady-state error
+/// (book (6.45)-(6.46)). u is the plant input u_fb + u_ff, so the DOB also sees the learned
+/// feedforward. Needs ControllerInput::y and ::u_ff (the engine gives them). Q u is strictly
+/// proper, so d^_k uses u up to k-1 only (no algebraic loop). Both filters are discretized
+/// exactly for held inputs. Square loops only (as many inputs as outputs).
+class DisturbanceObserver : public FeedbackController {
+ public:
+  struct Params {
+    std::vector<TransferFunction> nominal;  ///< P_n,i per channel
+    double cutoff = 0.0;                    ///< g [rad/s], > 0
+    int order = 0;                          ///< r; 0 = the largest relative degree of P_n
+    void validate() const;
+  };
+  DisturbanceObserver(Params p, std::unique_ptr<FeedbackController> inner, double Ts);
+  DisturbanceObserver(const DisturbanceObserver& o);
+  std::string type() const override { return inner_->type() + "+dob"; }
+  int numInputs() const override { return inner_->numInputs(); }
+  int numOutputs() const override { return inner_->numOutputs(); }
+  Vec output(const ControllerInput& in) const override;
+  void step(const ControllerInput& in) override;
+  void reset() override;
+  /// [inner state, Q/P_n state, Q state].
+  Vec state() const override;
+  std::unique_ptr<FeedbackController> clone() const override {
+    return std::make_unique<DisturbanceObserver>(*this);
+  }
+  /// The disturbance estimate d^_k for the step-k input.
+  Vec estimate(const ControllerInput& in) const;
+  const FeedbackController& inner() const { return *inner_; }
+  const Params& params() const { return p_; }
+  int order() const { return r_; }
+
+ private:
+  Params p_;
+  int r_ = 0;
+  std::unique_ptr<FeedbackController> inner_;
+  LtiBlock q_over_pn_, q_;
+};
+
+}  // namespace fel
