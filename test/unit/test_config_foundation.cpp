@@ -63,7 +63,9 @@ SimulationResult run(const YAML::Node& y) {
 }
 
 int runFelSim(const std::string& args, std::string* output = nullptr) {
-  const std::string cmd = std::string(FEL_BINARY_DIR) + "/fel_sim " + args + " 2>&1";
+  // From the repository root: experiment files name data files relative to it (README).
+  const std::string cmd = "cd '" + std::string(FEL_SOURCE_DIR) + "' && '" + std::string(FEL_BINARY_DIR) +
+                          "/fel_sim' " + args + " 2>&1";
   FILE* p = ::popen(cmd.c_str(), "r");
   if (!p) return -1;
   std::string out;
