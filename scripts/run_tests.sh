@@ -8,6 +8,16 @@ source "$(dirname "$0")/env.sh"
 results="${FEL_BUILD}/test_results"
 rm -rf "${results}"
 # catkin's run_tests runs every registered test and writes JUnit XML per test binary.
-make -C "${FEL_BUILD}" -j1 run_tests 2>&1 | tee "${FEL_BUILD}/run_tests.log" \
-  | grep -E '^\[ *(RUN|OK|FAILED|PASSED) *\]|^\[==========\]|FAILURE|error:|Ran [0-9]+ test|^OK|^FAIL' || true
+# -k: one broken test target must not keep the others from running. catkin's run_tests.py exits
+# 0 for failing tests (they are counted from the XML below) and non-zero only when a test could
+# not run or its result file is unreadable, so a make failure is a failure too.
+make -k -C "${FEL_BUILD}" -j1 run_tests 2>&1 | tee "${FEL_BUILD}/run_tests.log" \
+  | grep -E '^\[ *(RUN|OK|FAILED|PASSED) *\]|^\[==========\]|FAILURE|error:|Ran [0-9]+ test|^OK|^FAIL'
+make_rc=${PIPESTATUS[0]}
 /usr/bin/python3 "${FEL_ROOT}/scripts/count_results.py" "${results}"
+count_rc=$?
+if [ "${make_rc}" -ne 0 ]; then
+  echo "run_tests: 'make run_tests' failed (exit ${make_rc}): a test target did not run cleanly, see ${FEL_BUILD}/run_tests.log"
+  exit 1
+fi
+exit "${count_rc}"

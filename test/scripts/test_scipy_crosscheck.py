@@ -177,6 +177,8 @@ def main():
             case.set("time", "%.3f" % (time.time() - t0))
     suite.set("tests", str(len(suite)))
     suite.set("failures", str(failures))
+    suite.set("errors", "0")  # catkin's result checker requires the attribute
+    suite.set("skipped", "0")
     os.makedirs(os.path.dirname(os.path.abspath(a.junit)), exist_ok=True)
     ET.ElementTree(suite).write(a.junit, encoding="utf-8", xml_declaration=True)
     return 1 if failures else 0
