@@ -26,6 +26,9 @@ feedback_controller:
   Kp: 0.1
   Kd: 0.1
   tau: 0.01
+  # e is linear between samples (triangle hold): with zoh the filtered derivative (tau = 10 Ts)
+  # acts as K_d (1 + Ts/(2 tau)) = 1.05 K_d and the L2 error moves 3 % under Ts -> Ts/10.
+  discretization: foh
 compensator:
   prefilter: [0.04, 0.4, 1]   # L(s) = s^2/25 + 2 s/5 + 1, W = 25/(s+5)^2
   law: fb_only

@@ -28,6 +28,9 @@ feedback_controller:
   Kp: 2.0
   Kd: 2.25
   tau: 0.01
+  # e is linear between samples (triangle hold): with zoh the filtered derivative (tau = 10 Ts)
+  # acts as K_d (1 + Ts/(2 tau)) = 1.05 K_d and the L2 error moves 3 % under Ts -> Ts/10.
+  discretization: foh
 compensator:
   prefilter:
     - [0.0625, 0.5, 1]                   # l1 = (s+4)^2/16

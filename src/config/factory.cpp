@@ -119,6 +119,11 @@ StateSpace parseSs(const ConfigNode& n) {
   return ss;
 }
 
+Hold parseHold(const ConfigNode& n) {
+  if (!n.defined()) return Hold::kZoh;
+  return n.asEnum({"zoh", "foh"}) == "foh" ? Hold::kFoh : Hold::kZoh;
+}
+
 Integrator parseIntegrator(const ConfigNode& n) {
   if (!n.defined()) return Integrator::kZoh;
   return n.asEnum({"zoh", "rk4"}) == "rk4" ? Integrator::kRk4 : Integrator::kZoh;
@@ -147,9 +152,10 @@ std::unique_ptr<Plant> makeLtiPlant(const ConfigNode& n) {
 }
 
 std::unique_ptr<FeedbackController> makeTfController(const ConfigNode& n, double Ts, int m) {
-  n.allowKeys({"type", "K", "derivative_gain"});
+  n.allowKeys({"type", "K", "derivative_gain", "discretization"});
   LtiController::Params p;
   p.K = parseTfMatrix(n["K"], m);
+  p.hold = parseHold(n.optional("discretization"));
   if (n.has("derivative_gain")) {
     const Mat kd = n["derivative_gain"].asMatrix();
     p.rate_gain = kd.size() == 1 ? Mat(Mat::Identity(p.K.rows(), p.K.cols()) * kd(0, 0)) : kd;
@@ -174,24 +180,26 @@ std::unique_ptr<FeedbackController> makeStaticGain(const ConfigNode& n, double T
 
 // PD with approximate derivative K_p + K_d s/(tau s + 1) = ((K_p tau + K_d) s + K_p)/(tau s + 1).
 std::unique_ptr<FeedbackController> makePd(const ConfigNode& n, double Ts, int m) {
-  n.allowKeys({"type", "Kp", "Kd", "tau"});
+  n.allowKeys({"type", "Kp", "Kd", "tau", "discretization"});
   const double kp = n["Kp"].asDouble(), kd = n["Kd"].asDouble(), tau = n.get("tau", 0.01);
   if (tau <= 0.0) n["tau"].fail("must be > 0 [s] (approximate derivative s/(tau s + 1))");
   const TransferFunction g(Polynomial({kp * tau + kd, kp}), Polynomial({tau, 1.0}));
   LtiController::Params p;
   p.K = TfMatrix::diagonal(std::vector<TransferFunction>(static_cast<size_t>(m), g));
   p.name = "pd";
+  p.hold = parseHold(n.optional("discretization"));
   return n.wrap([&] { return std::unique_ptr<FeedbackController>(new LtiController(p, Ts)); });
 }
 
 // PI K_p + K_i / s.
 std::unique_ptr<FeedbackController> makePi(const ConfigNode& n, double Ts, int m) {
-  n.allowKeys({"type", "Kp", "Ki"});
+  n.allowKeys({"type", "Kp", "Ki", "discretization"});
   const double kp = n["Kp"].asDouble(), ki = n["Ki"].asDouble();
   const TransferFunction g(Polynomial({kp, ki}), Polynomial({1.0, 0.0}));
   LtiController::Params p;
   p.K = TfMatrix::diagonal(std::vector<TransferFunction>(static_cast<size_t>(m), g));
   p.name = "pi";
+  p.hold = parseHold(n.optional("discretization"));
   return n.wrap([&] { return std::unique_ptr<FeedbackController>(new LtiController(p, Ts)); });
 }
 

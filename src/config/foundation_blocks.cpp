@@ -80,12 +80,14 @@ Vec perChannel(const ConfigNode& n, int m) {
 }
 
 std::unique_ptr<FeedbackController> makeParallelPid(const ConfigNode& n, double Ts, int m) {
-  n.allowKeys({"type", "Kp", "Ki", "Kd", "tau", "u_min", "u_max", "anti_windup", "anti_windup_gain"});
+  n.allowKeys({"type", "Kp", "Ki", "Kd", "tau", "u_min", "u_max", "anti_windup", "anti_windup_gain",
+               "discretization"});
   ParallelPid::Params p;
   p.Kp = perChannel(n["Kp"], m);
   p.Ki = n.has("Ki") ? perChannel(n["Ki"], m) : Vec(Vec::Zero(m));
   p.Kd = n.has("Kd") ? perChannel(n["Kd"], m) : Vec(Vec::Zero(m));
   p.tau = n.get("tau", p.tau);
+  p.hold = parseHold(n.optional("discretization"));
   if (n.has("u_min")) p.u_min = perChannel(n["u_min"], m);
   if (n.has("u_max")) p.u_max = perChannel(n["u_max"], m);
   if (n.has("anti_windup")) {

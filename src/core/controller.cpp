@@ -12,7 +12,7 @@ void LtiController::Params::validate() const {
 
 LtiController::LtiController(Params p, double Ts) : p_(std::move(p)) {
   p_.validate();
-  block_ = LtiBlock(p_.K.realize(), Ts);
+  block_ = LtiBlock(p_.K.realize(), Ts, p_.hold);
 }
 
 Vec LtiController::output(const ControllerInput& in) const {

@@ -55,6 +55,12 @@ ParallelPid::ParallelPid(Params p, double Ts) : p_(std::move(p)), Ts_(Ts) {
   if (!p_.u_min.size()) p_.u_min = Vec::Constant(m, -std::numeric_limits<double>::infinity());
   if (!p_.u_max.size()) p_.u_max = Vec::Constant(m, std::numeric_limits<double>::infinity());
   a_ = p_.tau > 0.0 ? std::exp(-Ts_ / p_.tau) : 0.0;
+  const bool foh = p_.hold == Hold::kFoh;
+  // discretizeFoh for tau x_f' = e - x_f: G1 = 1 - a, G2 = 1 - (tau/Ts)(1 - a); for K_i/s:
+  // G2 = K_i Ts/2. The xi-form input gain is G1 + (Phi - 1) G2.
+  g2f_ = (foh && p_.tau > 0.0) ? 1.0 - (p_.tau / Ts_) * (1.0 - a_) : 0.0;
+  bf_ = (1.0 - a_) + (a_ - 1.0) * g2f_;
+  g2i_ = foh ? Vec(p_.Ki * (0.5 * Ts_)) : Vec(Vec::Zero(m));
   kb_ = Vec::Zero(m);
   if (p_.anti_windup == AntiWindup::kBackCalculation)
     for (Eigen::Index i = 0; i < m; ++i) kb_(i) = p_.Kb < 0.0 ? p_.Ki(i) / p_.Kp(i) : p_.Kb;
@@ -64,13 +70,17 @@ ParallelPid::ParallelPid(Params p, double Ts) : p_(std::move(p)), Ts_(Ts) {
 void ParallelPid::reset() {
   xi_ = Vec::Zero(p_.Kp.size());
   xf_ = Vec::Zero(p_.Kp.size());
+  fresh_ = true;
 }
 
 Vec ParallelPid::unsaturated(const Vec& e) const {
   require(e.size() == p_.Kp.size(), "pid: error has size " + std::to_string(e.size()) + ", expected " +
                                         std::to_string(p_.Kp.size()));
-  Vec u = p_.Kp.cwiseProduct(e) + xi_;
-  if (p_.tau > 0.0) u += (p_.Kd / p_.tau).cwiseProduct(e - xf_);
+  // Continuous states at t_k: x = xi + G2 e (0 before the first step).
+  const Vec xI = fresh_ ? Vec(Vec::Zero(e.size())) : Vec(xi_ + g2i_.cwiseProduct(e));
+  const Vec xF = fresh_ ? Vec(Vec::Zero(e.size())) : Vec(xf_ + g2f_ * e);
+  Vec u = p_.Kp.cwiseProduct(e) + xI;
+  if (p_.tau > 0.0) u += (p_.Kd / p_.tau).cwiseProduct(e - xF);
   return u;
 }
 
@@ -81,6 +91,11 @@ Vec ParallelPid::output(const ControllerInput& in) const {
 void ParallelPid::step(const ControllerInput& in) {
   const Vec u = unsaturated(in.e);
   const Vec us = u.cwiseMax(p_.u_min).cwiseMin(p_.u_max);
+  if (fresh_) {  // xi_0 = -G2 e_0 (continuous states 0 at t = 0)
+    xi_ = -g2i_.cwiseProduct(in.e);
+    xf_ = -g2f_ * in.e;
+    fresh_ = false;
+  }
   for (Eigen::Index i = 0; i < u.size(); ++i) {
     const double rate = p_.Ki(i) * in.e(i);
     switch (p_.anti_windup) {
@@ -94,7 +109,7 @@ void ParallelPid::step(const ControllerInput& in) {
       }
     }
   }
-  if (p_.tau > 0.0) xf_ = a_ * xf_ + (1.0 - a_) * in.e;
+  if (p_.tau > 0.0) xf_ = a_ * xf_ + bf_ * in.e;
 }
 
 Vec ParallelPid::state() const {

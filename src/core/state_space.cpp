@@ -124,4 +124,33 @@ DiscreteStateSpace discretizeZoh(const StateSpace& ss, double Ts) {
   return d;
 }
 
+FohDiscretization discretizeFoh(const StateSpace& ss, double Ts) {
+  require(Ts > 0.0 && std::isfinite(Ts), "discretizeFoh: Ts must be > 0");
+  ss.validate();
+  const int n = ss.numStates(), m = ss.numInputs();
+  FohDiscretization f;
+  f.d.Ts = Ts;
+  f.d.C = ss.C;
+  f.d.D = ss.D;
+  if (n == 0) {
+    f.d.Ad = Mat::Zero(0, 0);
+    f.d.Bd = Mat::Zero(0, m);
+    f.G2 = Mat::Zero(0, m);
+    return f;
+  }
+  // exp([[A, B, 0], [0, 0, I], [0, 0, 0]] Ts) = [[Phi, G1, Ts G2], [0, I, Ts I], [0, 0, I]].
+  Mat M = Mat::Zero(n + 2 * m, n + 2 * m);
+  M.block(0, 0, n, n) = ss.A * Ts;
+  M.block(0, n, n, m) = ss.B * Ts;
+  M.block(n, n + m, m, m) = Mat::Identity(m, m) * Ts;
+  const Mat E = expm(M);
+  const Mat Phi = E.block(0, 0, n, n);
+  const Mat G1 = E.block(0, n, n, m);
+  f.G2 = E.block(0, n + m, n, m) / Ts;
+  f.d.Ad = Phi;
+  f.d.Bd = G1 + (Phi - Mat::Identity(n, n)) * f.G2;
+  f.d.D = ss.D + ss.C * f.G2;
+  return f;
+}
+
 }  // namespace fel

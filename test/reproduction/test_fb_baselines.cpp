@@ -72,7 +72,7 @@ TEST(Noguchi_3_3_Fig8, FbOnlyAmplitudeRatio) {
 
 // Noguchi §3.4.2 Fig. 20: the model car 9/s^2 with PD 0.1 + 0.1 s/(0.01 s + 1) does not track
 // w = 25/(s+5)^2 r: over the last reference period the RMS error exceeds half of w's RMS
-// (measured: 1.16 x).
+// (measured: 1.20 x).
 TEST(Noguchi_3_4_2_Fig20, CarFbOnlyDoesNotTrack) {
   const RunResult r = run(experiment("noguchi_3_4_2_car_fb_only"));
   const double e = r.metric("rms_e_last_period"), w = r.metric("rms_w_last_period");
@@ -82,7 +82,7 @@ TEST(Noguchi_3_4_2_Fig20, CarFbOnlyDoesNotTrack) {
 
 // Noguchi §3.4.4 Fig. 33: the coupled carts with PD 2 + 2.25 s/(0.01 s + 1) per channel do not
 // track: over the last common period (20 s) each channel's RMS error is more than 10 % of that
-// channel's RMS w (measured: 15 % and 20 %).
+// channel's RMS w (measured: 15 % and 21 %).
 TEST(Noguchi_3_4_4_Fig33, CartsFbOnlyDoNotTrack) {
   const RunResult r = run(experiment("noguchi_3_4_4_carts_fb_only"));
   const SignalHistory& w = r.sim->history("w");
@@ -94,10 +94,13 @@ TEST(Noguchi_3_4_4_Fig33, CartsFbOnlyDoNotTrack) {
   }
 }
 
-// DESIGN §3: refining Ts ten-fold changes a baseline's L2 metric by less than 1 % (Fig. 8; the
-// runs go in parallel threads).
+// DESIGN §3: refining Ts ten-fold changes a baseline's L2 metric by less than 1 % (Fig. 8, the
+// car and the carts; the runs go in parallel threads). The car and carts PD controllers use the
+// triangle hold (discretization: foh); with zoh their L2 moves by 3.3 % and 3.7 % (see
+// test/unit/test_foh.cpp for the mechanism: the filtered derivative acts as K_d (1 + Ts/2 tau)).
 TEST(StepSizeRefinement, TenfoldSmallerTsChangesL2ByLessThanOnePercent) {
-  const std::vector<std::string> names = {"noguchi_3_3_fb_only"};
+  const std::vector<std::string> names = {"noguchi_3_3_fb_only", "noguchi_3_4_2_car_fb_only",
+                                          "noguchi_3_4_4_carts_fb_only"};
   std::vector<double> coarse(names.size()), fine(names.size());
   std::vector<std::thread> threads;
   for (size_t i = 0; i < names.size(); ++i) {
@@ -116,4 +119,22 @@ TEST(StepSizeRefinement, TenfoldSmallerTsChangesL2ByLessThanOnePercent) {
     std::printf("[ refine   ] %s: L2 %.6g (Ts) vs %.6g (Ts/10), %.3g %%\n", names[i].c_str(), coarse[i],
                 fine[i], 100.0 * std::abs(fine[i] - coarse[i]) / coarse[i]);
   }
+}
+
+// Textbook spec §4.6 / §5.4 (book (6.45)-(6.46)): the DOB rejects a step input disturbance on
+// the rigid body without steady-state error, despite a 20 % nominal-inertia error; the PD alone
+// keeps e = -d/K_p.
+TEST(Textbook_5_4_Dob, RejectsStepInputDisturbanceOnRigidBody) {
+  const YAML::Node y = experiment("textbook_5_4_dob_rigid_body");
+  const RunResult with_dob = run(y);
+  YAML::Node pd = YAML::Clone(y);
+  pd["feedback_controller"].remove("disturbance_observer");
+  const RunResult without = run(pd);
+  const double e_pd = without.metric("max_abs_e_last_half_s");
+  const double e_dob = with_dob.metric("max_abs_e_last_half_s");
+  EXPECT_NEAR(e_pd, 0.5 / 20.0, 1e-4);
+  EXPECT_LT(e_dob, 1e-2 * e_pd) << "with DOB " << e_dob << ", PD alone " << e_pd;
+  EXPECT_LT(with_dob.metric("settling_time_after_disturbance"), 2.0);  // into 1 mm within 2 s (measured 0.78 s)
+  std::printf("[ dob      ] |e| after 5.5 s: PD %.4g, PD+DOB %.3g; settling (1 mm) after the step %.3g s\n",
+              e_pd, e_dob, with_dob.metric("settling_time_after_disturbance"));
 }

@@ -6,7 +6,8 @@ loop is rebuilt here from scipy.signal: the plant, the controller and the prefil
 realised with tf2ss / the state-space matrices of the spec and discretised with
 cont2discrete(method='zoh'), then iterated in the per-step order of DESIGN §3
 (y_k = C x_k, w_k = W r_k, e_k = w_k - y_k, u_k = K e_k, then every block steps with its
-step-k input). The outputs y and inputs u must agree to 1e-8.
+step-k input). The controller is discretized with the experiment's `discretization` (zoh, or
+foh: scipy's triangle hold). The outputs y and inputs u must agree to 1e-8.
 
 Cases: Noguchi Fig. 8 (P = 1/(s^2+7s+12), K = 20, W = 1/(s+2)^2), the model car (linear, 9/s^2,
 integrated by fel_sim's RK4, with the PD 0.1 + 0.1 s/(0.01 s + 1)) and the coupled carts (MIMO,
@@ -24,6 +25,7 @@ import traceback
 import xml.etree.ElementTree as ET
 
 import numpy as np
+import yaml
 from scipy import signal
 
 HORIZON = 5.0
@@ -35,9 +37,17 @@ def zoh(A, B, C, D, Ts):
     return Ad, Bd, Cd, Dd
 
 
-def tf_zoh(num, den, Ts):
+def tf_zoh(num, den, Ts, method="zoh"):
     A, B, C, D = signal.tf2ss(num, den)
-    return zoh(A, B, C, D, Ts)
+    Ad, Bd, Cd, Dd, _ = signal.cont2discrete((A, B, C, D), Ts, method=method)
+    return Ad, Bd, Cd, Dd
+
+
+def controller_hold(source, name):
+    """The experiment's feedback_controller.discretization (zoh or foh; scipy's 'foh' is the
+    same triangle hold as fel::discretizeFoh)."""
+    with open(os.path.join(source, "config", "experiments", name + ".yaml")) as f:
+        return yaml.safe_load(f)["feedback_controller"].get("discretization", "zoh")
 
 
 def block_diag_systems(systems):
@@ -113,7 +123,7 @@ def case_car(fel_sim, source, outdir):
     v, l = 1.5, 0.25
     plant = zoh(np.array([[0.0, 0.0], [v, 0.0]]), np.array([[v / l], [0.0]]),
                 np.array([[0.0, 1.0]]), np.zeros((1, 1)), Ts)
-    ctrl = tf_zoh(*pd(0.1, 0.1, 0.01), Ts)
+    ctrl = tf_zoh(*pd(0.1, 0.1, 0.01), Ts, controller_hold(source, "noguchi_3_4_2_car_fb_only"))
     pre = tf_zoh([25.0], [1.0, 10.0, 25.0], Ts)
     refs = [lambda t: 0.25 * np.sin(2 * np.pi * t / 5.0)]
     return compare(data, cols, plant, ctrl, pre, refs, Ts, 1, 1)
@@ -128,7 +138,7 @@ def case_carts(fel_sim, source, outdir):
     B = np.array([[0, 0], [1 / m1, 0], [0, 0], [0, 1 / m2]])
     C = np.array([[1, 0, 0, 0], [0, 0, 1, 0]], dtype=float)
     plant = zoh(A, B, C, np.zeros((2, 2)), Ts)
-    c = tf_zoh(*pd(2.0, 2.25, 0.01), Ts)
+    c = tf_zoh(*pd(2.0, 2.25, 0.01), Ts, controller_hold(source, "noguchi_3_4_4_carts_fb_only"))
     ctrl = block_diag_systems([c, c])
     pre = block_diag_systems([tf_zoh([16.0], [1.0, 8.0, 16.0], Ts), tf_zoh([20.25], [1.0, 9.0, 20.25], Ts)])
     refs = [lambda t: np.sin(2 * np.pi * t / 5.0), lambda t: 0.8 * np.sin(2 * np.pi * t / 4.0)]

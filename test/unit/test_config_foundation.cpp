@@ -136,6 +136,10 @@ TEST(ConfigErrors, FoundationBlocksNameTheirPath) {
                     "feedback_controller.anti_windup_gain", "back_calculation");
   expectConfigError(withYaml("feedback_controller", "{type: parallel_pid, Kp: 1, u_min: 1, u_max: 0}"), "feedback_controller",
                     "u_min");
+  expectConfigError(withYaml("feedback_controller", "{type: pd, Kp: 1, Kd: 1, discretization: tustin}"),
+                    "feedback_controller.discretization", "unknown value");
+  expectConfigError(withYaml("feedback_controller", "{type: parallel_pid, Kp: 1, discretization: 1}"),
+                    "feedback_controller.discretization", "unknown value");
   // plant.disturbance: one reference channel per plant input.
   expectConfigError(withYaml("plant", "{type: coupled_carts, disturbance: {type: constant, value: 1}}"),
                     "plant.disturbance", "2 inputs");

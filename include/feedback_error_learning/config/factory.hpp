@@ -55,6 +55,8 @@ TransferFunction parseTf(const ConfigNode& n);  ///< {num: [...], den: [...]} or
 TfMatrix parseTfMatrix(const ConfigNode& n, int broadcast = 1);
 StateSpace parseSs(const ConfigNode& n);        ///< {A, B, C, D?}
 Integrator parseIntegrator(const ConfigNode& n);
+/// `discretization: zoh | foh` of a controller (absent: zoh).
+Hold parseHold(const ConfigNode& n);
 
 std::unique_ptr<Plant> makePlant(const ConfigNode& n);
 std::unique_ptr<FeedbackController> makeController(const ConfigNode& n, double Ts, int channels);

@@ -46,6 +46,10 @@ class LtiController : public FeedbackController {
     TfMatrix K;        ///< proper, K.cols() = size of e
     Mat rate_gain;     ///< K_d for derivative feedback (empty = none); rows = K.rows()
     std::string name = "tf";
+    /// How e is assumed to vary between samples: held (kZoh, default) or linear (kFoh, the
+    /// triangle hold: removes the O(Ts/tau) gain error of fast filters such as an
+    /// approximate derivative K_d s/(tau s + 1) with tau = 10 Ts; see Hold).
+    Hold hold = Hold::kZoh;
     void validate() const;
   };
   LtiController(Params p, double Ts);

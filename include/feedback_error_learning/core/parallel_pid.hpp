@@ -16,8 +16,10 @@ namespace fel {
 ///   C_i(s) = K_p + K_i / s + K_d s / (tau s + 1),
 /// realised with two states, the integral x_I (= K_i int e) and the derivative filter
 /// x_f (tau x_f' = e - x_f), so u = K_p e + x_I + (K_d / tau)(e - x_f). Both are advanced
-/// exactly for e held over the period (ZOH): x_I += Ts K_i e, x_f <- a x_f + (1 - a) e with
-/// a = exp(-Ts/tau). Unsaturated, the controller therefore equals LtiController of C_i(s).
+/// exactly for e held over the period (ZOH, default): x_I += Ts K_i e, x_f <- a x_f + (1 - a) e
+/// with a = exp(-Ts/tau); or exactly for e linear between samples (`hold = kFoh`, the triangle
+/// hold of discretizeFoh: trapezoidal integral, and no O(Ts/tau) derivative-gain error).
+/// Unsaturated, the controller equals LtiController of C_i(s) with the same hold.
 ///
 /// Output limits u_min <= u_fb <= u_max (per channel; +/-inf = none) apply to the controller's
 /// own output u_fb; a compensator's u_ff is added after them. Anti-windup when saturated:
@@ -38,6 +40,7 @@ class ParallelPid : public FeedbackController {
     Vec u_min, u_max;       ///< per channel, u_min < u_max; empty = unlimited
     AntiWindup anti_windup = AntiWindup::kNone;
     double Kb = -1.0;       ///< back-calculation gain [1/s]; < 0 = default K_i/K_p per channel
+    Hold hold = Hold::kZoh; ///< how e varies between samples (see Hold)
     void validate(double Ts) const;
   };
   ParallelPid(Params p, double Ts);
@@ -47,7 +50,7 @@ class ParallelPid : public FeedbackController {
   Vec output(const ControllerInput& in) const override;
   void step(const ControllerInput& in) override;
   void reset() override;
-  /// [x_I (m entries), x_f (m entries)].
+  /// [x_I (m entries), x_f (m entries)] (FOH: the shifted states xi = x - G2 e).
   Vec state() const override;
   std::unique_ptr<FeedbackController> clone() const override { return std::make_unique<ParallelPid>(*this); }
   const Params& params() const { return p_; }
@@ -58,8 +61,11 @@ class ParallelPid : public FeedbackController {
   Params p_;
   double Ts_;
   double a_ = 0.0;  // exp(-Ts/tau)
+  double g2f_ = 0.0, bf_ = 0.0;  // filter: x_f = xi_f + g2f e; xi_f <- a xi_f + bf e
+  Vec g2i_;         // integral: x_I = xi_I + g2i e (K_i Ts/2 for FOH, 0 for ZOH)
   Vec kb_;          // effective back-calculation gains
   Vec xi_, xf_;
+  bool fresh_ = true;  // FOH: before the first step the continuous states are 0
 };
 
 /// Disturbance observer around any feedback controller (textbook spec §4.6, §5.2-5.4), per

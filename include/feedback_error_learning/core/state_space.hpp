@@ -39,6 +39,24 @@ struct DiscreteStateSpace {
 /// [[A, B], [0, 0]] Ts: Ad = e^{A Ts}, Bd = int_0^Ts e^{A t} dt B. @pre Ts > 0.
 DiscreteStateSpace discretizeZoh(const StateSpace& ss, double Ts);
 
+/// How a sampled-data block assumes its input behaves between two samples.
+///  - kZoh: held constant over the period (exact for a plant driven by a held u);
+///  - kFoh: linear between the samples ("triangle hold", Franklin-Powell): exact for a smooth
+///    sampled signal up to O(Ts^2), e.g. the error e fed to a controller. For a filtered
+///    derivative K_d s/(tau s + 1) the ZOH of e acts like K_d (1 + Ts/(2 tau)) on a ramp; the
+///    FOH gives K_d.
+enum class Hold { kZoh, kFoh };
+
+/// The triangle-hold equivalent. With x_{k+1} = Phi x_k + G1 u_k + G2 (u_{k+1} - u_k),
+/// G1 = int_0^Ts e^{A s} ds B, G2 = (1/Ts) int_0^Ts e^{A s} (Ts - s) ds B, and the state
+/// xi_k = x_k - G2 u_k, the block is causal: xi_{k+1} = Phi xi_k + (G1 + (Phi - I) G2) u_k,
+/// y_k = C xi_k + (D + C G2) u_k. `G2` maps u_k to x_k - xi_k. @pre Ts > 0.
+struct FohDiscretization {
+  DiscreteStateSpace d;  ///< in the xi coordinates
+  Mat G2;
+};
+FohDiscretization discretizeFoh(const StateSpace& ss, double Ts);
+
 /// Matrix exponential (scaling and squaring with a Padé(13) approximant).
 Mat expm(const Mat& M);
 
