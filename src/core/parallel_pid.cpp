@@ -163,7 +163,12 @@ DisturbanceObserver::DisturbanceObserver(Params p, std::unique_ptr<FeedbackContr
     f1.emplace_back(g.den() * gr, g.num() * qden);  // Q / P_n
     f2.emplace_back(Polynomial::constant(gr), qden);
   }
-  q_over_pn_ = LtiBlock(TfMatrix::diagonal(f1), Ts);
+  // Q/P_n acts on the sampled output y, a smooth signal: the triangle hold (y linear between
+  // samples) keeps the observer transparent for P = P_n up to O(Ts^2). With a held y the
+  // biproper Q/P_n (feedthrough J_n g^2 for the rigid body) turns the staircase's sawtooth into
+  // an O(g^2 Ts) estimate error that degrades the loop (measured on the 2-link arm: RMS error
+  // 0.017 vs 0.010 rad without DOB). Q acts on u, which is held: ZOH is exact there.
+  q_over_pn_ = LtiBlock(TfMatrix::diagonal(f1).realize(), Ts, Hold::kFoh);
   q_ = LtiBlock(TfMatrix::diagonal(f2), Ts);
 }
 

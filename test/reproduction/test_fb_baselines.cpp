@@ -134,7 +134,37 @@ TEST(Textbook_5_4_Dob, RejectsStepInputDisturbanceOnRigidBody) {
   const double e_dob = with_dob.metric("max_abs_e_last_half_s");
   EXPECT_NEAR(e_pd, 0.5 / 20.0, 1e-4);
   EXPECT_LT(e_dob, 1e-2 * e_pd) << "with DOB " << e_dob << ", PD alone " << e_pd;
-  EXPECT_LT(with_dob.metric("settling_time_after_disturbance"), 2.0);  // into 1 mm within 2 s (measured 0.78 s)
+  EXPECT_LT(with_dob.metric("settling_time_after_disturbance"), 2.0);  // into 1 mm within 2 s (measured 0.58 s)
   std::printf("[ dob      ] |e| after 5.5 s: PD %.4g, PD+DOB %.3g; settling (1 mm) after the step %.3g s\n",
               e_pd, e_dob, with_dob.metric("settling_time_after_disturbance"));
+}
+
+// Textbook spec §1.6 / §5.5 (book Sec. 6.4, rule 10): on the 2-link arm the interference
+// H(q) q'' and the Coriolis terms are disturbances a per-joint DOB cancels: with the DOB the
+// joint errors follow those of the decoupled nominal loop (J_n s^2 per joint, same PD), with the
+// PD alone they deviate. Measured as the RMS over the last 5 s of e(t) - e_nominal(t).
+TEST(Textbook_5_5_TwoLinkDob, DobMakesJointsBehaveLikeTheNominalModel) {
+  const YAML::Node y = experiment("textbook_5_5_two_link_dob");
+  YAML::Node pd = YAML::Clone(y);
+  pd["feedback_controller"].remove("disturbance_observer");
+  YAML::Node nominal = YAML::Clone(pd);
+  nominal["plant"]["m2"] = 0.0;   // no end-effector mass: M = diag(J_m + m1 l^2)
+  nominal["plant"]["J_m1"] = 0.05;  // = J_n - m1 l^2
+  nominal["plant"]["J_m2"] = 0.05;
+  const RunResult a = run(y), b = run(pd), n = run(nominal);
+  const SignalHistory &ea = a.sim->history("e"), &eb = b.sim->history("e"), &en = n.sim->history("e");
+  const size_t k0 = static_cast<size_t>(5.0 / 1e-3);
+  double da = 0.0, db = 0.0;
+  for (size_t k = k0; k < en.size(); ++k) {
+    for (int ch = 0; ch < 2; ++ch) {
+      da += std::pow(ea.at(k, ch) - en.at(k, ch), 2);
+      db += std::pow(eb.at(k, ch) - en.at(k, ch), 2);
+    }
+  }
+  da = std::sqrt(da / (en.size() - k0));
+  db = std::sqrt(db / (en.size() - k0));
+  const double rms_n = n.metric("rms_e_last5s");
+  std::printf("[ 2-link   ] RMS(e - e_nominal): PD+DOB %.3g, PD %.3g (RMS e_nominal %.3g)\n", da, db, rms_n);
+  EXPECT_GT(db, 0.1 * rms_n);   // the coupling is visible without the DOB
+  EXPECT_LT(da, 0.2 * db);      // and mostly cancelled with it (measured: 0.13 x)
 }

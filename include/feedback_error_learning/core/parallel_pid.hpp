@@ -77,8 +77,9 @@ class ParallelPid : public FeedbackController {
 /// C/(1 - Q) has an integrator, so a step disturbance is rejected without steady-state error
 /// (book (6.45)-(6.46)). u is the plant input u_fb + u_ff, so the DOB also sees the learned
 /// feedforward. Needs ControllerInput::y and ::u_ff (the engine gives them). Q u is strictly
-/// proper, so d^_k uses u up to k-1 only (no algebraic loop). Both filters are discretized
-/// exactly for held inputs. Square loops only (as many inputs as outputs).
+/// proper, so d^_k uses u up to k-1 only (no algebraic loop). Q is discretized exactly for the
+/// held u (ZOH), Q/P_n with the triangle hold for the sampled, smooth y (FOH; see Hold). Square
+/// loops only (as many inputs as outputs).
 class DisturbanceObserver : public FeedbackController {
  public:
   struct Params {
