@@ -37,7 +37,7 @@ void OdePlant::step(const Vec& u, double Ts) {
     const Vec k4 = derivative(t + h, x_ + h * k3, u);
     x_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
-  t_ = t0 + Ts;
+  advanceTime(Ts);
 }
 
 void LtiPlant::Params::validate() const {
@@ -83,7 +83,7 @@ void LtiPlant::step(const Vec& u, double Ts) {
   if (d.size()) tmp_.noalias() += zoh_.Bd * (u + d);
   else tmp_.noalias() += zoh_.Bd * u;
   x_.swap(tmp_);
-  t_ += Ts;
+  advanceTime(Ts);
 }
 
 }  // namespace fel

@@ -132,7 +132,7 @@ void ParametricLtiPlant::step(const Vec& u, double Ts) {
   if (zoh_.Ts != Ts) zoh_ = discretizeZoh(ss_, Ts);
   // The disturbance is held at its value at the start of the period (ZOH), like u.
   x_ = zoh_.Ad * x_ + zoh_.Bd * plus(u, disturbance(t_));
-  t_ += Ts;
+  advanceTime(Ts);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -271,3 +271,26 @@ TEST(PlantDisturbance, ConstantForceOnRigidBody) {
     }
   }
 }
+
+// The plant clock equals the engine's t_k = k Ts exactly (no drift by repeated addition), also
+// after a reset and after a change of Ts.
+TEST(PlantClock, TimeIsExactlyKTs) {
+  CoupledCartsPlant carts(CoupledCartsPlant::Params{});
+  ModelCarPlant car(ModelCarPlant::Params{});
+  for (int rep = 0; rep < 2; ++rep) {
+    for (int k = 1; k <= 100000; ++k) {
+      carts.step(Vec::Zero(2), 1e-3);
+      car.step(Vec::Zero(1), 1e-3);
+      ASSERT_EQ(carts.time(), k * 1e-3) << "k=" << k;
+      ASSERT_EQ(car.time(), k * 1e-3) << "k=" << k;
+    }
+    carts.reset();
+    car.reset();
+    EXPECT_EQ(car.time(), 0.0);
+  }
+  for (int k = 0; k < 10; ++k) car.step(Vec::Zero(1), 1e-3);
+  for (int k = 1; k <= 10; ++k) {
+    car.step(Vec::Zero(1), 1e-4);
+    EXPECT_NEAR(car.time(), 0.01 + k * 1e-4, 1e-15);
+  }
+}

@@ -55,10 +55,24 @@ class Plant {
 
  protected:
   Vec disturbance(double t) const { return disturbance_ ? disturbance_(t) : Vec(); }
+  /// t_ += Ts, counted so that t_ = t_base + n Ts: after k equal steps from 0, t_ == k Ts
+  /// exactly (the engine's t_k), instead of drifting by repeated addition (1e-10 after 1e5
+  /// steps of 1 ms), which would shift a disturbance step or edge by a period. Rebases when Ts
+  /// changes or t_ was set elsewhere.
+  void advanceTime(double Ts) {
+    if (Ts != time_ts_ || t_ != time_base_ + static_cast<double>(time_steps_) * Ts) {
+      time_base_ = t_;
+      time_steps_ = 0;
+      time_ts_ = Ts;
+    }
+    t_ = time_base_ + static_cast<double>(++time_steps_) * Ts;
+  }
   double t_ = 0.0;
 
  private:
   InputDisturbance disturbance_;
+  double time_base_ = 0.0, time_ts_ = 0.0;
+  unsigned long long time_steps_ = 0;
 };
 
 /// How a plant's continuous dynamics are advanced over a period.
