@@ -168,6 +168,17 @@ TEST(ConfigErrors, FoundationBlocksNameTheirPath) {
   expectConfigError(ev, "simulation.events[0]", "speed");
 }
 
+// A block name registered twice (by two files) is not silently overwritten: its lookup fails,
+// naming the clash.
+TEST(ConfigErrors, DuplicateRegistrationFailsLoudly) {
+  auto f = [](const ConfigNode& n) { return makePlant(ConfigNode(YAML::Load("{type: lti, tf: {num: [1], den: [1, 1]}}"), n.path())); };
+  registerPlant("test_duplicate_plant", f);
+  registerPlant("test_duplicate_plant", f);
+  YAML::Node y = base();
+  y["plant"] = YAML::Load("{type: test_duplicate_plant}");
+  expectConfigError(y, "plant.type", "registered by two different blocks");
+}
+
 // Textbook spec §1.1 (2.35) through the config layer: an LTI rigid body 1/(m s^2), no feedback
 // (K = 0), plant.disturbance a constant force F: y(t) = F t^2/(2m) exactly (ZOH).
 TEST(ConfigPlantDisturbance, ConstantForceThroughConfig) {
