@@ -207,6 +207,35 @@ TEST(ConfigPlantDisturbance, ConstantForceThroughConfig) {
   EXPECT_NEAR(h2.at(last, 0), 0.0, 1e-15);
 }
 
+// Textbook spec §1.3 through the config layer: the two_inertia plant (load side) driven by a
+// constant force equals the lti plant of the corrected x2/F = (d s + k)/(s^2 [m1 m2 s^2 +
+// (m1+m2) d s + (m1+m2) k]) with the same input, at every sample.
+TEST(ConfigPlants, TwoInertiaEqualsItsTransferFunction) {
+  YAML::Node y = base();
+  y["simulation"]["horizon"] = 2.0;
+  y["feedback_controller"] = YAML::Load("{type: static_gain, K: 0}");
+  y["compensator"] = YAML::Load("{law: fb_only}");
+  y["plant"] = YAML::Load("{type: two_inertia, m1: 1.0, m2: 0.5, k: 200, d: 0.2, output: load, disturbance: {type: constant, value: 1.0}}");
+  const Experiment a = load(y);
+  Simulation sa = a.makeSimulation();
+  sa.run();
+  // m1 m2 = 0.5, (m1+m2) d = 0.3, (m1+m2) k = 300.
+  y["plant"] = YAML::Load("{type: lti, tf: {num: [0.2, 200], den: [0.5, 0.3, 300, 0, 0]}, disturbance: {type: constant, value: 1.0}}");
+  const Experiment b = load(y);
+  Simulation sb = b.makeSimulation();
+  sb.run();
+  const SignalHistory &ha = sa.history("y"), &hb = sb.history("y");
+  ASSERT_EQ(ha.size(), hb.size());
+  double worst = 0.0, scale = 0.0;
+  for (size_t k = 0; k < ha.size(); ++k) {
+    worst = std::max(worst, std::abs(ha.at(k, 0) - hb.at(k, 0)));
+    scale = std::max(scale, std::abs(hb.at(k, 0)));
+  }
+  EXPECT_GT(scale, 0.5);  // x2 ~ F t^2 / (2 (m1 + m2)) = 1.33 m at 2 s
+  EXPECT_LT(worst, 1e-9 * scale);
+  EXPECT_EQ(a.plant->parameterNames().size(), 4u);
+}
+
 // A DOB configured in YAML around a PD rejects a step input disturbance on the rigid body.
 TEST(ConfigDisturbanceObserver, RejectsStepDisturbance) {
   YAML::Node y = base();
