@@ -5,7 +5,8 @@
 #   nn_integrated eta = 0.004, alpha = 0.001, N_eps = 10, epsilon = 1e-4 deg, trained w, v = 0
 # Metrics (ours, the thesis defines none): settling time = last exit from |e| <= 1e-3 deg in each
 # segment [0, 15) and [15, 30) (the segment length if never settled); max steady-state error =
-# max |e| after settling (second half of the segment if not settled); peak |e| in 15.0-15.6 s.
+# max |e| after settling (second half of the segment if not settled), and max |e| over the last
+# second of each segment; signed peak e in 15.0-15.6 s.
 # Thesis (5.4.4): before: online 13.38 s / 0.0008 deg, offline 1.05 s / 0.0002, integrated
 # 1.41 s / 0.0001; after: online 4.84 s / 0.0010, offline > 15 s / 0.0040, integrated 1.16 s / 0.0001.
 description: "Morita Ch. 5.4.2 -- load step J_M -> 10 J_M at 15 s; online / offline / integrated"
@@ -21,6 +22,8 @@ simulation:
     - {name: settling_time_after, kind: settling_time, signal: e, from: 15.0, to: 30.0, band: 1.7453292519943296e-05}
     - {name: steady_max_e_before_deg, kind: steady_state_max_abs, signal: e, from: 0.0, to: 15.0, band: 1.7453292519943296e-05, scale: 57.29577951308232}
     - {name: steady_max_e_after_deg, kind: steady_state_max_abs, signal: e, from: 15.0, to: 30.0, band: 1.7453292519943296e-05, scale: 57.29577951308232}
+    - {name: max_e_last1s_before_deg, kind: max_abs, signal: e, from: 14.0, to: 15.0, scale: 57.29577951308232}
+    - {name: max_e_last1s_after_deg, kind: max_abs, signal: e, from: 29.0, to: 30.0, scale: 57.29577951308232}
     - {name: peak_e_after_change_deg, kind: peak, signal: e, from: 15.0, to: 15.6, scale: 57.29577951308232}
     - {name: max_abs_u_ff_15_15p6, kind: max_abs, signal: u_ff, from: 15.0, to: 15.6}
     - {name: rms_u_fb_before, kind: rms, signal: u_fb, from: 0.0, to: 15.0}

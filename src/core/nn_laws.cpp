@@ -188,8 +188,9 @@ void NnCascadeLaw::update(const LawInput& in, const LawOutput& out, const LawFee
     us_hist_[0] = last_us_;
   }
   const double e = fb.e(0);
-  const double edot = (e - e_prev_) / Ts;
-  const double eddot = (edot - edot_prev_) / Ts;
+  const double edot = have_prev_ ? (e - e_prev_) / Ts : 0.0;
+  const double eddot = have_prev_ ? (edot - edot_prev_) / Ts : 0.0;
+  have_prev_ = true;
   xe_ << e, edot, eddot;
   e_prev_ = e;
   edot_prev_ = edot;
@@ -203,6 +204,7 @@ void NnCascadeLaw::reset() {
   xe_ = Vec::Zero(3);
   us_hist_.assign(static_cast<size_t>(p_.error_delay), 0.0);
   last_un_ = last_us_ = 0.0;
+  have_prev_ = false;
   updates_ = 0;
 }
 

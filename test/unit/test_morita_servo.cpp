@@ -13,6 +13,7 @@
 #include "feedback_error_learning/core/dc_servo.hpp"
 #include "feedback_error_learning/core/nn_laws.hpp"
 #include "feedback_error_learning/core/pid.hpp"
+#include "feedback_error_learning/core/update_rule.hpp"
 
 using namespace fel;
 
@@ -491,4 +492,92 @@ TEST(MoritaMetrics, SteadyStateMaxAndSignedPeak) {
   EXPECT_EQ(MetricSpec::parseKind("steady_state_max_abs"), MetricSpec::Kind::kSteadyStateMaxAbs);
   MetricSpec bad{"s", MetricSpec::Kind::kSteadyStateMaxAbs, "e", 0, 0.0, -1.0, 0.0};
   EXPECT_THROW(bad.validate(), Error);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The Ch. 6 update rule: surface fit, Ferrari's method, inversion
+// ---------------------------------------------------------------------------------------------
+TEST(MoritaUpdateRule, FerrariMatchesKnownRootsAndCompanionMatrix) {
+  // (x - 0.5)(x + 2)(x - 3)(x - 0.01) = x^4 - 1.51 x^3 - 5.485 x^2 + 3.0605 x - 0.03
+  const Polynomial p = Polynomial::fromRoots({{0.5, 0}, {-2, 0}, {3, 0}, {0.01, 0}});
+  const auto& c = p.coeffs();
+  for (double s : {1.0, -7.5}) {  // also a non-monic quartic
+    const auto r = ferrariQuartic(s * c[0], s * c[1], s * c[2], s * c[3], s * c[4]);
+    ASSERT_EQ(r.size(), 4u);
+    for (double want : {0.5, -2.0, 3.0, 0.01}) {
+      double best = 1e9;
+      for (auto z : r) best = std::min(best, std::abs(z - std::complex<double>(want, 0)));
+      EXPECT_LT(best, 1e-9) << want;
+    }
+  }
+  // Complex pairs and the biquadratic branch (q = 0): x^4 + 5x^2 + 4 = (x^2+1)(x^2+4).
+  for (const auto& q : std::vector<std::vector<double>>{{2, -3, 7, 1, 5}, {1, 0, 5, 0, 4}}) {
+    const auto r = ferrariQuartic(q[0], q[1], q[2], q[3], q[4]);
+    const auto g = Polynomial(q).roots();
+    for (auto z : r) {
+      double best = 1e9;
+      for (auto w : g) best = std::min(best, std::abs(z - w));
+      EXPECT_LT(best, 1e-8);
+      EXPECT_LT(std::abs(Polynomial(q)(z)), 1e-8);
+    }
+  }
+  EXPECT_THROW(ferrariQuartic(0, 1, 2, 3, 4), Error);
+}
+
+TEST(MoritaUpdateRule, FitRecoversSurfaceAndInversionHitsTargets) {
+  const QuadSurface E{10.0, -1e-5, -0.2, 1.5e-4, 1e-3}, T{6500, 3e-4, -220, -0.1, 3.3};
+  SweepTable t;
+  t.eta = {0.0002, 0.001, 0.003, 0.006, 0.01, 0.015, 0.02};
+  t.n = {3, 7, 11, 15};
+  t.values.resize(7, 4);
+  std::vector<std::array<double, 3>> pts;
+  for (int i = 0; i < 7; ++i)
+    for (int j = 0; j < 4; ++j) {
+      t.values(i, j) = T(t.eta[i], t.n[j]);
+      pts.push_back({t.eta[i], t.n[j], T(t.eta[i], t.n[j])});
+    }
+  const QuadSurface f = fitQuadSurface(pts);
+  EXPECT_NEAR(f.a, T.a, 1e-6 * std::abs(T.a));
+  EXPECT_NEAR(f.d, T.d, 1e-9);
+  EXPECT_NEAR(f.e, T.e, 1e-9);
+  // Row minima: T decreases with N in every row here (d < 0 dominates) -> N = 15.
+  for (const auto& p : rowMinima(t)) EXPECT_EQ(p[1], 15.0);
+  t.values(0, 1) = t.values(0, 3);  // a tie
+  EXPECT_EQ(rowMinima(t, TieBreak::kFirst)[0][1], 7.0);
+  EXPECT_EQ(rowMinima(t, TieBreak::kLast)[0][1], 15.0);
+  EXPECT_THROW(fitQuadSurface({pts.begin(), pts.begin() + 4}), Error);
+  // Every accepted candidate satisfies both surface equations.
+  const UpdateRuleResult r = invertSurfaces(E, T, 0.002, 1.5);
+  ASSERT_TRUE(r.found);
+  for (const auto& c : r.candidates) {
+    if (!c.accepted) continue;
+    EXPECT_NEAR(E(c.eta.real(), c.n.real()), 0.002, 1e-9);
+    EXPECT_NEAR(T(c.eta.real(), c.n.real()), 1.5, 1e-6);
+  }
+  SweepTable bad;
+  bad.eta = {1};
+  bad.n = {1, 2};
+  bad.values = Mat::Zero(1, 1);
+  EXPECT_THROW(rowMinima(bad), Error);
+}
+
+// The discrete (1 ms) pole-placement PID of issue #5 keeps the servo stable from J_M to 50 J_M
+// load; the "textbook" alpha = zeta = 1 design at the same omega_n is unstable at 50 J_M.
+TEST(MoritaPid, DiscreteLoopStabilityOverTheLoadRange) {
+  auto runPid = [](double alpha, double ratio) {
+    std::string y = R"(
+simulation: {Ts: 0.001, horizon: 3.0}
+reference: {type: sine, amplitude: 1.5707963267948966, frequency: 1.0}
+feedback_controller: {type: pole_placement_pid, K_t: 0.0181, R: 12.4, J: 4.5e-7, zeta: 1.0, omega_n: 700.0, alpha: )" +
+                    std::to_string(alpha) + "}\nplant: {type: dc_servo, J_L_ratio: " + std::to_string(ratio) +
+                    "}\ncompensator: {law: fb_only, laws: {fb_only: {use_prefilter: false}}}\n";
+    const config::Experiment ex = config::loadExperiment(YAML::Load(y), "pid");
+    Simulation sim = ex.makeSimulation();
+    return sim.run();
+  };
+  for (double ratio : {1.0, 10.0, 30.0, 50.0}) {
+    const SimulationResult r = runPid(0.05, ratio);
+    EXPECT_FALSE(r.diverged) << ratio << " J_M";
+  }
+  EXPECT_TRUE(runPid(1.0, 50.0).diverged);
 }

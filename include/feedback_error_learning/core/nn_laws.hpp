@@ -113,7 +113,9 @@ class NnCascadeLaw : public LearningLaw {
   LawOutput output(const LawInput& in) const override;
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) override;
   void reset() override;
-  void start() override {}
+  /// Becoming active: the derivative filters restart (e' = e'' = 0 at the first step), the
+  /// learned weights are kept.
+  void start() override { have_prev_ = false; }
   LawStatus status() const override;
   /// Blocks of NN1 as "nn1.W" ... "nn1.input_scale", NN2 as "nn2.W" ..., plus "nn2.error_scale".
   std::map<std::string, Mat> parameters() const override;
@@ -138,6 +140,7 @@ class NnCascadeLaw : public LearningLaw {
   Vec xe_;
   std::vector<double> us_hist_;  // us_hist_[0] = u_s(k-1), [1] = u_s(k-2), ...
   double last_un_ = 0.0, last_us_ = 0.0;
+  bool have_prev_ = false;  // false: no e(k-1) yet (after reset/start), derivatives are 0
 };
 
 }  // namespace fel
