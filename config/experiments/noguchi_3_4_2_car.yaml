@@ -7,11 +7,11 @@ description: "Noguchi Sec. 3.4.2: model car, pit_fel vs fel_gradient, alpha = 50
 thesis: "Noguchi 2011 Sec. 3.4.2, Figs. 20-31; spec §13 claim 6"
 simulation:
   Ts: 0.001
-  horizon: 60.0
+  horizon: 600.0
   decimation: 10
   metrics:
     - {name: l2_e, kind: l2, signal: e}
-    - {name: rms_e_last10s, kind: rms, signal: e, from: 50.0}
+    - {name: rms_e_last10s, kind: rms, signal: e, from: 590}
     - {name: max_abs_u, kind: max_abs, signal: u}
 plant:
   type: lti                 # linearised model car (41)-(44), v = 1.5, l = 0.25: P = 9/s^2

@@ -10,12 +10,12 @@ description: "Noguchi Sec. 4.4.1: non-SPR example, pit_fel / fel_muramatsu / pit
 thesis: "Noguchi 2011 Sec. 4.4.1, Figs. 40-47; spec §13 claim 10"
 simulation:
   Ts: 0.001
-  horizon: 100.0
+  horizon: 2000.0
   decimation: 10
   divergence_bound: 1.0e6
   metrics:
     - {name: l2_e, kind: l2, signal: e}
-    - {name: rms_e_last20s, kind: rms, signal: e, from: 80.0}
+    - {name: rms_e_last20s, kind: rms, signal: e, from: 1980.0}
 plant:
   type: lti
   tf: {num: [1], den: [1, 7, 12]}

@@ -8,12 +8,12 @@ description: "Noguchi Sec. 4.4.2: MIMO stable plant, fel_gradient vs pit_fel_imp
 thesis: "Noguchi 2011 Sec. 4.4.2, Figs. 48-52; spec §13 claim 11"
 simulation:
   Ts: 0.001
-  horizon: 100.0
+  horizon: 3000.0
   decimation: 10
   divergence_bound: 1.0e6
   metrics:
     - {name: l2_e, kind: l2, signal: e}
-    - {name: rms_e_last20s, kind: rms, signal: e, from: 80.0}
+    - {name: rms_e_last20s, kind: rms, signal: e, from: 2980.0}
 plant:
   type: lti
   tf:

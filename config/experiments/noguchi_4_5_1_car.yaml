@@ -8,11 +8,11 @@ description: "Noguchi Sec. 4.5.1: model car, pit_fel_improved (fixed / variable)
 thesis: "Noguchi 2011 Sec. 4.5.1, Figs. 55-71; spec §13 claim 13"
 simulation:
   Ts: 0.001
-  horizon: 60.0
+  horizon: 2000.0
   decimation: 10
   metrics:
     - {name: l2_e, kind: l2, signal: e}
-    - {name: rms_e_last10s, kind: rms, signal: e, from: 50.0}
+    - {name: rms_e_last10s, kind: rms, signal: e, from: 1990.0}
     - {name: max_abs_u, kind: max_abs, signal: u}
 plant:
   type: lti                 # linearised model car (41)-(44), v = 1.5, l = 0.25: P = 9/s^2

@@ -8,12 +8,12 @@ description: "Noguchi Sec. 5.5.1: finite zero, pit_fel_improved (+ Block B) vs v
 thesis: "Noguchi 2011 Sec. 5.5.1, Figs. 81-84; spec §13 claim 17"
 simulation:
   Ts: 0.001
-  horizon: 200.0
+  horizon: 3000.0
   decimation: 10
   divergence_bound: 1.0e6
   metrics:
     - {name: l2_e, kind: l2, signal: e}
-    - {name: rms_e_last20s, kind: rms, signal: e, from: 180.0}
+    - {name: rms_e_last20s, kind: rms, signal: e, from: 2980.0}
 plant:
   type: lti
   tf: {num: [1, 1], den: [1, 3, 3, 2]}

@@ -6,11 +6,11 @@ description: "Noguchi Sec. 5.6.1: model car, vfel (fixed / variable)"
 thesis: "Noguchi 2011 Sec. 5.6.1, Figs. 89-100; spec §13 claim 19"
 simulation:
   Ts: 0.001
-  horizon: 60.0
+  horizon: 2000.0
   decimation: 10
   metrics:
     - {name: l2_e, kind: l2, signal: e}
-    - {name: rms_e_last10s, kind: rms, signal: e, from: 50.0}
+    - {name: rms_e_last10s, kind: rms, signal: e, from: 1990.0}
     - {name: max_abs_u, kind: max_abs, signal: u}
 plant:
   type: lti                 # linearised model car (41)-(44), v = 1.5, l = 0.25: P = 9/s^2

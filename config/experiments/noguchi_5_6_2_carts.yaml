@@ -6,11 +6,11 @@ description: "Noguchi Sec. 5.6.2: coupled carts, vfel (fixed / variable)"
 thesis: "Noguchi 2011 Sec. 5.6.2, Figs. 101-106; spec §13 claim 20"
 simulation:
   Ts: 0.001
-  horizon: 60.0
+  horizon: 300.0
   decimation: 10
   metrics:
     - {name: l2_e, kind: l2, signal: e}
-    - {name: rms_e_last10s, kind: rms, signal: e, from: 50.0}
+    - {name: rms_e_last10s, kind: rms, signal: e, from: 290.0}
 plant:
   type: lti                 # coupled carts (49)-(51): m1 = 0.5, m2 = 0.3, k = 0.5, d = 0.1
   ss:                       # x = [y1, y1dot, y2, y2dot]

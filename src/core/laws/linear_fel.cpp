@@ -104,10 +104,71 @@ void LinearFelLaw::resetGain() {
 }
 
 void LinearFelLaw::setRegressor(const TfMatrix& tf) {
-  reg_ = LtiBlock(tf.realize(), Ts_);
+  // Inputs [y (m, first-order hold); u (ZOH)]: exp([[A, B, 0], [0, 0, I], [0, 0, 0]] Ts) gives
+  // Phi, Gamma1 = int_0^Ts e^{A s} ds B and Gamma2 = int_0^Ts e^{A s} (Ts - s) ds B.
+  const StateSpace ss = tf.realize();
+  const int n = ss.numStates(), p = ss.numInputs();
+  Mat M = Mat::Zero(n + 2 * p, n + 2 * p);
+  M.topLeftCorner(n, n) = ss.A;
+  M.block(0, n, n, p) = ss.B;
+  M.block(n, n + p, p, p) = Mat::Identity(p, p);
+  const Mat E = expm(M * Ts_);
+  reg_.Ad = E.topLeftCorner(n, n);
+  reg_.B0 = E.block(0, n, n, p);
+  reg_.B1 = E.block(0, n + p, n, p) / Ts_;
+  reg_.B1.rightCols(p - m_).setZero();  // u / u~ columns: held exactly (ZOH)
+  reg_.C = ss.C;
+  reg_.D = ss.D;
+  reg_.reset();
 }
 
-Vec LinearFelLaw::v1State() const { return nu_ > 0 ? v1_.state() : Vec(); }
+Vec LinearFelLaw::advanceRegressor(const Vec& v) {
+  require(v.size() == reg_.inputs(), "regressor: input has the wrong size");
+  if (reg_.has_prev) {
+    Vec x = reg_.Ad * reg_.x;
+    x.noalias() += reg_.B0 * reg_.prev;
+    x.noalias() += reg_.B1 * (v - reg_.prev);
+    reg_.x = x;
+  }
+  reg_.prev = v;
+  reg_.has_prev = true;
+  return reg_.C * reg_.x + reg_.D * v;
+}
+
+void LinearFelLaw::driveV1ThroughPrefilter() {
+  if (nu_ == 0) return;
+  const int a = m_ * nu_;
+  StateSpace ss;
+  ss.A = Mat::Zero(a + rho_, a + rho_);
+  ss.B = Mat::Zero(a + rho_, m_);
+  ss.A.topLeftCorner(a, a) = v1_.continuous().A;
+  int o = a;
+  for (int j = 0; j < m_; ++j) {
+    const Polynomial& l = pre_.L[static_cast<size_t>(j)];
+    const int rj = l.degree();
+    const double c = l.leading();
+    const int vin = j * nu_ + nu_ - 1;  // B_f entry of channel j
+    if (rj == 0) {
+      ss.B(vin, j) = 1.0 / c;  // w_j = r_j / c_j
+      continue;
+    }
+    const Polynomial lm = l.monic();
+    for (int i = 0; i + 1 < rj; ++i) ss.A(o + i, o + i + 1) = 1.0;
+    for (int i = 0; i < rj; ++i) ss.A(o + rj - 1, o + i) = -lm.coeff(i);
+    ss.B(o + rj - 1, j) = 1.0;
+    ss.A(vin, o) = 1.0 / c;  // B_f C_w: w_j = x_{w,j,1} / c_j
+    o += rj;
+  }
+  ss.C = Mat::Identity(a + rho_, a + rho_);
+  ss.D = Mat::Zero(a + rho_, m_);
+  v1_ = LtiBlock(ss, Ts_);
+  v1_states_ = a;
+}
+
+Vec LinearFelLaw::v1State() const {
+  if (nu_ == 0) return Vec();
+  return v1_states_ > 0 ? Vec(v1_.state().head(v1_states_)) : v1_.state();
+}
 Vec LinearFelLaw::v2State() const { return nu_ > 0 ? v2_.state() : Vec(); }
 void LinearFelLaw::stepV1(const Vec& in) { if (nu_ > 0) v1_.step(in); }
 void LinearFelLaw::stepV2(const Vec& in) { if (nu_ > 0) v2_.step(in); }
@@ -127,7 +188,7 @@ void LinearFelLaw::reset() {
 void LinearFelLaw::start() {
   v1_.reset();
   v2_.reset();
-  reg_.reset();
+  if (reg_.Ad.size() > 0 || reg_.D.size() > 0) reg_.reset();
 }
 
 void LinearFelLaw::gradientStep(const Vec& teach, const Vec& xi, double Ts) {
@@ -425,10 +486,9 @@ LawOutput FelMuramatsuLaw::output(const LawInput& in) const {
 void FelMuramatsuLaw::update(const LawInput& in, const LawOutput&, const LawFeedback& fb, double Ts) {
   Vec yu(2);
   yu << fb.y, fb.u;
-  const Vec ro = regressorOutput(yu);
+  const Vec ro = advanceRegressor(yu);
   const int k = static_cast<int>(theta_.cols());
   errorModelStep(ro.tail(1), ro.head(k), Ts);
-  stepRegressor(yu);
   stepV1(in.r);
   stepV2(fb.u);
 }
@@ -470,6 +530,7 @@ PitFelLaw::PitFelLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs
   require(inputs_ == m_, key_ + ": needs a square plant (" + std::to_string(m_) + " outputs, " +
                              std::to_string(inputs_) + " inputs)");
   initTheta(Mat::Zero(m_, 2 * m_ * nu_ + m_ + rho_));
+  driveV1ThroughPrefilter();
 }
 
 Vec PitFelLaw::regressor(const LawInput& in) const {
@@ -492,7 +553,7 @@ void PitFelLaw::update(const LawInput& in, const LawOutput&, const LawFeedback& 
   // u_g = F xi_f + G xi_g with Theta_k (the internal loop of (31), not the plant input).
   const Vec ug = nu_ > 0 ? Vec(theta_.leftCols(2 * a) * xi.head(2 * a)) : Vec();
   gradientStep(fb.u_fb, xi, Ts);
-  stepV1(in.w);
+  stepV1(in.r);
   stepV2(ug);
 }
 
@@ -584,6 +645,7 @@ PitFelImprovedLaw::PitFelImprovedLaw(LinearFelParams p, const Prefilter::Params&
   }
   setRegressor(tf);
   initTheta(Mat::Zero(m_, k));
+  driveV1ThroughPrefilter();
   if (p_.block_b) {
     require(plant != nullptr && ctrl != nullptr,
             key_ + ".block_b: the Block B test loop needs the plant and the controller");
@@ -633,11 +695,10 @@ void PitFelImprovedLaw::update(const LawInput& in, const LawOutput&, const LawFe
   }
   Vec yu(2 * m_);
   yu << fb.y, fb.u;
-  const Vec ro = regressorOutput(yu);
+  const Vec ro = advanceRegressor(yu);
   const int k = static_cast<int>(theta_.cols());
   errorModelStep(ro.tail(m_), ro.head(k), Ts);
-  stepRegressor(yu);
-  stepV1(in.w);
+  stepV1(in.r);
   stepV2(fb.u);
 }
 
@@ -742,6 +803,7 @@ VfelLaw::VfelLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs, do
   Mat th0 = Mat::Zero(m_, k);
   th0.middleCols(2 * a, m_).setIdentity();  // H(0) = I (spec §10.3): u~ = w at the start
   initTheta(th0);
+  driveV1ThroughPrefilter();
 }
 
 Vec VfelLaw::regressor(const LawInput& in) const {
@@ -763,11 +825,10 @@ LawOutput VfelLaw::output(const LawInput& in) const {
 void VfelLaw::update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) {
   Vec yu(2 * m_);
   yu << fb.y, out.fb_reference;
-  const Vec ro = regressorOutput(yu);
+  const Vec ro = advanceRegressor(yu);
   const int k = static_cast<int>(theta_.cols());
   errorModelStep(ro.tail(m_), ro.head(k), Ts);
-  stepRegressor(yu);
-  stepV1(in.w);
+  stepV1(in.r);
   stepV2(out.fb_reference);
 }
 

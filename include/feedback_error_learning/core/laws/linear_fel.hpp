@@ -137,9 +137,14 @@ class LinearFelLaw : public LearningLaw {
   /// Learning step: error model with target (1/ell)u and regressor xi~.
   void errorModelStep(const Vec& target, const Vec& xit, double Ts);
   /// Regressor block output [xi~; (1/ell) u] at step k for input [y; u].
-  Vec regressorOutput(const Vec& yu) const { return reg_.output(yu); }
-  void stepRegressor(const Vec& yu) { reg_.step(yu); }
-  bool hasRegressor() const { return reg_.numInputs() > 0; }
+  /// Advances the regressor block from t_{k-1} to t_k — the measured y by first-order hold
+  /// (linear between y_{k-1} and y_k, y being a continuous signal), the held u / u~ by ZOH —
+  /// and returns its output [xi~_k; (1/ell) u_k] for input [y_k; u_k]. Why: a ZOH of y lags
+  /// the target (1/ell) u (built from a truly held u) by Ts/2, an O(Ts) bias in Theta.
+  Vec advanceRegressor(const Vec& yu);
+  /// Replaces v1_ by the cascade V(s) W(s) driven by the held r (A_F, B_F of Fig. 38), so
+  /// that xi_v = V w is exact for the held r instead of a ZOH of the continuous w.
+  void driveV1ThroughPrefilter();
   /// V-filter blocks (state = xi, input = driving signal); empty when nu = 0.
   LtiBlock v1_, v2_;
   Vec v1State() const;
@@ -162,7 +167,18 @@ class LinearFelLaw : public LearningLaw {
   double last_eps_ = 0.0;
 
  private:
-  LtiBlock reg_;
+  /// Regressor block x_{k} = Ad x_{k-1} + B0 v_{k-1} + B1 (v_k - v_{k-1}), out = C x + D v.
+  struct Regressor {
+    Mat Ad, B0, B1, C, D;
+    Vec x, prev;
+    bool has_prev = false;
+    int inputs() const { return static_cast<int>(D.cols()); }
+    void reset() {
+      x.setZero(Ad.rows());
+      has_prev = false;
+    }
+  } reg_;
+  int v1_states_ = 0;  ///< number of leading v1_ states that are xi_v (the rest: prefilter copy)
   void resetGain();
 };
 
