@@ -15,11 +15,10 @@ simulation:
     - {name: rms_e_last10s, kind: rms, signal: e, from: 1990.0}
     - {name: max_abs_u, kind: max_abs, signal: u}
 plant:
-  type: lti                 # linearised model car (41)-(44), v = 1.5, l = 0.25: P = 9/s^2
-  ss:                       # x = [heading x0, lateral x1], y = x1
-    A: [[0, 0], [1.5, 0]]
-    B: [[6.0], [0]]
-    C: [[0, 1]]
+  type: model_car           # v = 1.5, l = 0.25: linearised P = 9/s^2; state [heading x0, lateral x1, x2]
+  model: linear             # the controlled plant in all of Noguchi's car simulations is 9/s^2
+  v: 1.5
+  l: 0.25
 reference:
   type: sine
   amplitude: 0.25

@@ -12,11 +12,11 @@ simulation:
     - {name: l2_e, kind: l2, signal: e}
     - {name: rms_e_last10s, kind: rms, signal: e, from: 290.0}
 plant:
-  type: lti                 # coupled carts (49)-(51): m1 = 0.5, m2 = 0.3, k = 0.5, d = 0.1
-  ss:                       # x = [y1, y1dot, y2, y2dot]
-    A: [[0, 1, 0, 0], [-1.0, -0.2, 1.0, 0.2], [0, 0, 0, 1], [1.6666666666666667, 0.33333333333333337, -1.6666666666666667, -0.33333333333333337]]
-    B: [[0, 0], [2.0, 0], [0, 0], [0, 3.3333333333333335]]
-    C: [[1, 0, 0, 0], [0, 0, 1, 0]]
+  type: coupled_carts       # (47)-(51), x = [y1, y1dot, y2, y2dot]
+  m1: 0.5
+  m2: 0.3
+  k: 0.5
+  d: 0.1
 reference:
   channels:
     - {type: sine, amplitude: 1.0, period: 5.0}

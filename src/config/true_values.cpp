@@ -11,12 +11,12 @@ TfMatrix linearPlantModel(const Experiment& ex) {
   const std::string type = pc["type"].asString();
   if (type == "model_car") {
     // Linearisation (41)-(45): x0' = (v/l) u, x1' = v x0, y = x1  =>  P = (v^2/l) / s^2.
-    const double v = pc["v"].asDouble(), l = pc["l"].asDouble();
+    const double v = pc.get("v", 1.5), l = pc.get("l", 0.25);  // the plant's defaults
     return TfMatrix(TransferFunction(Polynomial::constant(v * v / l), Polynomial({1.0, 0.0, 0.0})));
   }
   if (type == "coupled_carts") {
-    const double m1 = pc["m1"].asDouble(), m2 = pc["m2"].asDouble(), k = pc["k"].asDouble(),
-                 d = pc["d"].asDouble();
+    const double m1 = pc.get("m1", 0.5), m2 = pc.get("m2", 0.3), k = pc.get("k", 0.5),
+                 d = pc.get("d", 0.1);  // the plant's defaults
     StateSpace ss;  // (49)-(50), x = [y1, y1', y2, y2']
     ss.A = Mat::Zero(4, 4);
     ss.A << 0, 1, 0, 0, -k / m1, -d / m1, k / m1, d / m1, 0, 0, 0, 1, k / m2, d / m2, -k / m2, -d / m2;
