@@ -27,6 +27,7 @@ feedback_controller:
   Kp: 0.1
   Kd: 0.1
   tau: 0.01
+  discretization: foh      # e linear between samples (see README: the PD's fast filter)
 compensator:
   prefilter: [0.04, 0.4, 1]   # L = s^2/25 + 2 s/5 + 1
   law: pit_fel

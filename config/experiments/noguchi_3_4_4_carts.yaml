@@ -26,6 +26,7 @@ feedback_controller:
   Kp: 2.0
   Kd: 2.25
   tau: 0.01
+  discretization: foh      # e linear between samples (see README: the PD's fast filter)
 compensator:
   prefilter: [[0.0625, 0.5, 1], [0.04938271604938271, 0.4444444444444444, 1]]   # (s+4)^2/16, (s+4.5)^2/20.25
   law: pit_fel
