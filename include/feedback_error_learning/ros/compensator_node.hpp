@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file compensator_node.hpp
+/// The `compensator` node: a thin adapter over a core fel::Compensator (prefilter + every
+/// configured learning law, one active), generic over the LearningLaw interface: a law that
+/// registers itself with the config layer is available here with no change.
+///
+/// Parameters: the experiment's `compensator` section (private, ~) plus `simulation`, `plant`,
+/// `reference` and `feedback_controller` (the LawContext a law factory may need), parsed by
+/// loadExperiment exactly as fel_sim parses them. Own keys: `compensator.parameter_dir`
+/// (string, default ~/.ros/fel_parameters) and `compensator.status_decimation` (int, steps,
+/// default 100).
+/// Subscribes `reference/output`, `feedback_controller/command`. Publishes `~feedforward`
+/// (FeedforwardCommand), `~status` (LearningStatus, latched). Services `~set_learning_law`,
+/// `~set_learning_enabled` (std_srvs/SetBool), `~reset` (std_srvs/Trigger),
+/// `~save_parameters`, `~load_parameters`.
+///
+/// lockstep, step k (engine.hpp steps 0, 2, 3, 6): the scheduled events of step k (law switch,
+/// learning_enabled, reset_law), then the queued service requests, are applied; with r_k:
+/// in_k = input(t_k, r_k), out_k = output(in_k) (a queued law switch takes effect here);
+/// publish; then, once FeedbackCommand k has come, update(in_k, out_k, fb_k, Ts).
+/// realtime: step k+1 is computed as soon as FeedbackCommand k has come; when commands are
+/// missing the missed steps are caught up with the latest teaching signal held.
+/// Service requests are validated in the service thread and applied between two steps.
+#pragma once
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <std_srvs/SetBool.h>
+#include <std_srvs/Trigger.h>
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+
+#include "feedback_error_learning/FeedbackCommand.h"
+#include "feedback_error_learning/LoadParameters.h"
+#include "feedback_error_learning/Reference.h"
+#include "feedback_error_learning/SaveParameters.h"
+#include "feedback_error_learning/SetLearningLaw.h"
+#include "feedback_error_learning/core/engine.hpp"
+#include "feedback_error_learning/ros/common.hpp"
+
+namespace fel {
+namespace graph {
+
+class CompensatorNode {
+ public:
+  /// @throws config::ConfigError naming the parameter on a bad value.
+  CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~CompensatorNode();
+  CompensatorNode(const CompensatorNode&) = delete;
+  CompensatorNode& operator=(const CompensatorNode&) = delete;
+  int exitCode() const { return 0; }
+
+ private:
+  void onReference(const feedback_error_learning::Reference::ConstPtr& m);
+  void onFeedback(const feedback_error_learning::FeedbackCommand::ConstPtr& m);
+  void onTimer(const ros::WallTimerEvent&);
+  void process();                                    // lockstep: every step whose inputs are there
+  bool computeStep(bool publish);                    // output of step next_; false without r_k
+  void update(const feedback_error_learning::FeedbackCommand& fb);  // update of step await_k_
+  void publishStatus();
+
+  bool onSetLaw(feedback_error_learning::SetLearningLaw::Request& req,
+                feedback_error_learning::SetLearningLaw::Response& res);
+  bool onSetEnabled(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
+  bool onReset(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool onSave(feedback_error_learning::SaveParameters::Request& req,
+              feedback_error_learning::SaveParameters::Response& res);
+  bool onLoad(feedback_error_learning::LoadParameters::Request& req,
+              feedback_error_learning::LoadParameters::Response& res);
+
+  ros::NodeHandle nh_, pnh_;
+  PublishGate gate_;  // before the publishers: their connect callbacks use it
+  SimulationParams sim_;
+  GraphOptions opt_;
+  std::string parameter_dir_;
+  int status_decimation_ = 100;
+  unsigned long long n_ = 0;
+  size_t next_event_ = 0;
+
+  std::mutex m_;  // guards the compensator and the step state (data thread vs service thread)
+  Compensator comp_;
+  std::vector<std::function<void()>> pending_;  // service requests, applied before step next_
+  unsigned long long next_ = 0;                 // the next step to compute
+  bool awaiting_ = false;                       // out of step await_k_ waits for its feedback
+  unsigned long long await_k_ = 0;
+  LawInput in_;
+  LawOutput out_;
+  bool started_ = false;
+  unsigned long long held_updates_ = 0, last_update_ = 0;
+  double e2_ = 0.0, ufb2_ = 0.0;  // sums of |e|^2, |u_fb|^2 since the last status
+  unsigned long long window_ = 0;
+  std::map<unsigned long long, feedback_error_learning::Reference::ConstPtr> refs_;
+  std::map<unsigned long long, feedback_error_learning::FeedbackCommand::ConstPtr> fbs_;
+
+  ros::Publisher ff_pub_, status_pub_;
+  ros::Subscriber ref_sub_, fb_sub_;
+  ros::CallbackQueue srv_queue_;
+  std::unique_ptr<ros::AsyncSpinner> srv_spinner_;
+  std::vector<ros::ServiceServer> services_;
+  ros::WallTimer timer_;
+  std::unique_ptr<diagnostic_updater::Updater> diag_;
+  ros::WallTime last_diag_;
+};
+
+}  // namespace graph
+}  // namespace fel

@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file plant_node.hpp
+/// The `plant` node: a thin adapter over a core fel::Plant, and the time master of the graph.
+///
+/// Parameters: the experiment's `plant` section (private, ~) and `simulation` (Ts, horizon,
+/// mode, events, lockstep/realtime options), parsed by the same factories as fel_sim.
+/// Publishes `~output` (PlantOutput y_k, y'_k, x_k), `/clock` (t_k = k Ts; remappable),
+/// `~loop_status` (LoopStatus, latched). Subscribes `feedback_controller/command`.
+/// Service `~set_parameter` (SetParameter). Diagnostics on /diagnostics.
+///
+/// lockstep, step k (the engine's order, engine.hpp): plant-parameter events of step k, then
+/// pending set_parameter requests, are applied; /clock = t_k and y_k are published; the plant
+/// waits for FeedbackCommand k, checks divergence like the engine, steps with u_k and moves to
+/// k+1. At the horizon it publishes a final LoopStatus (finished) and idles.
+/// realtime: the same loop driven by a wall-clock thread at Ts; u_k not there at t_k + Ts ->
+/// the previous u is held and the step is counted late.
+#pragma once
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "feedback_error_learning/FeedbackCommand.h"
+#include "feedback_error_learning/SetParameter.h"
+#include "feedback_error_learning/core/engine.hpp"
+#include "feedback_error_learning/ros/common.hpp"
+
+namespace fel {
+namespace graph {
+
+class PlantNode {
+ public:
+  /// Parses and validates the parameters, then sets up topics and services.
+  /// @throws config::ConfigError naming the parameter on a bad value.
+  PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~PlantNode();
+  PlantNode(const PlantNode&) = delete;
+  PlantNode& operator=(const PlantNode&) = delete;
+  int exitCode() const { return exit_code_; }
+
+ private:
+  void onCommand(const feedback_error_learning::FeedbackCommand::ConstPtr& m);
+  void onTimer(const ros::WallTimerEvent&);
+  bool onSetParameter(feedback_error_learning::SetParameter::Request& req,
+                      feedback_error_learning::SetParameter::Response& res);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st);
+  /// Applies the events and requests of step k_, publishes /clock and y_k. Caller holds m_.
+  void beginStep();
+  /// Steps the plant with u_k (after the divergence test); returns false when the run ended.
+  bool endStep(const Vec& e, const Vec& u, const Vec& y);
+  void finish(bool diverged);
+  void publishStatus();
+  void realtimeLoop();
+
+  ros::NodeHandle nh_, pnh_;
+  PublishGate gate_;  // before the publishers: their connect callbacks use it
+  SimulationParams sim_;
+  GraphOptions opt_;
+  std::unique_ptr<Plant> plant_;
+  unsigned long long n_ = 0;  // number of steps
+  size_t next_event_ = 0;
+
+  std::mutex m_;  // guards everything below (data thread, service thread, realtime thread)
+  unsigned long long k_ = 0;
+  bool started_ = false, finished_ = false, diverged_ = false;
+  double diverged_at_ = -1.0;
+  std::vector<std::pair<std::string, double>> pending_;
+  ros::WallTime t_begin_, t_step_;  // start of the run, publication of y_k
+  // realtime statistics
+  feedback_error_learning::FeedbackCommand::ConstPtr latest_;
+  Vec u_held_;
+  unsigned long long late_ = 0, stale_ = 0, received_ = 0;
+  double delay_sum_ = 0.0, delay_max_ = 0.0;
+  int exit_code_ = 0;
+
+  ros::Publisher out_pub_, clock_pub_, status_pub_;
+  ros::Subscriber cmd_sub_;
+  ros::CallbackQueue srv_queue_;
+  std::unique_ptr<ros::AsyncSpinner> srv_spinner_;
+  ros::ServiceServer set_param_srv_;
+  ros::WallTimer timer_;
+  std::unique_ptr<diagnostic_updater::Updater> diag_;
+  ros::WallTime last_diag_;
+  std::thread rt_thread_;
+  std::atomic<bool> stop_{false};
+};
+
+}  // namespace graph
+}  // namespace fel

@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file recorder_node.hpp
+/// The `recorder` node: turns the graph's messages back into the offline runner's outputs
+/// (trace.csv and summary.json, written by the same TraceWriter / summaryJson as `fel_sim
+/// run`, so the two can be compared number by number) and records a bag through the rosbag C++
+/// API (rosbag::Bag; written as <name>.active, renamed when closed, so a finished bag always has
+/// its index — also after SIGINT, which closes it on shutdown).
+///
+/// Parameters: the experiment's `recorder` section (private, ~):
+///   out_dir (string, default ~/.ros/fel/<experiment>) — where trace.csv, summary.json, bags go
+///   experiment (string, default: the namespace's base name) — the name in summary.json
+///   bag (bool, default false) — record a bag from the start
+///   bag_name (string, default <experiment>.bag) — plain file name
+///   topics (string list, default: the four loop topics, compensator/status, plant/loop_status)
+///   trace (bool, default true) — write trace.csv and summary.json at the end of the run
+///   exit_when_done (bool, default true) — shut down once everything is written
+/// plus `simulation` (decimation, metrics, horizon) and `plant` (dimensions).
+/// Subscribes reference/output, plant/output, compensator/feedforward,
+/// feedback_controller/command, compensator/status, plant/loop_status (+ any other recorded
+/// topic, generically). Publishes `~done` (std_msgs/String, latched: JSON with the paths).
+/// Services `~start` (StartRecording), `~stop` (std_srvs/Trigger).
+#pragma once
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <rosbag/bag.h>
+#include <std_srvs/Trigger.h>
+#include <topic_tools/shape_shifter.h>
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+
+#include "feedback_error_learning/FeedbackCommand.h"
+#include "feedback_error_learning/FeedforwardCommand.h"
+#include "feedback_error_learning/LearningStatus.h"
+#include "feedback_error_learning/LoopStatus.h"
+#include "feedback_error_learning/PlantOutput.h"
+#include "feedback_error_learning/Reference.h"
+#include "feedback_error_learning/StartRecording.h"
+#include "feedback_error_learning/config/outputs.hpp"
+#include "feedback_error_learning/core/engine.hpp"
+#include "feedback_error_learning/ros/common.hpp"
+
+namespace fel {
+namespace graph {
+
+class RecorderNode {
+ public:
+  /// @throws config::ConfigError naming the parameter on a bad value.
+  RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~RecorderNode();
+  RecorderNode(const RecorderNode&) = delete;
+  RecorderNode& operator=(const RecorderNode&) = delete;
+  int exitCode() const { return exit_code_; }
+
+ private:
+  template <typename M>
+  void record(const std::string& topic, const M& m, const ros::Time& stamp);
+  void onReference(const feedback_error_learning::Reference::ConstPtr& m);
+  void onPlant(const feedback_error_learning::PlantOutput::ConstPtr& m);
+  void onFeedforward(const feedback_error_learning::FeedforwardCommand::ConstPtr& m);
+  void onFeedback(const feedback_error_learning::FeedbackCommand::ConstPtr& m);
+  void onStatus(const feedback_error_learning::LearningStatus::ConstPtr& m);
+  void onLoop(const feedback_error_learning::LoopStatus::ConstPtr& m);
+  void onGeneric(const ros::MessageEvent<topic_tools::ShapeShifter const>& ev, const std::string& topic);
+  void onTimer(const ros::WallTimerEvent&);
+  bool onStart(feedback_error_learning::StartRecording::Request& req,
+               feedback_error_learning::StartRecording::Response& res);
+  bool onStop(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  /// Opens a bag; @throws std::runtime_error. Caller holds bag_m_.
+  std::string openBag(const std::string& name, const std::vector<std::string>& topics);
+  std::string closeBag();  // caller holds bag_m_; returns the final path ("" if none)
+  void assemble(bool give_up);  // trace rows in step order
+  void finalize();
+
+  ros::NodeHandle nh_, pnh_;
+  SimulationParams sim_;
+  YAML::Node root_;
+  std::string experiment_, out_dir_, bag_name_;
+  std::vector<std::string> topics_;
+  bool trace_ = true, exit_when_done_ = true;
+  int m_ = 1, n_in_ = 1, nx_ = 0, decimation_ = 1;
+  int exit_code_ = 0;
+
+  // trace assembly (data thread only)
+  std::unique_ptr<config::TraceWriter> trace_writer_;
+  std::map<std::string, SignalHistory> hist_;
+  std::map<unsigned long long, feedback_error_learning::Reference::ConstPtr> refs_;
+  std::map<unsigned long long, feedback_error_learning::PlantOutput::ConstPtr> ys_;
+  std::map<unsigned long long, feedback_error_learning::FeedforwardCommand::ConstPtr> ffs_;
+  std::map<unsigned long long, feedback_error_learning::FeedbackCommand::ConstPtr> fbs_;
+  feedback_error_learning::LearningStatus::ConstPtr status_;
+  feedback_error_learning::LoopStatus::ConstPtr loop_;
+  unsigned long long next_row_ = 0, skipped_rows_ = 0;
+  bool done_ = false;
+  ros::WallTime finished_seen_;
+
+  // bag (data thread writes, service thread opens/closes)
+  std::mutex bag_m_;
+  rosbag::Bag bag_;
+  bool recording_ = false;
+  std::string bag_path_, last_bag_;
+  std::set<std::string> bag_topics_;  // resolved names
+  std::map<std::string, unsigned long long> bag_counts_;
+  std::vector<ros::Subscriber> generic_subs_;
+
+  std::vector<ros::Subscriber> subs_;
+  ros::Publisher done_pub_;
+  ros::CallbackQueue srv_queue_;
+  std::unique_ptr<ros::AsyncSpinner> srv_spinner_;
+  std::vector<ros::ServiceServer> services_;
+  ros::WallTimer timer_;
+  std::unique_ptr<diagnostic_updater::Updater> diag_;
+  ros::WallTime last_diag_;
+};
+
+}  // namespace graph
+}  // namespace fel

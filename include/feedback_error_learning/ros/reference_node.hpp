@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file reference_node.hpp
+/// The `reference` node: a thin adapter over a core fel::Reference.
+///
+/// Parameters: the experiment's `reference` section (private, ~) and `simulation`.
+/// Publishes `~output` (Reference r_k, r'_k, r''_k with step k, stamp k Ts). Subscribes
+/// `plant/output` only to pace itself: it publishes ahead of the plant's step by at most
+/// simulation.lockstep.reference_window steps (so it is off the critical path, and the queues
+/// stay bounded), never beyond the horizon.
+#pragma once
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <ros/ros.h>
+
+#include <memory>
+
+#include "feedback_error_learning/PlantOutput.h"
+#include "feedback_error_learning/core/engine.hpp"
+#include "feedback_error_learning/ros/common.hpp"
+
+namespace fel {
+namespace graph {
+
+class ReferenceNode {
+ public:
+  /// @throws config::ConfigError naming the parameter on a bad value.
+  ReferenceNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  int exitCode() const { return 0; }
+
+ private:
+  void onPlant(const feedback_error_learning::PlantOutput::ConstPtr& m);
+  void onTimer(const ros::WallTimerEvent&);
+  void publishUpTo(unsigned long long end);  // publishes steps [next_, end)
+
+  ros::NodeHandle nh_, pnh_;
+  PublishGate gate_;  // before the publishers: their connect callbacks use it
+  SimulationParams sim_;
+  GraphOptions opt_;
+  Reference reference_;
+  unsigned long long n_ = 0, next_ = 0, plant_step_ = 0;
+  bool started_ = false;
+  ros::Publisher pub_;
+  ros::Subscriber plant_sub_;
+  ros::WallTimer timer_;
+  std::unique_ptr<diagnostic_updater::Updater> diag_;
+  ros::WallTime last_diag_;
+};
+
+}  // namespace graph
+}  // namespace fel

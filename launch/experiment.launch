@@ -1,0 +1,59 @@
+<!-- One experiment as a ROS graph (DESIGN §4):
+       roslaunch feedback_error_learning experiment.launch exp:=noguchi_3_3_fb_only
+     loads config/experiments/<exp>.yaml into the namespace <ns>; each node reads its own
+     section (plant, reference, feedback_controller, compensator, recorder) as private
+     parameters, plus simulation. The recorder writes trace.csv + summary.json (and the bag with
+     record:=true) to <out> and, with exit_when_done:=true, ends the launch at the horizon. -->
+<launch>
+  <arg name="exp" default="noguchi_3_3_fb_only" doc="experiment name: config/experiments/EXP.yaml"/>
+  <arg name="config" default="$(find feedback_error_learning)/config/experiments/$(arg exp).yaml" doc="experiment YAML (overrides exp)"/>
+  <arg name="ns" default="fel" doc="namespace of the experiment (two experiments side by side need two)"/>
+  <arg name="mode" default="" doc="lockstep | realtime; empty: simulation.mode of the YAML (default lockstep)"/>
+  <arg name="nodelets" default="false" doc="run the five blocks as nodelets in one manager"/>
+  <arg name="record" default="false" doc="record a bag from the start"/>
+  <arg name="bag_name" default="$(arg exp).bag" doc="bag file name (in out)"/>
+  <arg name="out" default="" doc="output directory; empty: ~/.ros/fel/EXP"/>
+  <arg name="horizon" default="" doc="override simulation.horizon [s]"/>
+  <arg name="exit_when_done" default="true" doc="the recorder ends the launch once trace, summary and bag are written"/>
+  <arg name="clock" default="/clock" doc="topic the plant publishes sim time on (side by side: one experiment keeps /clock)"/>
+  <arg name="rviz" default="false" doc="start rviz"/>
+  <arg name="output" default="screen"/>
+
+  <!-- Every node stamps with t_k = k Ts, published by the plant on /clock. -->
+  <param name="/use_sim_time" value="true"/>
+
+  <group ns="$(arg ns)">
+    <remap from="/clock" to="$(arg clock)"/>
+    <rosparam command="load" file="$(arg config)"/>
+    <param name="simulation/mode" value="$(arg mode)" if="$(eval arg('mode') != '')"/>
+    <param name="simulation/horizon" value="$(arg horizon)" type="double" if="$(eval arg('horizon') != '')"/>
+    <param name="recorder/out_dir" value="$(arg out)" if="$(eval arg('out') != '')"/>
+    <param name="recorder/experiment" value="$(arg exp)"/>
+    <param name="recorder/bag" value="$(arg record)"/>
+    <param name="recorder/bag_name" value="$(arg bag_name)"/>
+    <param name="recorder/exit_when_done" value="$(arg exit_when_done)"/>
+    <!-- The nodes taking part: each data topic is published only once its consumers among
+         these are connected, which makes lockstep lossless. -->
+    <rosparam param="graph/nodes">[plant, reference, feedback_controller, compensator, recorder]</rosparam>
+
+    <group unless="$(arg nodelets)">
+      <node name="plant" pkg="feedback_error_learning" type="plant_node" output="$(arg output)"/>
+      <node name="reference" pkg="feedback_error_learning" type="reference_node" output="$(arg output)"/>
+      <node name="feedback_controller" pkg="feedback_error_learning" type="feedback_controller_node" output="$(arg output)"/>
+      <node name="compensator" pkg="feedback_error_learning" type="compensator_node" output="$(arg output)"/>
+      <node name="recorder" pkg="feedback_error_learning" type="recorder_node" output="$(arg output)"
+            required="$(arg exit_when_done)"/>
+    </group>
+
+    <group if="$(arg nodelets)">
+      <node name="manager" pkg="nodelet" type="nodelet" args="manager" output="$(arg output)" required="true"/>
+      <node name="plant" pkg="nodelet" type="nodelet" args="load feedback_error_learning/PlantNodelet manager" output="$(arg output)"/>
+      <node name="reference" pkg="nodelet" type="nodelet" args="load feedback_error_learning/ReferenceNodelet manager" output="$(arg output)"/>
+      <node name="feedback_controller" pkg="nodelet" type="nodelet" args="load feedback_error_learning/FeedbackControllerNodelet manager" output="$(arg output)"/>
+      <node name="compensator" pkg="nodelet" type="nodelet" args="load feedback_error_learning/CompensatorNodelet manager" output="$(arg output)"/>
+      <node name="recorder" pkg="nodelet" type="nodelet" args="load feedback_error_learning/RecorderNodelet manager" output="$(arg output)"/>
+    </group>
+  </group>
+
+  <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz" args="-d $(find feedback_error_learning)/launch/fel.rviz"/>
+</launch>

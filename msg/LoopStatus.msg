@@ -1,0 +1,17 @@
+# The plant's view of the loop (published by the plant, latched; at 1 Hz wall and once at the end).
+Header header
+uint64 step                # the step the plant is at (waiting for u_k in lockstep)
+uint64 num_steps           # horizon / Ts
+string mode                # lockstep / realtime
+bool running               # the loop has started
+bool finished              # the horizon was reached or the run diverged; nothing more will come
+bool diverged              # |e|, |u| or |y| exceeded simulation.divergence_bound or was NaN/Inf
+float64 diverged_at        # t of the diverged step [s], -1 if not diverged
+uint64 steps               # steps executed so far (the trace has this many rows before decimation)
+float64 wall_seconds       # wall time since the first step [s]
+# realtime mode only (0 in lockstep): u_k had not arrived when the plant stepped at t_k + Ts, so
+# the previous u was held over the period
+uint64 late_inputs
+uint64 stale_inputs        # late commands that arrived after their deadline (discarded)
+float64 max_input_delay    # largest wall delay from publishing y_k to receiving u_k [s]
+float64 mean_input_delay   # mean of that delay [s]

@@ -1,0 +1,264 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "feedback_error_learning/ros/plant_node.hpp"
+
+#include <rosgraph_msgs/Clock.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "feedback_error_learning/LoopStatus.h"
+#include "feedback_error_learning/PlantOutput.h"
+#include "feedback_error_learning/config/factory.hpp"
+
+namespace fel {
+namespace graph {
+
+namespace msg = feedback_error_learning;
+
+PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  // 1. Parameters: everything is validated before anything is advertised.
+  const YAML::Node root = readExperiment(nh_, pnh_, "plant", {"simulation", "plant"});
+  const config::ConfigNode r(root, "");
+  const config::ConfigNode simn = r["simulation"];
+  sim_ = config::makeSimulationParams(simn);
+  opt_ = GraphOptions::parse(simn, nh_);
+  plant_ = config::makePlant(r["plant"]);
+  for (size_t i = 0; i < sim_.events.size(); ++i) {  // as loadExperiment: check them now, not at t
+    const auto& e = sim_.events[i];
+    if (e.kind == ScheduledEvent::Kind::kPlantParameter)
+      simn["events"].at(i).wrap([&] { auto p = plant_->clone(); p->setParameter(e.name, e.value); return 0; });
+  }
+  std::stable_sort(sim_.events.begin(), sim_.events.end(),
+                   [](const ScheduledEvent& a, const ScheduledEvent& b) { return a.t < b.t; });
+  n_ = sim_.numSteps();
+  u_held_ = Vec::Zero(plant_->numInputs());
+
+  // 2. Topics, services, diagnostics.
+  out_pub_ = pnh_.advertise<msg::PlantOutput>(
+      "output", 0, gate_.track("plant/output", nh_.getNamespace(), opt_.nodes), ros::SubscriberStatusCallback());
+  clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  status_pub_ = pnh_.advertise<msg::LoopStatus>("loop_status", 1, true);
+  cmd_sub_ = nh_.subscribe("feedback_controller/command", 0, &PlantNode::onCommand, this,
+                           ros::TransportHints().tcpNoDelay());
+  ros::NodeHandle srv_nh(pnh_);
+  srv_nh.setCallbackQueue(&srv_queue_);
+  set_param_srv_ = srv_nh.advertiseService("set_parameter", &PlantNode::onSetParameter, this);
+  srv_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &srv_queue_);
+  srv_spinner_->start();
+  diag_ = std::make_unique<diagnostic_updater::Updater>(nh_, pnh_, pnh_.getNamespace());
+  diag_->setHardwareID("simulated " + plant_->type() + " plant");
+  diag_->add("loop", this, &PlantNode::diagnose);
+  t_begin_ = ros::WallTime::now();
+  publishStatus();
+  announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
+  timer_ = nh_.createWallTimer(ros::WallDuration(0.05), &PlantNode::onTimer, this);
+  ROS_INFO("%s: %s plant, %llu steps of %g s (%s); waiting for the graph", pnh_.getNamespace().c_str(),
+           plant_->type().c_str(), n_, sim_.Ts, opt_.mode.c_str());
+}
+
+PlantNode::~PlantNode() {
+  stop_ = true;
+  if (rt_thread_.joinable()) rt_thread_.join();
+  if (srv_spinner_) srv_spinner_->stop();
+}
+
+void PlantNode::beginStep() {
+  const long long k = static_cast<long long>(k_);
+  while (next_event_ < sim_.events.size() && std::llround(sim_.events[next_event_].t / sim_.Ts) <= k) {
+    const auto& e = sim_.events[next_event_++];
+    if (e.kind != ScheduledEvent::Kind::kPlantParameter) continue;  // the compensator's
+    plant_->setParameter(e.name, e.value);
+    ROS_INFO("%s: step %lld: event %s = %g", pnh_.getNamespace().c_str(), k, e.name.c_str(), e.value);
+  }
+  for (const auto& p : pending_) {
+    plant_->setParameter(p.first, p.second);
+    ROS_INFO("%s: step %lld: set_parameter %s = %g", pnh_.getNamespace().c_str(), k, p.first.c_str(), p.second);
+  }
+  pending_.clear();
+  const ros::Time stamp = stampOf(k_, sim_.Ts);
+  rosgraph_msgs::ClockPtr c(new rosgraph_msgs::Clock);
+  c->clock = stamp;
+  clock_pub_.publish(c);
+  msg::PlantOutputPtr o(new msg::PlantOutput);
+  o->header.stamp = stamp;
+  o->step = k_;
+  o->y = toStd(plant_->output());
+  o->y_dot = toStd(plant_->outputRate());
+  o->x = toStd(plant_->state());
+  t_step_ = ros::WallTime::now();
+  out_pub_.publish(o);
+}
+
+bool PlantNode::endStep(const Vec& e, const Vec& u, const Vec& y) {
+  if (diverged(e, u, y, sim_.divergence_bound)) {  // engine: the step is recorded, nothing stepped
+    diverged_ = true;
+    diverged_at_ = static_cast<double>(k_) * sim_.Ts;
+    ++k_;
+    finish(true);
+    return false;
+  }
+  plant_->step(u, sim_.Ts);
+  ++k_;
+  if (k_ >= n_) {
+    finish(false);
+    return false;
+  }
+  beginStep();
+  return true;
+}
+
+void PlantNode::finish(bool div) {
+  finished_ = true;
+  publishStatus();
+  ROS_INFO("%s: %s after %llu steps (%.2f s wall)", pnh_.getNamespace().c_str(),
+           div ? "DIVERGED" : "reached the horizon", k_, (ros::WallTime::now() - t_begin_).toSec());
+}
+
+void PlantNode::onCommand(const msg::FeedbackCommand::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(m_);
+  if (!started_ || finished_) return;
+  if (!opt_.lockstep()) {  // realtime: keep the latest; the wall-clock thread decides
+    if (m->step == k_) {
+      const double d = (ros::WallTime::now() - t_step_).toSec();
+      delay_sum_ += d;
+      delay_max_ = std::max(delay_max_, d);
+      ++received_;
+      latest_ = m;
+    } else if (m->step < k_) {
+      ++stale_;
+    }
+    return;
+  }
+  if (m->step != k_) return;  // not the step we wait for (cannot happen in a lossless graph)
+  if (static_cast<int>(m->u.size()) != plant_->numInputs()) {
+    ROS_ERROR_THROTTLE(1.0, "%s: command of step %llu has %zu inputs, the plant has %d; ignored",
+                       pnh_.getNamespace().c_str(), static_cast<unsigned long long>(m->step), m->u.size(),
+                       plant_->numInputs());
+    return;
+  }
+  endStep(toVec(m->e), toVec(m->u), toVec(m->y));
+}
+
+void PlantNode::realtimeLoop() {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const auto period = std::chrono::duration<double>(sim_.Ts);
+  for (unsigned long long i = 1; !stop_; ++i) {
+    std::this_thread::sleep_until(t0 + std::chrono::duration_cast<clock::duration>(period * static_cast<double>(i)));
+    std::lock_guard<std::mutex> lock(m_);
+    if (finished_ || stop_ || !ros::ok()) return;
+    if (latest_ && latest_->step == k_) {
+      u_held_ = toVec(latest_->u);
+      if (!endStep(toVec(latest_->e), u_held_, toVec(latest_->y))) return;
+    } else {
+      ++late_;  // hold the previous input over this period
+      const Vec y = plant_->output();
+      if (!endStep(Vec(), u_held_, y)) return;
+    }
+  }
+}
+
+void PlantNode::onTimer(const ros::WallTimerEvent&) {
+  const ros::WallTime now = ros::WallTime::now();
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    if (!started_) {
+      if (gate_.open()) {
+        started_ = true;
+        t_begin_ = now;
+        ROS_INFO("%s: graph connected, starting (%s)", pnh_.getNamespace().c_str(), opt_.mode.c_str());
+        beginStep();
+        if (!opt_.lockstep()) rt_thread_ = std::thread(&PlantNode::realtimeLoop, this);
+      } else if ((now - t_begin_).toSec() > opt_.startup_timeout && exit_code_ == 0) {
+        ROS_FATAL("%s: error: the graph did not connect within simulation.lockstep.startup_timeout = %g s "
+                  "(%s); check graph/nodes", pnh_.getNamespace().c_str(), opt_.startup_timeout,
+                  gate_.waiting().c_str());
+        exit_code_ = 1;
+        ros::requestShutdown();
+      }
+    }
+  }
+  if ((now - last_diag_).toSec() >= 1.0) {
+    last_diag_ = now;
+    diag_->force_update();
+    std::lock_guard<std::mutex> lock(m_);
+    if (!finished_) publishStatus();
+  }
+}
+
+void PlantNode::publishStatus() {
+  msg::LoopStatusPtr s(new msg::LoopStatus);
+  s->header.stamp = stampOf(k_, sim_.Ts);
+  s->step = k_;
+  s->num_steps = n_;
+  s->mode = opt_.mode;
+  s->running = started_ && !finished_;
+  s->finished = finished_;
+  s->diverged = diverged_;
+  s->diverged_at = diverged_at_;
+  s->steps = k_;
+  s->wall_seconds = started_ ? (ros::WallTime::now() - t_begin_).toSec() : 0.0;
+  s->late_inputs = late_;
+  s->stale_inputs = stale_;
+  s->max_input_delay = delay_max_;
+  s->mean_input_delay = received_ ? delay_sum_ / static_cast<double>(received_) : 0.0;
+  status_pub_.publish(s);
+}
+
+bool PlantNode::onSetParameter(msg::SetParameter::Request& req, msg::SetParameter::Response& res) {
+  std::lock_guard<std::mutex> lock(m_);
+  res.value = req.value;
+  if (finished_) {
+    res.success = false;
+    res.message = "the run has finished at step " + std::to_string(k_);
+    return true;
+  }
+  try {  // validate on a copy: an unknown name or a bad value changes nothing
+    auto probe = plant_->clone();
+    for (const auto& p : pending_) probe->setParameter(p.first, p.second);
+    probe->setParameter(req.name, req.value);
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = e.what();
+    try {
+      res.value = plant_->parameter(req.name);
+    } catch (const std::exception&) {
+      res.value = std::nan("");
+    }
+    return true;
+  }
+  pending_.emplace_back(req.name, req.value);
+  res.effective_step = started_ ? k_ + 1 : k_;
+  res.success = true;
+  res.message = "plant parameter " + req.name + " = " + std::to_string(req.value) + " from step " +
+                std::to_string(res.effective_step);
+  return true;
+}
+
+void PlantNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
+  std::lock_guard<std::mutex> lock(m_);
+  const double waited = (ros::WallTime::now() - t_step_).toSec();
+  if (!started_)
+    st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for the graph: " + gate_.waiting());
+  else if (finished_)
+    st.summary(diverged_ ? diagnostic_msgs::DiagnosticStatus::ERROR : diagnostic_msgs::DiagnosticStatus::OK,
+               diverged_ ? "diverged" : "finished");
+  else if (opt_.lockstep() && waited > opt_.stall_warning)
+    st.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "waiting %.1f s for feedback_controller/command of step %llu",
+                waited, k_);
+  else if (!opt_.lockstep() && late_ > 0)
+    st.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "running, %llu late inputs (%.2f %%)", late_,
+                100.0 * static_cast<double>(late_) / static_cast<double>(std::max<unsigned long long>(k_, 1)));
+  else
+    st.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
+  st.add("mode", opt_.mode);
+  st.add("step", k_);
+  st.add("num_steps", n_);
+  st.add("late_inputs", late_);
+  st.add("stale_inputs", stale_);
+  st.add("max_input_delay [s]", delay_max_);
+}
+
+}  // namespace graph
+}  // namespace fel

@@ -1,0 +1,367 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "feedback_error_learning/ros/recorder_node.hpp"
+
+#include <std_msgs/String.h>
+
+#include <cstdio>
+#include <limits>
+
+#include "feedback_error_learning/config/factory.hpp"
+
+namespace fel {
+namespace graph {
+
+namespace msg = feedback_error_learning;
+
+namespace {
+const char* const kSignals[] = {"r", "w", "fb_reference", "u_ff", "e", "u_fb", "u", "y"};
+const char* const kDefaultTopics[] = {"reference/output", "plant/output", "compensator/feedforward",
+                                      "feedback_controller/command", "compensator/status",
+                                      "plant/loop_status"};
+
+std::string baseName(const std::string& ns) {
+  const auto p = ns.find_last_of('/');
+  const std::string b = p == std::string::npos ? ns : ns.substr(p + 1);
+  return b.empty() ? "fel" : b;
+}
+}  // namespace
+
+RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  std::vector<std::string> all;
+  for (const char* const* s = kSections; *s; ++s) all.emplace_back(*s);
+  root_ = readExperiment(nh_, pnh_, "recorder", all);
+  const config::ConfigNode r(root_, "");
+  const config::ConfigNode simn = r["simulation"];
+  sim_ = config::makeSimulationParams(simn);
+  decimation_ = simn.get("decimation", 1);
+  if (decimation_ < 1) simn["decimation"].fail("must be >= 1");
+  const auto plant = config::makePlant(r["plant"]);
+  m_ = plant->numOutputs();
+  n_in_ = plant->numInputs();
+  nx_ = plant->numStates();
+
+  const config::ConfigNode rc = r.has("recorder") ? r["recorder"] : config::ConfigNode(YAML::Node(YAML::NodeType::Map), "recorder");
+  rc.allowKeys({"out_dir", "experiment", "bag", "bag_name", "topics", "trace", "exit_when_done"});
+  experiment_ = rc.get("experiment", baseName(nh_.getNamespace()).c_str());
+  out_dir_ = expandHome(rc.get("out_dir", ("~/.ros/fel/" + experiment_).c_str()));
+  bag_name_ = rc.get("bag_name", (experiment_ + ".bag").c_str());
+  rc.optional("bag_name").wrap([&] {
+    try {
+      checkPlainName(bag_name_, "bag_name");
+    } catch (const std::runtime_error& e) {
+      throw Error(e.what());
+    }
+    return 0;
+  });
+  if (rc.has("topics")) {
+    const config::ConfigNode t = rc["topics"];
+    if (!t.isSequence() || t.size() == 0) t.fail("expected a non-empty list of topic names");
+    for (size_t i = 0; i < t.size(); ++i) topics_.push_back(t.at(i).asString());
+  } else {
+    for (const char* t : kDefaultTopics) topics_.emplace_back(t);
+  }
+  trace_ = rc.get("trace", true);
+  exit_when_done_ = rc.get("exit_when_done", true);
+  const bool bag = rc.get("bag", false);
+
+  const size_t n = static_cast<size_t>(sim_.numSteps());
+  for (const char* s : kSignals) {
+    const std::string name(s);
+    const int width = (name == "u_ff" || name == "u_fb" || name == "u") ? n_in_ : m_;
+    hist_[name] = SignalHistory(width, sim_.Ts, n);
+  }
+  trace_writer_ = std::make_unique<config::TraceWriter>(m_, n_in_, nx_, decimation_);
+  makeDirs(out_dir_);
+  if (bag) {
+    std::lock_guard<std::mutex> lock(bag_m_);
+    openBag(bag_name_, topics_);
+  }
+
+  const auto hints = ros::TransportHints().tcpNoDelay();
+  // Unbounded queues (0): the recorder is not on the lockstep critical path and must not drop.
+  subs_.push_back(nh_.subscribe("reference/output", 0, &RecorderNode::onReference, this, hints));
+  subs_.push_back(nh_.subscribe("plant/output", 0, &RecorderNode::onPlant, this, hints));
+  subs_.push_back(nh_.subscribe("compensator/feedforward", 0, &RecorderNode::onFeedforward, this, hints));
+  subs_.push_back(nh_.subscribe("feedback_controller/command", 0, &RecorderNode::onFeedback, this, hints));
+  subs_.push_back(nh_.subscribe("compensator/status", 0, &RecorderNode::onStatus, this, hints));
+  subs_.push_back(nh_.subscribe("plant/loop_status", 0, &RecorderNode::onLoop, this, hints));
+  done_pub_ = pnh_.advertise<std_msgs::String>("done", 1, true);
+  ros::NodeHandle srv_nh(pnh_);
+  srv_nh.setCallbackQueue(&srv_queue_);
+  services_.push_back(srv_nh.advertiseService("start", &RecorderNode::onStart, this));
+  services_.push_back(srv_nh.advertiseService("stop", &RecorderNode::onStop, this));
+  srv_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &srv_queue_);
+  srv_spinner_->start();
+  diag_ = std::make_unique<diagnostic_updater::Updater>(nh_, pnh_, pnh_.getNamespace());
+  diag_->setHardwareID("recorder");
+  diag_->add("recording", [this](diagnostic_updater::DiagnosticStatusWrapper& st) {
+    std::lock_guard<std::mutex> lock(bag_m_);
+    st.summary(diagnostic_msgs::DiagnosticStatus::OK,
+               done_ ? "done" : recording_ ? "recording " + bag_path_ : "not recording a bag");
+    st.add("trace rows assembled", next_row_);
+    st.add("skipped rows", skipped_rows_);
+    for (const auto& kv : bag_counts_) st.add("bag: " + kv.first, kv.second);
+  });
+  announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
+  timer_ = nh_.createWallTimer(ros::WallDuration(0.1), &RecorderNode::onTimer, this);
+}
+
+RecorderNode::~RecorderNode() {
+  if (srv_spinner_) srv_spinner_->stop();
+  std::lock_guard<std::mutex> lock(bag_m_);
+  closeBag();  // SIGINT / unload: the bag still gets its index and its final name
+}
+
+std::string RecorderNode::openBag(const std::string& name, const std::vector<std::string>& topics) {
+  checkPlainName(name, "bag_name");
+  if (recording_) throw std::runtime_error("already recording to " + bag_path_ + "; call recorder/stop first");
+  bag_path_ = out_dir_ + "/" + name;
+  bag_.open(bag_path_ + ".active", rosbag::bagmode::Write);
+  recording_ = true;
+  bag_topics_.clear();
+  bag_counts_.clear();
+  generic_subs_.clear();
+  std::set<std::string> typed;
+  for (const char* t : kDefaultTopics) typed.insert(nh_.resolveName(t));
+  for (const auto& t : topics) {
+    const std::string rt = nh_.resolveName(t);
+    bag_topics_.insert(rt);
+    bag_counts_[rt] = 0;
+    if (typed.count(rt)) continue;
+    ros::SubscribeOptions ops;  // any message type, as rosbag's recorder subscribes
+    ops.topic = rt;
+    ops.queue_size = 0;
+    ops.md5sum = ros::message_traits::md5sum<topic_tools::ShapeShifter>();
+    ops.datatype = ros::message_traits::datatype<topic_tools::ShapeShifter>();
+    ops.helper = boost::make_shared<
+        ros::SubscriptionCallbackHelperT<const ros::MessageEvent<topic_tools::ShapeShifter const>&>>(
+        [this, rt](const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) { onGeneric(ev, rt); });
+    generic_subs_.push_back(nh_.subscribe(ops));
+  }
+  ROS_INFO("%s: recording %zu topics to %s", pnh_.getNamespace().c_str(), bag_topics_.size(), bag_path_.c_str());
+  return bag_path_;
+}
+
+std::string RecorderNode::closeBag() {
+  if (!recording_) return "";
+  recording_ = false;
+  generic_subs_.clear();
+  bag_.close();
+  if (std::rename((bag_path_ + ".active").c_str(), bag_path_.c_str()) != 0)
+    ROS_ERROR("%s: cannot rename %s.active", pnh_.getNamespace().c_str(), bag_path_.c_str());
+  last_bag_ = bag_path_;
+  return bag_path_;
+}
+
+template <typename M>
+void RecorderNode::record(const std::string& topic, const M& m, const ros::Time& stamp) {
+  std::lock_guard<std::mutex> lock(bag_m_);
+  if (!recording_) return;
+  const std::string rt = nh_.resolveName(topic);
+  if (!bag_topics_.count(rt)) return;
+  // rosbag refuses times below TIME_MIN (t_0 = 0): step 0 is stored at 1 ns.
+  bag_.write(rt, std::max(stamp, ros::TIME_MIN), m);
+  ++bag_counts_[rt];
+}
+
+void RecorderNode::onGeneric(const ros::MessageEvent<topic_tools::ShapeShifter const>& ev, const std::string& topic) {
+  std::lock_guard<std::mutex> lock(bag_m_);
+  if (!recording_) return;
+  bag_.write(topic, std::max(ros::Time::now(), ros::TIME_MIN), ev.getMessage(), ev.getConnectionHeaderPtr());
+  ++bag_counts_[topic];
+}
+
+void RecorderNode::onReference(const msg::Reference::ConstPtr& m) {
+  if (m->step >= next_row_) refs_[m->step] = m;
+  record("reference/output", *m, m->header.stamp);
+  assemble(false);
+}
+void RecorderNode::onPlant(const msg::PlantOutput::ConstPtr& m) {
+  if (m->step >= next_row_) ys_[m->step] = m;
+  record("plant/output", *m, m->header.stamp);
+  assemble(false);
+}
+void RecorderNode::onFeedforward(const msg::FeedforwardCommand::ConstPtr& m) {
+  if (m->step >= next_row_) ffs_[m->step] = m;
+  record("compensator/feedforward", *m, m->header.stamp);
+  assemble(false);
+}
+void RecorderNode::onFeedback(const msg::FeedbackCommand::ConstPtr& m) {
+  if (m->step >= next_row_) fbs_[m->step] = m;
+  record("feedback_controller/command", *m, m->header.stamp);
+  assemble(false);
+}
+void RecorderNode::onStatus(const msg::LearningStatus::ConstPtr& m) {
+  status_ = m;
+  record("compensator/status", *m, m->header.stamp);
+}
+void RecorderNode::onLoop(const msg::LoopStatus::ConstPtr& m) {
+  loop_ = m;
+  record("plant/loop_status", *m, m->header.stamp);
+  if (m->finished && finished_seen_.isZero()) finished_seen_ = ros::WallTime::now();
+  assemble(false);
+}
+
+void RecorderNode::assemble(bool give_up) {
+  for (;;) {
+    const unsigned long long k = next_row_;
+    if (loop_ && loop_->finished && k >= loop_->steps) return;
+    auto ri = refs_.find(k);
+    auto yi = ys_.find(k);
+    auto fi = fbs_.find(k);
+    const bool have = ri != refs_.end() && yi != ys_.end() && fi != fbs_.end();
+    msg::FeedforwardCommand::ConstPtr ff;
+    if (have && !fi->second->fb_only_fallback) {
+      auto it = ffs_.find(fi->second->ff_step);
+      if (it != ffs_.end()) ff = it->second;
+    }
+    if (!have || (!ff && !fi->second->fb_only_fallback)) {
+      // Incomplete. In lockstep nothing is ever lost, so wait; in realtime a step the
+      // controller skipped is dropped once later steps are complete or the run ended.
+      const bool later = !fbs_.empty() && fbs_.rbegin()->first > k + 1000;
+      if (!(give_up || later)) return;
+      if (refs_.empty() && ys_.empty() && fbs_.empty()) return;
+      ++skipped_rows_;
+      ++next_row_;
+      continue;
+    }
+    const auto& fb = *fi->second;
+    StepSignals s;
+    s.k = k;
+    s.t = static_cast<double>(k) * sim_.Ts;
+    s.ref.r = toVec(ri->second->r);
+    s.e = toVec(fb.e);
+    s.u_fb = toVec(fb.u_fb);
+    s.u = toVec(fb.u);
+    s.y = toVec(yi->second->y);
+    s.x = toVec(yi->second->x);
+    if (ff) {
+      s.w = toVec(ff->w);
+      s.fb_reference = toVec(ff->fb_reference);
+      s.u_ff = toVec(ff->u_ff);
+    } else {  // realtime FB-only fallback
+      s.w = s.ref.r;
+      s.fb_reference = s.ref.r;
+      s.u_ff = Vec::Zero(n_in_);
+    }
+    trace_writer_->add(s);
+    hist_["r"].push(s.ref.r);
+    hist_["w"].push(s.w);
+    hist_["fb_reference"].push(s.fb_reference);
+    hist_["u_ff"].push(s.u_ff);
+    hist_["e"].push(s.e);
+    hist_["u_fb"].push(s.u_fb);
+    hist_["u"].push(s.u);
+    hist_["y"].push(s.y);
+    refs_.erase(refs_.begin(), std::next(ri));
+    ys_.erase(ys_.begin(), std::next(yi));
+    fbs_.erase(fbs_.begin(), std::next(fi));
+    // Feedforwards older than this step's are not needed any more (realtime may reuse one).
+    ffs_.erase(ffs_.begin(), ffs_.lower_bound(fb.ff_step));
+    ++next_row_;
+  }
+}
+
+void RecorderNode::onTimer(const ros::WallTimerEvent&) {
+  const ros::WallTime now = ros::WallTime::now();
+  if (!done_ && loop_ && loop_->finished) {
+    // lockstep: every message arrives, give it time under load; realtime: 2 s for stragglers.
+    const double grace = loop_->mode == "realtime" ? 2.0 : 60.0;
+    if (next_row_ < loop_->steps && (now - finished_seen_).toSec() > grace) {
+      ROS_WARN("%s: %llu rows still incomplete %.0f s after the end; writing what is there",
+               pnh_.getNamespace().c_str(), loop_->steps - next_row_, grace);
+      assemble(true);
+    }
+    if (next_row_ >= loop_->steps) finalize();
+  }
+  if ((now - last_diag_).toSec() >= 1.0) {
+    last_diag_ = now;
+    diag_->force_update();
+  }
+}
+
+void RecorderNode::finalize() {
+  done_ = true;
+  std::string bag;
+  {
+    std::lock_guard<std::mutex> lock(bag_m_);
+    bag = closeBag();
+    if (bag.empty()) bag = last_bag_;
+  }
+  std::string trace, summary;
+  if (trace_) {
+    SimulationResult r;
+    r.diverged = loop_->diverged;
+    r.diverged_at = loop_->diverged_at;
+    r.steps = loop_->steps;
+    for (const auto& m : sim_.metrics) {
+      double v = hist_.at(m.signal).evaluate(m, sim_.horizon);
+      if (r.diverged) v = std::numeric_limits<double>::infinity();
+      r.metrics.emplace_back(m.name, v);
+    }
+    if (status_) {
+      r.final_status.law = status_->law;
+      r.final_status.gain_type = status_->gain_type;
+      r.final_status.learning_enabled = status_->learning_enabled;
+      r.final_status.updates = status_->updates;
+      r.final_status.theta = Mat(status_->theta_rows, status_->theta_cols);
+      for (uint32_t i = 0; i < status_->theta_rows; ++i)
+        for (uint32_t j = 0; j < status_->theta_cols; ++j)
+          r.final_status.theta(i, j) = status_->theta[i * status_->theta_cols + j];
+    }
+    trace = out_dir_ + "/trace.csv";
+    summary = out_dir_ + "/summary.json";
+    try {
+      config::writeFileAtomic(trace, trace_writer_->csv());
+      auto j = config::summaryJson(experiment_, r, root_, loop_->wall_seconds);
+      j["mode"] = loop_->mode;
+      j["skipped_rows"] = skipped_rows_;
+      j["late_inputs"] = loop_->late_inputs;
+      j["stale_inputs"] = loop_->stale_inputs;
+      if (!bag.empty()) j["bag"] = bag;
+      config::writeFileAtomic(summary, j.dump(2) + "\n");
+    } catch (const std::exception& e) {
+      ROS_ERROR("%s: %s", pnh_.getNamespace().c_str(), e.what());
+      exit_code_ = 1;
+    }
+  }
+  nlohmann::json d;
+  d["experiment"] = experiment_;
+  d["steps"] = loop_->steps;
+  d["diverged"] = loop_->diverged;
+  d["trace"] = trace;
+  d["summary"] = summary;
+  d["bag"] = bag;
+  std_msgs::StringPtr m(new std_msgs::String);
+  m->data = d.dump();
+  done_pub_.publish(m);
+  ROS_INFO("%s: %s: %llu steps%s. trace: %s  summary: %s  bag: %s", pnh_.getNamespace().c_str(), experiment_.c_str(),
+           static_cast<unsigned long long>(loop_->steps), loop_->diverged ? " (DIVERGED)" : "",
+           trace.empty() ? "-" : trace.c_str(), summary.empty() ? "-" : summary.c_str(),
+           bag.empty() ? "-" : bag.c_str());
+  if (exit_when_done_) ros::requestShutdown();
+}
+
+bool RecorderNode::onStart(msg::StartRecording::Request& req, msg::StartRecording::Response& res) {
+  std::lock_guard<std::mutex> lock(bag_m_);
+  try {
+    res.path = openBag(req.bag_name.empty() ? bag_name_ : req.bag_name, req.topics.empty() ? topics_ : req.topics);
+    res.success = true;
+    res.message = "recording " + std::to_string(bag_topics_.size()) + " topics";
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = e.what();
+  }
+  return true;
+}
+
+bool RecorderNode::onStop(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  std::lock_guard<std::mutex> lock(bag_m_);
+  const std::string p = closeBag();
+  res.success = !p.empty();
+  res.message = p.empty() ? "not recording" : "wrote " + p;
+  return true;
+}
+
+}  // namespace graph
+}  // namespace fel

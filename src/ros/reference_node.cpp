@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "feedback_error_learning/ros/reference_node.hpp"
+
+#include <algorithm>
+
+#include "feedback_error_learning/Reference.h"
+#include "feedback_error_learning/config/factory.hpp"
+
+namespace fel {
+namespace graph {
+
+namespace msg = feedback_error_learning;
+
+ReferenceNode::ReferenceNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  const YAML::Node root = readExperiment(nh_, pnh_, "reference", {"simulation", "reference"});
+  const config::ConfigNode r(root, "");
+  sim_ = config::makeSimulationParams(r["simulation"]);
+  opt_ = GraphOptions::parse(r["simulation"], nh_);
+  reference_ = config::makeReference(r["reference"]);
+  n_ = sim_.numSteps();
+
+  pub_ = pnh_.advertise<msg::Reference>(
+      "output", 0, gate_.track("reference/output", nh_.getNamespace(), opt_.nodes), ros::SubscriberStatusCallback());
+  plant_sub_ = nh_.subscribe("plant/output", 0, &ReferenceNode::onPlant, this, ros::TransportHints().tcpNoDelay());
+  diag_ = std::make_unique<diagnostic_updater::Updater>(nh_, pnh_, pnh_.getNamespace());
+  diag_->setHardwareID("reference generator");
+  diag_->add("reference", [this](diagnostic_updater::DiagnosticStatusWrapper& st) {
+    if (!started_)
+      st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for subscribers: " + gate_.waiting());
+    else
+      st.summary(diagnostic_msgs::DiagnosticStatus::OK, next_ >= n_ ? "horizon published" : "publishing");
+    st.add("channels", reference_.size());
+    st.add("published up to step", next_);
+    st.add("plant step", plant_step_);
+    st.add("window [steps]", opt_.reference_window);
+  });
+  announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
+  timer_ = nh_.createWallTimer(ros::WallDuration(0.05), &ReferenceNode::onTimer, this);
+}
+
+void ReferenceNode::publishUpTo(unsigned long long end) {
+  end = std::min(end, n_);
+  for (; next_ < end; ++next_) {
+    const double t = static_cast<double>(next_) * sim_.Ts;  // exactly the engine's t_k
+    const ReferenceSample s = reference_.sample(t);
+    msg::ReferencePtr m(new msg::Reference);
+    m->header.stamp = stampOf(next_, sim_.Ts);
+    m->step = next_;
+    m->r = toStd(s.r);
+    m->r_dot = toStd(s.r_dot);
+    m->r_ddot = toStd(s.r_ddot);
+    pub_.publish(m);
+  }
+}
+
+void ReferenceNode::onPlant(const msg::PlantOutput::ConstPtr& m) {
+  plant_step_ = m->step;
+  if (started_) publishUpTo(m->step + 1 + static_cast<unsigned long long>(opt_.reference_window));
+}
+
+void ReferenceNode::onTimer(const ros::WallTimerEvent&) {
+  if (!started_ && gate_.open()) {
+    started_ = true;
+    publishUpTo(std::max(plant_step_ + 1, 0ULL) + static_cast<unsigned long long>(opt_.reference_window));
+  }
+  const ros::WallTime now = ros::WallTime::now();
+  if ((now - last_diag_).toSec() >= 1.0) {
+    last_diag_ = now;
+    diag_->force_update();
+  }
+}
+
+}  // namespace graph
+}  // namespace fel
