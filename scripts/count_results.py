@@ -20,6 +20,10 @@ def main():
             failures.append(f"{f.name}: unreadable result file ({e})")
             continue
         p = fl = sk = 0
+        # A rostest-*.xml aggregates the rosunit-*.xml its test node wrote (one passing
+        # testcase per <test>): count only its failures (a crashed or timed-out test node),
+        # so that passing rostest cases are not counted twice.
+        aggregate = f.name.startswith("rostest-")
         for case in tree.iter("testcase"):
             name = f"{case.get('classname', '')}.{case.get('name', '')}"
             if case.find("failure") is not None or case.find("error") is not None:
@@ -27,7 +31,7 @@ def main():
                 failures.append(f"{f.name}: {name}")
             elif case.find("skipped") is not None or case.get("status") == "notrun":
                 sk += 1
-            else:
+            elif not aggregate:
                 p += 1
         print(f"{f.relative_to(root)}: {p} passed, {fl} failed, {sk} skipped")
         passed, failed, skipped = passed + p, failed + fl, skipped + sk

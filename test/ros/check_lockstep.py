@@ -1,0 +1,38 @@
+#!/usr/bin/env python3
+"""rostest node: the trace the node graph recorded in lockstep equals `fel_sim run` of the same
+YAML (DESIGN §3: the same blocks in the same per-step order give the same numbers), max abs
+difference <= ~tolerance (1e-9) on y, u_fb, u_ff, with the same number of rows.
+
+Private parameters: ns (experiment namespace), experiment (YAML path), horizon (the override
+given to the launch, '' for none), timeout (wall s), tolerance.
+"""
+import os
+import sys
+import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import fel_rostest as ft  # noqa: E402
+import rospy  # noqa: E402
+
+
+class LockstepEqualsOffline(unittest.TestCase):
+    def test_graph_trace_equals_fel_sim_run(self):
+        ns = rospy.get_param("~ns")
+        exp = rospy.get_param("~experiment")
+        horizon = str(rospy.get_param("~horizon", ""))
+        tol = float(rospy.get_param("~tolerance", 1e-9))
+        done = ft.wait_done(ns, float(rospy.get_param("~timeout", 600)))
+        self.assertFalse(done["diverged"], done)
+        off = ft.run_offline(exp, horizon or None)
+        na, nb, d_sel, d_all = ft.compare_traces(done["trace"], os.path.join(off, "trace.csv"))
+        print("%s: graph %d rows, fel_sim %d rows, max |diff| y/u_fb/u_ff = %.3g, all columns = %.3g"
+              % (ns, na, nb, d_sel, d_all), flush=True)
+        self.assertGreater(na, 0)
+        self.assertEqual(na, nb, "row counts differ")
+        self.assertLessEqual(d_sel, tol)
+
+
+if __name__ == "__main__":
+    import rostest
+    rospy.init_node("check_lockstep", anonymous=True)
+    rostest.rosrun(ft.PKG, "check_lockstep", LockstepEqualsOffline)
