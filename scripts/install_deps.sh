@@ -12,7 +12,7 @@ PKGS=(
   libnodelet-dev libnodeletlib-dev libnodeletlib-tools pluginlib-dev
   python3-rostest python3-roslaunch python3-rosnode python3-rostopic python3-rosservice
   python3-rosmsg rosbash python3-catkin-pkg
-  python3-rospy python3-roslib python3-rosunit python3-diagnostic-msgs python3-rosgraph-msgs
+  python3-rospy python3-roslib python3-rosunit python3-diagnostic-msgs python3-rosgraph-msgs python3-std-srvs python3-std-msgs
   python3-numpy python3-scipy python3-matplotlib python3-yaml
 )
 

@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""rostest node: a node (and a nodelet) started with a bad parameter exits non-zero and names the
+parameter with exactly the message `fel_sim run` gives for the same value (both parse the
+experiment through the same config factories; the nodes read it from the parameter server).
+"""
+import os
+import subprocess
+import sys
+import unittest
+
+import yaml
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import fel_rostest as ft  # noqa: E402
+import roslib.packages  # noqa: E402
+import rospy  # noqa: E402
+
+EXP = os.path.join(ft.source_dir(), "config", "experiments", "noguchi_3_3_fb_only.yaml")
+# (executable, node name, key, bad value, offline check possible)
+CASES = [
+    ("plant_node", "plant", "plant.tf.den", "[1, 7, abc]", True),
+    ("plant_node", "plant", "simulation.Ts", "-0.001", True),
+    ("reference_node", "reference", "reference.period", "-5", True),
+    ("feedback_controller_node", "feedback_controller", "feedback_controller.K", "{a: 1}", True),
+    ("feedback_controller_node", "feedback_controller", "feedback_controller.type", "no_such_type", True),
+    ("compensator_node", "compensator", "compensator.law", "no_such_law", True),
+    ("compensator_node", "compensator", "compensator.prefilter", "[1, -4, 4]", True),
+    ("recorder_node", "recorder", "recorder.bag_name", "../escape.bag", False),
+    ("recorder_node", "recorder", "recorder.no_such_key", "1", False),
+]
+
+
+def experiment_with(key, value):
+    with open(EXP) as f:
+        root = yaml.safe_load(f)
+    d = root
+    parts = key.split(".")
+    for p in parts[:-1]:
+        d = d.setdefault(p, {})
+    d[parts[-1]] = yaml.safe_load(value)
+    return root
+
+
+def fel_sim_error(key, value):
+    r = subprocess.run([ft.find_exe("fel_sim"), "run", EXP, "--out", "/tmp/fel_rostest/bad_offline", "--quiet",
+                        "--set", "%s=%s" % (key, value)], capture_output=True, text=True, timeout=120)
+    assert r.returncode != 0, "fel_sim accepted %s=%s" % (key, value)
+    return r.stderr.strip().split("error: ", 1)[1]
+
+
+class BadParameters(unittest.TestCase):
+    def run_node(self, cmd, timeout=120):
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+        return r.returncode, r.stdout + r.stderr
+
+    def test_each_node_exits_nonzero_naming_the_parameter(self):
+        for i, (exe, name, key, value, offline) in enumerate(CASES):
+            ns = "/bad_%d" % i
+            rospy.set_param(ns, experiment_with(key, value))
+            # The executable itself, not rosrun: rosrun skips <package>/build/, where the devel
+            # space of this repository lives.
+            rc, out = self.run_node([ft.find_exe(exe), "__ns:=" + ns, "__name:=" + name])
+            expected = fel_sim_error(key, value) if offline else key
+            print("%s with %s=%s: exit %d, expected %r" % (exe, key, value, rc, expected), flush=True)
+            self.assertNotEqual(rc, 0, out)
+            self.assertIn(expected, out)
+            self.assertIn(key, expected)
+
+    def test_nodelet_fails_its_load_naming_the_parameter(self):
+        ns = "/bad_nodelet"
+        key, value = "plant.tf.den", "[1, 7, abc]"
+        rospy.set_param(ns, experiment_with(key, value))
+        nodelet = roslib.packages.find_node("nodelet", "nodelet")[0]
+        rc, out = self.run_node([nodelet, "standalone", "feedback_error_learning/PlantNodelet", "__ns:=" + ns,
+                                 "__name:=plant"])
+        print("standalone PlantNodelet: exit %d" % rc, flush=True)
+        self.assertNotEqual(rc, 0, out)
+        self.assertIn(fel_sim_error(key, value), out)
+
+
+if __name__ == "__main__":
+    import rostest
+    rospy.init_node("test_bad_params", anonymous=True)
+    rostest.rosrun(ft.PKG, "test_bad_params", BadParameters)

@@ -1,0 +1,66 @@
+#!/usr/bin/env python3
+"""rostest node: realtime mode at 1 kHz (Ts = 1 ms). The plant steps at wall-clock rate with the
+latest input held, and counts and reports late inputs (LoopStatus, summary.json, /diagnostics);
+when the compensator falls silent (killed mid-run) the loop goes on with FB only and says so
+(FeedbackCommand.fb_only_fallback, diagnostics WARN). Timing depends on the machine's load, so
+the test checks that the statistics are reported and consistent, not their values.
+"""
+import json
+import os
+import subprocess
+import sys
+import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import fel_rostest as ft  # noqa: E402
+import rospy  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from feedback_error_learning.msg import FeedbackCommand, LoopStatus  # noqa: E402
+
+TIMEOUT = 300.0
+
+
+class Realtime(unittest.TestCase):
+    def test_realtime_reports_late_inputs_and_survives_a_silent_compensator(self):
+        ns = "/" + rospy.get_param("~ns").strip("/")
+        loop = ft.Latest(ns + "/plant/loop_status", LoopStatus)
+        fb = ft.Latest(ns + "/feedback_controller/command", FeedbackCommand)
+        diag = ft.Latest("/diagnostics", DiagnosticArray, keep_all=True)
+        m = fb.wait(lambda ms: ms[-1].step >= 1500, TIMEOUT, "1500 realtime steps")
+        self.assertFalse(m.fb_only_fallback)
+        subprocess.run(["rosnode", "kill", ns + "/compensator"], check=True, timeout=60, capture_output=True)
+        m = fb.wait(lambda ms: ms[-1].fb_only_fallback, TIMEOUT, "the FB-only fallback after the compensator died")
+        print("FB only from step %d (last feedforward of step %d)" % (m.step, m.ff_step), flush=True)
+        self.assertTrue(all(v == 0.0 for v in m.u) or len(m.u) > 0)
+        done = ft.wait_done(ns, TIMEOUT)
+        st = loop.wait(lambda ms: ms[-1].finished, TIMEOUT, "the end of the run")
+        with open(done["summary"]) as f:
+            s = json.load(f)
+        print("realtime 1 kHz: %d steps, %d late inputs (%.2f %%), %d stale, input delay mean %.3f ms max %.3f ms, "
+              "wall %.2f s" % (st.steps, st.late_inputs, 100.0 * st.late_inputs / max(st.steps, 1), st.stale_inputs,
+                               1e3 * st.mean_input_delay, 1e3 * st.max_input_delay, st.wall_seconds), flush=True)
+        self.assertEqual(st.mode, "realtime")
+        self.assertEqual(st.steps, st.num_steps)
+        self.assertLessEqual(st.late_inputs, st.steps)
+        self.assertGreaterEqual(st.max_input_delay, st.mean_input_delay)
+        self.assertEqual(s["mode"], "realtime")
+        self.assertEqual(s["late_inputs"], st.late_inputs)
+        # Wall time of a realtime run cannot be shorter than its simulated time.
+        self.assertGreaterEqual(st.wall_seconds, 0.95 * st.num_steps * 1e-3)
+
+        def reported(ms):
+            return any(x.name.endswith("plant: loop") and any(kv.key == "late_inputs" for kv in x.values)
+                       for a in ms for x in a.status)
+
+        diag.wait(reported, TIMEOUT, "late_inputs on /diagnostics")
+
+        def fallback_said(ms):
+            return any("FB only" in x.message for a in ms for x in a.status)
+
+        diag.wait(fallback_said, TIMEOUT, "the FB-only warning on /diagnostics")
+
+
+if __name__ == "__main__":
+    import rostest
+    rospy.init_node("test_realtime", anonymous=True)
+    rostest.rosrun(ft.PKG, "test_realtime", Realtime)

@@ -1,0 +1,136 @@
+#!/usr/bin/env python3
+"""rostest node for the services of the graph (DESIGN §4), in two modes (~mode):
+
+invalid: every invalid request (unknown law, gain type the law is not configured with, bad
+  parameter-file names, a file that is not there, an unknown plant parameter, a bag name with a
+  path, starting a second bag) is refused with success = false and a message, and changes
+  nothing: the run in which they were made gives exactly the trace of `fel_sim run` of the
+  same YAML.
+switch: the compensator switches through every configured law by service mid-run (with reset,
+  freeze / resume and reset requests in between); each request takes effect at the step it
+  announces (effective_step): every FeedforwardCommand from that step on carries the new law,
+  the one before it the old, and the whole run equals `fel_sim run` of the same YAML with the
+  same changes given as scheduled events at those steps.
+"""
+import os
+import sys
+import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import fel_rostest as ft  # noqa: E402
+import rospy  # noqa: E402
+from feedback_error_learning.msg import FeedforwardCommand  # noqa: E402
+from feedback_error_learning.srv import (LoadParameters, SaveParameters, SetLearningLaw,  # noqa: E402
+                                         SetParameter, StartRecording)
+from std_srvs.srv import SetBool, Trigger  # noqa: E402
+
+TIMEOUT = 300.0
+
+
+def proxy(name, typ):
+    rospy.wait_for_service(name, timeout=TIMEOUT)
+    return rospy.ServiceProxy(name, typ)
+
+
+class Services(unittest.TestCase):
+    """Shared set-up; the two test classes below are chosen by ~mode."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.ns = "/" + rospy.get_param("~ns").strip("/")
+        cls.exp = rospy.get_param("~experiment")
+        cls.ff = ft.Latest(cls.ns + "/compensator/feedforward", FeedforwardCommand, keep_all=True)
+        c = cls.ns + "/compensator/"
+        cls.set_law = proxy(c + "set_learning_law", SetLearningLaw)
+        cls.set_enabled = proxy(c + "set_learning_enabled", SetBool)
+        cls.reset = proxy(c + "reset", Trigger)
+        cls.save = proxy(c + "save_parameters", SaveParameters)
+        cls.load = proxy(c + "load_parameters", LoadParameters)
+        cls.set_param = proxy(cls.ns + "/plant/set_parameter", SetParameter)
+        cls.rec_start = proxy(cls.ns + "/recorder/start", StartRecording)
+
+    def ff_law_at(self, k):
+        m = self.ff.wait(lambda ms: ms[-1].step >= k, TIMEOUT, "feedforward of step %d" % k)
+        with self.ff.cv:
+            hit = [x for x in self.ff.msgs if x.step == k]
+        self.assertTrue(hit, "feedforward of step %d not received (have up to %d)" % (k, m.step))
+        return hit[0].law
+
+    def compare_offline(self, events):
+        done = ft.wait_done(self.ns, TIMEOUT * 2)
+        sets = ["simulation.events=[%s]" % ", ".join(events)] if events else []
+        off = ft.run_offline(self.exp, None, sets)
+        na, nb, d_sel, d_all = ft.compare_traces(done["trace"], os.path.join(off, "trace.csv"))
+        print("%s: graph %d rows, fel_sim %d rows (events %s): max |diff| y/u_fb/u_ff %.3g, all %.3g"
+              % (self.ns, na, nb, events, d_sel, d_all), flush=True)
+        self.assertEqual(na, nb)
+        self.assertLessEqual(d_sel, 1e-9)
+
+
+
+class InvalidRequests(Services):
+    def test_invalid_requests_are_refused_and_change_nothing(self):
+        self.ff.wait(lambda ms: ms[-1].step >= 100, TIMEOUT, "the run to start")
+        before = self.ff.last().law
+        checks = [
+            (self.set_law("no_such_law", "", False), "unknown law"),
+            (self.set_law(before, "no_such_gain", False), "gain type"),
+            (self.save("../escape.json"), "plain file name"),
+            (self.save("sub/dir.json"), "plain file name"),
+            (self.save(""), "empty"),
+            (self.load("../../etc/passwd"), "plain file name"),
+            (self.load("does_not_exist.json"), "cannot open"),
+            (self.set_param("no_such_parameter", 1.0), "no_such_parameter"),
+            (self.rec_start("../x.bag", []), "plain file name"),
+        ]
+        for res, text in checks:
+            self.assertFalse(res.success, res)
+            self.assertIn(text, res.message)
+            print("refused: %s" % res.message, flush=True)
+        # Saving fb_only has nothing to save: refused as well, nothing written.
+        if before == "fb_only":
+            r = self.save("fb_only.json")
+            self.assertFalse(r.success)
+        k = self.ff.last().step
+        self.assertEqual(self.ff_law_at(k + 50), before)
+        self.compare_offline([])
+
+
+
+class Switching(Services):
+    def test_switch_takes_effect_at_the_announced_step(self):
+        laws = rospy.get_param("~sequence", [])
+        if not laws:
+            cfg = rospy.get_param(self.ns + "/compensator/laws", {})
+            laws = sorted(cfg.keys()) + ["fb_only"]
+        self.ff.wait(lambda ms: ms[-1].step >= 200, TIMEOUT, "the run to start")
+        prev = self.ff.last().law
+        events = []
+        for i, law in enumerate(laws):
+            r = self.set_law(law, "", i % 2 == 1)
+            self.assertTrue(r.success, r.message)
+            s = r.effective_step
+            print("switch to %s: %s (effective step %d)" % (law, r.message, s), flush=True)
+            self.assertEqual(self.ff_law_at(s), law)
+            if s > 0:
+                self.assertEqual(self.ff_law_at(s - 1), prev)
+            events.append("{t: %.17g, law: %s, reset: %s}" % (s * 1e-3, law, "true" if i % 2 == 1 else "false"))
+            prev = law
+            self.ff.wait(lambda ms: ms[-1].step >= s + 300, TIMEOUT, "300 steps of %s" % law)
+        # freeze / resume learning and reset, also at their announced steps
+        for req, ev in ((lambda: self.set_enabled(False), "learning_enabled: false"),
+                        (lambda: self.set_enabled(True), "learning_enabled: true"),
+                        (lambda: self.reset(), "reset_law: %s" % prev)):
+            r = req()
+            self.assertTrue(r.success, r.message)
+            s = int(r.message.rsplit(" ", 1)[1])
+            events.append("{t: %.17g, %s}" % (s * 1e-3, ev))
+            self.ff.wait(lambda ms: ms[-1].step >= s + 100, TIMEOUT, "100 steps after %s" % ev)
+        self.compare_offline(events)
+
+
+if __name__ == "__main__":
+    import rostest
+    rospy.init_node("test_services", anonymous=True)
+    mode = rospy.get_param("~mode")
+    rostest.rosrun(ft.PKG, "test_services_" + mode, InvalidRequests if mode == "invalid" else Switching)
