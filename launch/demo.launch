@@ -3,8 +3,8 @@
      have written their trace, summary and bag, and prints where they are.
        roslaunch feedback_error_learning demo.launch [out:=DIR] [nodelets:=true] -->
 <launch>
-  <arg name="exp_a" default="noguchi_3_3_fb_only" doc="first experiment (namespace a)"/>
-  <arg name="exp_b" default="noguchi_3_3_fb_only" doc="second experiment (namespace b)"/>
+  <arg name="exp_a" default="noguchi_3_3_alpha3" doc="first experiment (namespace a): PIT-FEL"/>
+  <arg name="exp_b" default="noguchi_3_3_fb_only" doc="second experiment (namespace b): FB only, for comparison"/>
   <arg name="out" default="$(env HOME)/.ros/fel/demo" doc="output directory (out/a, out/b)"/>
   <arg name="horizon" default="" doc="override simulation.horizon [s] of both"/>
   <arg name="nodelets" default="false"/>

@@ -34,6 +34,8 @@
     <param name="recorder/exit_when_done" value="$(arg exit_when_done)"/>
     <!-- The nodes taking part: each data topic is published only once its consumers among
          these are connected, which makes lockstep lossless. -->
+    <!-- Relative paths in the YAML (e.g. weights_file) are relative to the package directory. -->
+    <param name="graph/working_directory" value="$(find feedback_error_learning)"/>
     <rosparam param="graph/nodes">[plant, reference, feedback_controller, compensator, recorder]</rosparam>
 
     <group unless="$(arg nodelets)">

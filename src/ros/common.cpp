@@ -2,6 +2,7 @@
 #include "feedback_error_learning/ros/common.hpp"
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -74,6 +75,13 @@ YAML::Node readExperiment(const ros::NodeHandle& nh, const ros::NodeHandle& pnh,
     }
   }
   return root;
+}
+
+void enterWorkingDirectory(const ros::NodeHandle& nh) {
+  std::string dir;
+  if (!nh.getParam("graph/working_directory", dir) || dir.empty()) return;
+  if (::chdir(dir.c_str()) != 0)
+    throw std::runtime_error("graph/working_directory: cannot change to '" + dir + "'");
 }
 
 bool GraphOptions::has(const std::string& node) const {

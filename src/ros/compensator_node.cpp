@@ -25,6 +25,7 @@ std::string join(const std::vector<std::string>& v) {
 CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   // The compensator's laws may need the whole loop (LawContext), so the experiment is loaded as
   // fel_sim loads it; every error names its key the same way.
+  enterWorkingDirectory(nh_);
   const YAML::Node root = readExperiment(nh_, pnh_, "compensator",
                                          {"simulation", "plant", "reference", "feedback_controller", "compensator"});
   config::Experiment ex = config::loadExperiment(root, "");

@@ -10,6 +10,7 @@ namespace graph {
 namespace msg = feedback_error_learning;
 
 ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  enterWorkingDirectory(nh_);
   const YAML::Node root =
       readExperiment(nh_, pnh_, "feedback_controller", {"simulation", "plant", "feedback_controller"});
   const config::ConfigNode r(root, "");
@@ -57,6 +58,8 @@ void ControllerNode::compute(const msg::PlantOutput& ym, const Vec& fb_reference
   ControllerInput ci;
   ci.e = fb_reference - y;
   if (fb_reference_dot.size() == ci.e.size() && y_dot.size() == ci.e.size()) ci.e_dot = fb_reference_dot - y_dot;
+  ci.y = y;        // for controllers that need more than e (disturbance observer), as the engine
+  ci.u_ff = u_ff;
   const Vec u_fb = controller_->output(ci);
   const Vec u = u_fb + u_ff;
   msg::FeedbackCommandPtr c(new msg::FeedbackCommand);

@@ -18,6 +18,7 @@ namespace msg = feedback_error_learning;
 
 PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   // 1. Parameters: everything is validated before anything is advertised.
+  enterWorkingDirectory(nh_);
   const YAML::Node root = readExperiment(nh_, pnh_, "plant", {"simulation", "plant"});
   const config::ConfigNode r(root, "");
   const config::ConfigNode simn = r["simulation"];
@@ -87,6 +88,10 @@ void PlantNode::beginStep() {
   o->y_dot = toStd(plant_->outputRate());
   o->x = toStd(plant_->state());
   t_step_ = ros::WallTime::now();
+  if (!opt_.lockstep()) {
+    published_[k_] = t_step_;
+    if (published_.size() > 5000) published_.erase(published_.begin());
+  }
   out_pub_.publish(o);
 }
 
@@ -119,15 +124,15 @@ void PlantNode::onCommand(const msg::FeedbackCommand::ConstPtr& m) {
   std::lock_guard<std::mutex> lock(m_);
   if (!started_ || finished_) return;
   if (!opt_.lockstep()) {  // realtime: keep the latest; the wall-clock thread decides
-    if (m->step == k_) {
-      const double d = (ros::WallTime::now() - t_step_).toSec();
+    auto it = published_.find(m->step);  // delay from y_k out to u_k in, on time or not
+    if (it != published_.end()) {
+      const double d = (ros::WallTime::now() - it->second).toSec();
       delay_sum_ += d;
       delay_max_ = std::max(delay_max_, d);
       ++received_;
-      latest_ = m;
-    } else if (m->step < k_) {
-      ++stale_;
     }
+    if (m->step == k_) latest_ = m;
+    else if (m->step < k_) ++stale_;
     return;
   }
   if (m->step != k_) return;  // not the step we wait for (cannot happen in a lossless graph)

@@ -29,6 +29,7 @@ std::string baseName(const std::string& ns) {
 RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   std::vector<std::string> all;
   for (const char* const* s = kSections; *s; ++s) all.emplace_back(*s);
+  enterWorkingDirectory(nh_);
   root_ = readExperiment(nh_, pnh_, "recorder", all);
   const config::ConfigNode r(root_, "");
   const config::ConfigNode simn = r["simulation"];

@@ -12,6 +12,7 @@ namespace graph {
 namespace msg = feedback_error_learning;
 
 ReferenceNode::ReferenceNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  enterWorkingDirectory(nh_);
   const YAML::Node root = readExperiment(nh_, pnh_, "reference", {"simulation", "reference"});
   const config::ConfigNode r(root, "");
   sim_ = config::makeSimulationParams(r["simulation"]);

@@ -76,7 +76,8 @@ def run_offline(experiment, horizon=None, sets=()):
         cmd += ["--set", "simulation.horizon=%s" % horizon]
     for s in sets:
         cmd += ["--set", s]
-    subprocess.run(cmd, check=True, timeout=600)
+    # From the repository root: relative paths in the YAML (weights_file) are relative to it.
+    subprocess.run(cmd, check=True, timeout=600, cwd=source_dir())
     return out
 
 

@@ -12,6 +12,7 @@ switch: the compensator switches through every configured law by service mid-run
   the one before it the old, and the whole run equals `fel_sim run` of the same YAML with the
   same changes given as scheduled events at those steps.
 """
+import json
 import os
 import sys
 import unittest
@@ -91,6 +92,19 @@ class InvalidRequests(Services):
         if before == "fb_only":
             r = self.save("fb_only.json")
             self.assertFalse(r.success)
+        # Parameter files that do not fit: another format, and a block of the wrong size.
+        pdir = "/tmp/fel_rostest/parameters"
+        os.makedirs(pdir, exist_ok=True)
+        with open(os.path.join(pdir, "not_ours.json"), "w") as f:
+            json.dump({"format": "something/else", "version": 1}, f)
+        with open(os.path.join(pdir, "wrong_size.json"), "w") as f:
+            json.dump({"format": "feedback_error_learning/parameters", "version": 1, "law": before,
+                       "blocks": {"theta": {"rows": 1, "cols": 1, "data": [1.0]}}}, f)
+        for name, text in (("not_ours.json", "format"), ("wrong_size.json", "")):
+            r = self.load(name)
+            print("refused: %s" % r.message, flush=True)
+            self.assertFalse(r.success, r)
+            self.assertIn(text, r.message)
         k = self.ff.last().step
         self.assertEqual(self.ff_law_at(k + 50), before)
         self.compare_offline([])
@@ -104,28 +118,43 @@ class Switching(Services):
             cfg = rospy.get_param(self.ns + "/compensator/laws", {})
             laws = sorted(cfg.keys()) + ["fb_only"]
         self.ff.wait(lambda ms: ms[-1].step >= 200, TIMEOUT, "the run to start")
-        prev = self.ff.last().law
+        first = prev = self.ff.last().law
         events = []
-        for i, law in enumerate(laws):
-            r = self.set_law(law, "", i % 2 == 1)
+        # The first law's learned parameters to a versioned file (a snapshot between two steps).
+        saved = self.save(first + "_snapshot.json")
+        if saved.success:
+            with open(saved.path) as f:
+                j = json.load(f)
+            self.assertEqual((j["format"], j["version"], j["law"]), ("feedback_error_learning/parameters", 1, first))
+            print("saved: %s (%s)" % (saved.path, saved.message), flush=True)
+        # freeze / resume learning and reset the active law, each at its announced step
+        for req, ev in ((lambda: self.set_enabled(False), "learning_enabled: false"),
+                        (lambda: self.set_enabled(True), "learning_enabled: true"),
+                        (lambda: self.reset(), "reset_law: %s" % first)):
+            r = req()
+            self.assertTrue(r.success, r.message)
+            s = int(r.message.rsplit(" ", 1)[1])
+            events.append("{t: %.17g, %s}" % (s * 1e-3, ev))
+            self.ff.wait(lambda ms: ms[-1].step >= s + 200, TIMEOUT, "200 steps after %s" % ev)
+        # switch through the laws; "law:reset" starts it afresh, a law met again resumes its state
+        for entry in laws:
+            law, _, reset = entry.partition(":")
+            r = self.set_law(law, "", reset == "reset")
             self.assertTrue(r.success, r.message)
             s = r.effective_step
             print("switch to %s: %s (effective step %d)" % (law, r.message, s), flush=True)
             self.assertEqual(self.ff_law_at(s), law)
             if s > 0:
                 self.assertEqual(self.ff_law_at(s - 1), prev)
-            events.append("{t: %.17g, law: %s, reset: %s}" % (s * 1e-3, law, "true" if i % 2 == 1 else "false"))
+            events.append("{t: %.17g, law: %s, reset: %s}" % (s * 1e-3, law, "true" if reset == "reset" else "false"))
             prev = law
             self.ff.wait(lambda ms: ms[-1].step >= s + 300, TIMEOUT, "300 steps of %s" % law)
-        # freeze / resume learning and reset, also at their announced steps
-        for req, ev in ((lambda: self.set_enabled(False), "learning_enabled: false"),
-                        (lambda: self.set_enabled(True), "learning_enabled: true"),
-                        (lambda: self.reset(), "reset_law: %s" % prev)):
-            r = req()
+        # Loading the snapshot into the (now inactive) first law is accepted; it is never active
+        # again, so the run still equals the offline one.
+        if saved.success and prev != first:
+            r = self.load(first + "_snapshot.json")
             self.assertTrue(r.success, r.message)
-            s = int(r.message.rsplit(" ", 1)[1])
-            events.append("{t: %.17g, %s}" % (s * 1e-3, ev))
-            self.ff.wait(lambda ms: ms[-1].step >= s + 100, TIMEOUT, "100 steps after %s" % ev)
+            print("loaded: %s" % r.message, flush=True)
         self.compare_offline(events)
 
 

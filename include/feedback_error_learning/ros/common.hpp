@@ -39,6 +39,12 @@ YAML::Node xmlRpcToYaml(XmlRpc::XmlRpcValue& v);
 YAML::Node readExperiment(const ros::NodeHandle& nh, const ros::NodeHandle& pnh,
                           const std::string& own, const std::vector<std::string>& sections);
 
+/// Changes the process's working directory to the launch-level parameter
+/// `graph/working_directory`, if set, so that relative paths in the experiment YAML (e.g. a law's
+/// weights_file) mean what they mean for fel_sim run from the repository root. Called first by
+/// every adapter; in a nodelet manager all nodelets agree on it. @throws std::runtime_error.
+void enterWorkingDirectory(const ros::NodeHandle& nh);
+
 /// Options of the node graph, from simulation.mode, simulation.lockstep, simulation.realtime
 /// and the launch-level `graph/nodes` parameter.
 struct GraphOptions {

@@ -21,6 +21,7 @@
 #include <ros/ros.h>
 
 #include <atomic>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -71,6 +72,7 @@ class PlantNode {
   double diverged_at_ = -1.0;
   std::vector<std::pair<std::string, double>> pending_;
   ros::WallTime t_begin_, t_step_;  // start of the run, publication of y_k
+  std::map<unsigned long long, ros::WallTime> published_;  // realtime: when y_k went out (recent steps)
   // realtime statistics
   feedback_error_learning::FeedbackCommand::ConstPtr latest_;
   Vec u_held_;

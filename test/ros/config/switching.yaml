@@ -18,7 +18,12 @@ feedback_controller:
   K: 20
 compensator:
   prefilter: [1, 4, 4]
-  law: fb_only
+  law: pit_fel
   parameter_dir: /tmp/fel_rostest/parameters
   laws:
     fb_only: {}
+    pit_fel: {alpha: 3.0, f: [1]}
+    vfel: {gain: fixed, alpha: 2.0, f: [1, 7, 12]}
+    # The Morita networks on this loop only to exercise switching (sizes fit: SISO).
+    nn_online: {hidden: 10, eta: 0.004, alpha: 0.001, seed: 1, init_dw_scale: 700.0, input_scaling: normalised}
+    nn_offline: {hidden: 10, input_scaling: normalised, weights_file: data/morita/trained_weights.json}
