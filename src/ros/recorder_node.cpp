@@ -34,6 +34,7 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
   const config::ConfigNode r(root_, "");
   const config::ConfigNode simn = r["simulation"];
   sim_ = config::makeSimulationParams(simn);
+  lockstep_ = GraphOptions::parse(simn, nh_).lockstep();
   decimation_ = simn.get("decimation", 1);
   if (decimation_ < 1) simn["decimation"].fail("must be >= 1");
   const auto plant = config::makePlant(r["plant"]);
@@ -219,7 +220,7 @@ void RecorderNode::assemble(bool give_up) {
     if (!have || (!ff && !fi->second->fb_only_fallback)) {
       // Incomplete. In lockstep nothing is ever lost, so wait; in realtime a step the
       // controller skipped is dropped once later steps are complete or the run ended.
-      const bool later = !fbs_.empty() && fbs_.rbegin()->first > k + 1000;
+      const bool later = !lockstep_ && !fbs_.empty() && fbs_.rbegin()->first > k + 1000;
       if (!(give_up || later)) return;
       if (refs_.empty() && ys_.empty() && fbs_.empty()) return;
       ++skipped_rows_;

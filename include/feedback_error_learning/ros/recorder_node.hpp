@@ -82,6 +82,7 @@ class RecorderNode {
   std::string experiment_, out_dir_, bag_name_;
   std::vector<std::string> topics_;
   bool trace_ = true, exit_when_done_ = true;
+  bool lockstep_ = true;  // lockstep: every message comes, rows are never given up before the end
   int m_ = 1, n_in_ = 1, nx_ = 0, decimation_ = 1;
   int exit_code_ = 0;
 
