@@ -83,6 +83,8 @@ if(TARGET CLI11::CLI11)
   target_link_libraries(fel_sim PRIVATE CLI11::CLI11)
 endif()
 target_compile_options(fel_sim PRIVATE ${FEL_WARNINGS})
+# The thesis tables (random search) for fel_sim's defaults.
+target_compile_definitions(fel_sim PRIVATE FEL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/noguchi")
 set_target_properties(fel_sim PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 # Also at a stable, short path for scripts and tests.
