@@ -341,11 +341,12 @@ Compensator makeCompensator(const ConfigNode& n, const LawContext& ctx_in) {
 
 SimulationParams makeSimulationParams(const ConfigNode& n) {
   n.allowKeys({"Ts", "horizon", "mode", "decimation", "divergence_bound", "events", "metrics",
-               "realtime", "lockstep", "description", "thesis", "save_parameters"});
+               "realtime", "lockstep", "description", "thesis", "save_parameters", "record_history"});
   SimulationParams p;
   p.Ts = n.get("Ts", 1e-3);
   p.horizon = n["horizon"].asDouble();
   p.divergence_bound = n.get("divergence_bound", 1e8);
+  p.record_history = n.get("record_history", true);
   const ConfigNode ev = n.optional("events");
   if (ev.defined()) {
     if (!ev.isSequence()) ev.fail("expected a list of events");
@@ -391,7 +392,7 @@ SimulationParams makeSimulationParams(const ConfigNode& n) {
       s.scale = m.get("scale", 1.0);
       p.metrics.push_back(s);
     }
-  } else {
+  } else if (p.record_history) {
     // Defaults: Noguchi's ||e||_{L2,[0,T]}, the RMS over the last 10 % and the max |e|.
     p.metrics.push_back({"l2_e", MetricSpec::Kind::kL2, "e", -1, 0.0, -1.0, 0.0});
     p.metrics.push_back({"rms_e_last10pct", MetricSpec::Kind::kRms, "e", -1, 0.9 * p.horizon, -1.0, 0.0});

@@ -262,12 +262,9 @@ YAML::Node searchExperimentYaml(const search::RandomPlant& plant, const SearchOp
   sim["Ts"] = o.Ts;
   sim["horizon"] = o.horizon;
   sim["divergence_bound"] = o.divergence_bound;
-  // One cheap engine metric; the search computes its own on w - y while it runs.
-  YAML::Node m;
-  m["name"] = "l2_e";
-  m["kind"] = "l2";
-  m["signal"] = "e";
-  sim["metrics"].push_back(m);
+  // The search computes its figures on w - y while it runs (StreamingMetrics), so the engine
+  // keeps no histories (64 MB per 1000 s run otherwise).
+  sim["record_history"] = false;
   root["simulation"] = sim;
 
   YAML::Node p;

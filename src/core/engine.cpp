@@ -16,6 +16,9 @@ void SimulationParams::validate() const {
   require(horizon > 0.0 && std::isfinite(horizon), "simulation.horizon: must be > 0 [s]");
   require(horizon >= Ts, "simulation.horizon: must be at least one period Ts");
   require(divergence_bound > 0.0, "simulation.divergence_bound: must be > 0");
+  require(record_history || metrics.empty(),
+          "simulation.metrics: need simulation.record_history (the metrics are evaluated on the "
+          "recorded histories)");
   for (size_t i = 0; i < events.size(); ++i)
     require(events[i].t >= 0.0 && std::isfinite(events[i].t),
             "simulation.events[" + std::to_string(i) + "].t: must be >= 0 [s]");
@@ -60,7 +63,7 @@ Simulation::Simulation(SimulationParams p, std::unique_ptr<Plant> plant, Referen
   for (const char* s : kSignals) {
     const std::string name(s);
     const int width = (name == "u_ff" || name == "u_fb" || name == "u") ? plant_->numInputs() : m;
-    hist_.emplace_back(width, p_.Ts, n);
+    hist_.emplace_back(width, p_.Ts, p_.record_history ? n : 0);
   }
 }
 
@@ -105,14 +108,16 @@ bool Simulation::stepOnce() {
   s.u = s.u_fb + s.u_ff;
   s.x = plant_->state();
 
-  hist_[kR].push(s.ref.r);
-  hist_[kW].push(s.w);
-  hist_[kFbRef].push(s.fb_reference);
-  hist_[kUff].push(s.u_ff);
-  hist_[kE].push(s.e);
-  hist_[kUfb].push(s.u_fb);
-  hist_[kU].push(s.u);
-  hist_[kY].push(s.y);
+  if (p_.record_history) {
+    hist_[kR].push(s.ref.r);
+    hist_[kW].push(s.w);
+    hist_[kFbRef].push(s.fb_reference);
+    hist_[kUff].push(s.u_ff);
+    hist_[kE].push(s.e);
+    hist_[kUfb].push(s.u_fb);
+    hist_[kU].push(s.u);
+    hist_[kY].push(s.y);
+  }
 
   const double bound = p_.divergence_bound;
   auto bad = [bound](const Vec& v) { return !v.allFinite() || (v.size() && v.cwiseAbs().maxCoeff() > bound); };

@@ -243,8 +243,11 @@ TEST(RandomSearch, TemplateIsAnExperimentAndFbOnlyRunMatchesEngineMetric) {
   o.method = "fb_only";
   o.horizon = 120.0;
   const RandomPlant p{-20.3120, 34.0915, -11.8931, -73.4252, -12.1593};  // Table 1 No. 1
-  const YAML::Node y = config::searchExperimentYaml(p, o);
+  YAML::Node y = config::searchExperimentYaml(p, o);
   EXPECT_EQ(y["compensator"]["prefilter"].size(), 3u);
+  EXPECT_FALSE(y["simulation"]["record_history"].as<bool>());
+  y["simulation"]["record_history"] = true;  // for the engine's own metric
+  y["simulation"]["metrics"].push_back(YAML::Load("{name: l2_e, kind: l2, signal: e}"));
   config::Experiment ex = config::loadExperiment(y, "t");
   Simulation sim = ex.makeSimulation();
   const auto r = sim.run();
@@ -277,4 +280,19 @@ TEST(RandomSearch, DivergingRunStopsEarlyAndIsMarked) {
   const std::string csv = config::searchResultCsv(runs);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "index,l2_norm,final_rms,max_abs_e,diverged,success,mid_rms,diverged_at,horizon");
+}
+
+// simulation.record_history: false keeps no histories, so metrics cannot be asked for.
+TEST(RandomSearch, RecordHistoryOffRejectsMetrics) {
+  config::SearchOptions o;
+  o.method = "fb_only";
+  YAML::Node y = config::searchExperimentYaml({1.0, 3.0, 2.0, 1.0, 1.0}, o);
+  EXPECT_NO_THROW(config::loadExperiment(y, "ok"));
+  y["simulation"]["metrics"].push_back(YAML::Load("{name: l2_e, kind: l2, signal: e}"));
+  try {
+    config::loadExperiment(y, "bad");
+    ADD_FAILURE() << "no error";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("record_history"), std::string::npos) << e.what();
+  }
 }

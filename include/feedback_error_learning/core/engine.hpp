@@ -51,6 +51,10 @@ struct SimulationParams {
   double Ts = 1e-3;        ///< control period [s]
   double horizon = 10.0;   ///< [s]
   double divergence_bound = 1e8;  ///< |e|, |u| or |y| above this (or NaN/Inf) stops the run
+  /// Keep the per-step signal histories (needed by `metrics` and history()). Long batch runs
+  /// that compute their own figures in the observer (e.g. the random search) turn it off:
+  /// 8 signals x 1e6 steps is 64 MB per 1000 s run at 1 ms.
+  bool record_history = true;
   std::vector<ScheduledEvent> events;
   std::vector<MetricSpec> metrics;
   void validate() const;
