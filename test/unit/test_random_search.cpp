@@ -139,14 +139,17 @@ TEST(RandomSearch, SuccessRule) {
   SuccessRule r;
   RunMetrics m;
   m.l2 = 0.5;
-  m.mid_rms = 1e-3;
-  m.final_rms = 5e-4;
+  m.mid_rms = 1e-2;
+  m.final_rms = 5e-3;
   EXPECT_TRUE(r.succeeded(m));
-  m.final_rms = 0.95e-3;  // not decreasing enough
+  m.final_rms = 0.95e-2;  // not decreasing enough
   EXPECT_FALSE(r.succeeded(m));
-  m.final_rms = 5e-7;     // below the floor: converged, no decrease needed
-  m.mid_rms = 5e-7;
+  m.final_rms = 5e-4;     // below the floor: converged, no decrease needed
+  m.mid_rms = 4e-4;
   EXPECT_TRUE(r.succeeded(m));
+  r.floor = 1e-6;         // the stricter reading: then it must still decrease
+  EXPECT_FALSE(r.succeeded(m));
+  r = SuccessRule();
   m.final_rms = 2e-2;     // too large
   m.mid_rms = 1.0;
   EXPECT_FALSE(r.succeeded(m));

@@ -85,15 +85,22 @@ struct RunMetrics {
   bool diverged = false;    ///< stopped at the divergence bound (or NaN)
 };
 
-/// The success rule (our reading of the thesis's "learning succeeds", e -> 0): no blow-up, the
-/// RMS of e over the last `window` seconds below `rms_max`, and still decreasing,
-/// final_rms <= ratio * mid_rms, unless final_rms is already below `floor`.
-/// For T = 1000 s the comparison window is [450, 500] s.
+/// The success rule (our reading of the thesis's "learning succeeds", e -> 0, judged there by
+/// eye on plots of e(t) for a unit-amplitude sine): no blow-up, the RMS of e over the last
+/// `window` seconds below `rms_max` (1 % of the reference amplitude), and still decreasing,
+/// final_rms <= ratio * mid_rms, unless final_rms is already below `floor` (0.1 % of the
+/// amplitude: invisible on such a plot). For T = 1000 s the comparison window is [450, 500] s.
+///
+/// Why the floor is 1e-3 and not 1e-6: with the 1 ms sampled-data loop, the Ch. 4 law
+/// (pit_fel_improved, variable gain) settles on a residual RMS of 3e-5 .. 2e-3 that no longer
+/// decreases and halves when Ts is halved (a discretization floor, measured; README); the
+/// continuous-time thesis has no such floor. The Ch. 3 law decays to 1e-14 and VFEL keeps
+/// decreasing (RMS ~ 1/t), so the floor decides only Ch. 4 runs.
 struct SuccessRule {
   double window = 50.0;   ///< [s]
   double rms_max = 1e-2;
   double ratio = 0.9;
-  double floor = 1e-6;
+  double floor = 1e-3;
   void validate() const;  ///< window > 0, rms_max > 0, 0 < ratio, floor >= 0
   bool succeeded(const RunMetrics& m) const;
   /// One-line description for reports.
