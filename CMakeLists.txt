@@ -128,6 +128,7 @@ foreach(src ${FEL_BENCH_SRC})
   add_executable(${b} ${src})
   target_link_libraries(${b} PRIVATE ${PROJECT_NAME}_config)
   target_compile_options(${b} PRIVATE ${FEL_WARNINGS})
+  target_compile_definitions(${b} PRIVATE FEL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endforeach()
 
 # ---------------------------------------------------------------------------------------------
