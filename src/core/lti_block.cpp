@@ -20,17 +20,24 @@ LtiBlock::LtiBlock(const StateSpace& ss, double Ts, Hold hold) : ss_(ss), hold_(
   tmp_ = Vec::Zero(ss.numStates());
 }
 
+namespace {
+// The size checks run every step: build the message only when one fails (a require() with a
+// concatenated message allocates on every call).
+[[noreturn]] void badInputSize(Eigen::Index got, int expected) {
+  throw Error("LTI block: input has size " + std::to_string(got) + ", expected " +
+              std::to_string(expected));
+}
+}  // namespace
+
 Vec LtiBlock::output(const Vec& u) const {
-  require(u.size() == numInputs(), "LTI block: input has size " + std::to_string(u.size()) +
-                                       ", expected " + std::to_string(numInputs()));
+  if (u.size() != numInputs()) badInputSize(u.size(), numInputs());
   // FOH before the first step: xi_0 = -G2 u_0, so that the continuous state starts at x = 0.
   if (hold_ == Hold::kFoh && fresh_) return d_.C * Vec(-g2_ * u) + d_.D * u;
   return d_.C * x_ + d_.D * u;
 }
 
 void LtiBlock::step(const Vec& u) {
-  require(u.size() == numInputs(), "LTI block: input has size " + std::to_string(u.size()) +
-                                       ", expected " + std::to_string(numInputs()));
+  if (u.size() != numInputs()) badInputSize(u.size(), numInputs());
   if (hold_ == Hold::kFoh && fresh_) x_ = -g2_ * u;
   fresh_ = false;
   tmp_.noalias() = d_.Ad * x_;

@@ -24,8 +24,9 @@ void OdePlant::setState(const Vec& x) {
 }
 
 void OdePlant::step(const Vec& u, double Ts) {
-  require(u.size() == numInputs(), "plant input has size " + std::to_string(u.size()) +
-                                       ", expected " + std::to_string(numInputs()));
+  if (u.size() != numInputs())  // checked every step: no message unless it fails
+    throw Error("plant input has size " + std::to_string(u.size()) + ", expected " +
+                std::to_string(numInputs()));
   require(Ts > 0.0, "plant step: Ts must be > 0");
   const double h = Ts / substeps_;
   const double t0 = t_;
@@ -74,8 +75,9 @@ void LtiPlant::step(const Vec& u, double Ts) {
     OdePlant::step(u, Ts);
     return;
   }
-  require(u.size() == numInputs(), "plant input has size " + std::to_string(u.size()) +
-                                       ", expected " + std::to_string(numInputs()));
+  if (u.size() != numInputs())  // checked every step: no message unless it fails
+    throw Error("plant input has size " + std::to_string(u.size()) + ", expected " +
+                std::to_string(numInputs()));
   if (zoh_.Ts != Ts) zoh_ = discretizeZoh(p_.ss, Ts);
   // The disturbance is held at its value at the start of the period (ZOH), like u.
   const Vec d = disturbance(t_);
