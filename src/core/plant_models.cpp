@@ -55,6 +55,17 @@ Vec plus(const Vec& u, const Vec& d) {
   return u + d;
 }
 
+
+// The coupled carts and the two-inertia system share the parameters m1, m2, k, d of one
+// mass-spring-damper pair; one accessor serves both (returns nullptr for another name).
+template <typename P>
+auto pairField(P& p, const std::string& name) -> decltype(&p.m1) {
+  if (name == "m1") return &p.m1;
+  if (name == "m2") return &p.m2;
+  if (name == "k") return &p.k;
+  if (name == "d") return &p.d;
+  return nullptr;
+}
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -173,22 +184,18 @@ Vec CoupledCartsPlant::outputRate() const {
 
 void CoupledCartsPlant::setParameter(const std::string& name, double value) {
   Params q = p_;
-  if (name == "m1") q.m1 = value;
-  else if (name == "m2") q.m2 = value;
-  else if (name == "k") q.k = value;
-  else if (name == "d") q.d = value;
-  else unknownParameter(type(), name, parameterNames());
+  double* field = pairField(q, name);
+  if (!field) unknownParameter(type(), name, parameterNames());
+  *field = value;
   q.validate();
   p_ = q;
   setModel(modelOf(p_));
 }
 
 double CoupledCartsPlant::parameter(const std::string& name) const {
-  if (name == "m1") return p_.m1;
-  if (name == "m2") return p_.m2;
-  if (name == "k") return p_.k;
-  if (name == "d") return p_.d;
-  unknownParameter(type(), name, parameterNames());
+  const double* field = pairField(p_, name);
+  if (!field) unknownParameter(type(), name, parameterNames());
+  return *field;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -227,22 +234,18 @@ Vec TwoInertiaPlant::outputRate() const {
 
 void TwoInertiaPlant::setParameter(const std::string& name, double value) {
   Params q = p_;
-  if (name == "m1") q.m1 = value;
-  else if (name == "m2") q.m2 = value;
-  else if (name == "k") q.k = value;
-  else if (name == "d") q.d = value;
-  else unknownParameter(type(), name, parameterNames());
+  double* field = pairField(q, name);
+  if (!field) unknownParameter(type(), name, parameterNames());
+  *field = value;
   q.validate();
   p_ = q;
   setModel(modelOf(p_));
 }
 
 double TwoInertiaPlant::parameter(const std::string& name) const {
-  if (name == "m1") return p_.m1;
-  if (name == "m2") return p_.m2;
-  if (name == "k") return p_.k;
-  if (name == "d") return p_.d;
-  unknownParameter(type(), name, parameterNames());
+  const double* field = pairField(p_, name);
+  if (!field) unknownParameter(type(), name, parameterNames());
+  return *field;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -294,3 +294,30 @@ TEST(PlantClock, TimeIsExactlyKTs) {
     EXPECT_NEAR(car.time(), 0.01 + k * 1e-4, 1e-15);
   }
 }
+
+// Run-time parameters m1, m2, k, d of the coupled carts (Noguchi §6.2) and the two-inertia
+// system (textbook §1.3): set, read back, change the model, reject bad names and values
+// without changing anything.
+TEST(PlantParameters, MassSpringPairParametersOfCartsAndTwoInertia) {
+  CoupledCartsPlant carts(CoupledCartsPlant::Params{});
+  TwoInertiaPlant two(TwoInertiaPlant::Params{});
+  for (Plant* p : {static_cast<Plant*>(&carts), static_cast<Plant*>(&two)}) {
+    for (const char* name : {"m1", "m2", "k", "d"}) {
+      const double before = p->parameter(name);
+      p->setParameter(name, before * 2.0 + 0.1);
+      EXPECT_DOUBLE_EQ(p->parameter(name), before * 2.0 + 0.1) << p->type() << "." << name;
+    }
+    EXPECT_THROW(p->setParameter("mass", 1.0), Error) << p->type();
+    EXPECT_THROW(p->parameter("mass"), Error) << p->type();
+    const double m1 = p->parameter("m1");
+    EXPECT_THROW(p->setParameter("m1", -1.0), Error) << p->type();
+    EXPECT_DOUBLE_EQ(p->parameter("m1"), m1) << p->type() << ": a refused value changed the plant";
+  }
+  // The model follows the parameter: doubling k on the carts changes the state matrix.
+  CoupledCartsPlant a(CoupledCartsPlant::Params{});
+  CoupledCartsPlant b(CoupledCartsPlant::Params{});
+  b.setParameter("k", 2.0 * b.parameter("k"));
+  const Vec u = Vec::Ones(2);
+  for (int i = 0; i < 100; ++i) { a.step(u, 1e-3); b.step(u, 1e-3); }
+  EXPECT_GT((a.state() - b.state()).norm(), 1e-9);
+}
