@@ -13,6 +13,7 @@
 //   theta0:  Theta(0): a matrix (m x kappa) or a number filling it
 //   rho_bar: vfel: highest derivative of w fed forward (default: max prefilter degree)
 //   block_b: pit_fel_improved: simulate the Block B test loop of Fig. 82
+//   regressor_hold: foh | zoh (error-model laws: how y is held in the regressor; default foh)
 #include <vector>
 
 #include "feedback_error_learning/config/factory.hpp"
@@ -47,6 +48,12 @@ LinearFelParams parseCommon(const ConfigNode& n, const std::vector<std::string>&
     if (p.rho_bar < 0) n["rho_bar"].fail("must be >= 0");
   }
   p.block_b = n.get("block_b", false);
+  if (n.has("regressor_hold")) {
+    const std::string h = n["regressor_hold"].asString();
+    if (h == "foh") p.regressor_hold = LinearFelParams::Hold::kFoh;
+    else if (h == "zoh") p.regressor_hold = LinearFelParams::Hold::kZoh;
+    else n["regressor_hold"].fail("must be foh or zoh, got '" + h + "'");
+  }
   return p;
 }
 
@@ -62,7 +69,7 @@ std::unique_ptr<LearningLaw> makeGradient(const ConfigNode& n, const LawContext&
 }
 
 std::unique_ptr<LearningLaw> makeMuramatsu(const ConfigNode& n, const LawContext& c) {
-  const auto p = parseCommon(n, {"gain", "alpha", "f", "nu", "ell", "theta0"});
+  const auto p = parseCommon(n, {"gain", "alpha", "f", "nu", "ell", "theta0", "regressor_hold"});
   if (p.gain != GainType::kFixed) n["gain"].fail("Muramatsu–Watanabe (9) is simulated with a fixed gain only");
   if (!n.has("alpha")) n.fail("missing 'alpha'");
   return std::make_unique<FelMuramatsuLaw>(p, pre(c), c.inputs, c.Ts);
@@ -75,13 +82,13 @@ std::unique_ptr<LearningLaw> makePit(const ConfigNode& n, const LawContext& c) {
 }
 
 std::unique_ptr<LearningLaw> makePitImproved(const ConfigNode& n, const LawContext& c) {
-  const auto p = parseCommon(n, {"gain", "alpha", "sigma", "lambda", "f", "nu", "ell", "theta0", "block_b"});
+  const auto p = parseCommon(n, {"gain", "alpha", "sigma", "lambda", "f", "nu", "ell", "theta0", "block_b", "regressor_hold"});
   if (p.gain == GainType::kFixed && !n.has("alpha")) n.fail("missing 'alpha' (gain: fixed)");
   return std::make_unique<PitFelImprovedLaw>(p, pre(c), c.inputs, c.Ts, c.plant, c.controller);
 }
 
 std::unique_ptr<LearningLaw> makeVfel(const ConfigNode& n, const LawContext& c) {
-  const auto p = parseCommon(n, {"gain", "alpha", "sigma", "lambda", "f", "nu", "ell", "theta0", "rho_bar"});
+  const auto p = parseCommon(n, {"gain", "alpha", "sigma", "lambda", "f", "nu", "ell", "theta0", "rho_bar", "regressor_hold"});
   if (p.gain == GainType::kFixed && !n.has("alpha")) n.fail("missing 'alpha' (gain: fixed)");
   return std::make_unique<VfelLaw>(p, pre(c), c.inputs, c.Ts);
 }

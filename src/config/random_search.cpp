@@ -218,6 +218,10 @@ void SearchOptions::validate() const {
   if (!ell.empty() && ell != "L" && ell != "monic" && ell != "default")
     throw ConfigError("--ell", "unknown '" + ell + "' (expected L, monic or default)");
   if (rho_bar < 0) throw ConfigError("--rho-bar", "must be >= 0");
+  if (!regressor_hold.empty() && regressor_hold != "foh" && regressor_hold != "zoh")
+    throw ConfigError("--regressor-hold", "unknown '" + regressor_hold + "' (expected foh or zoh)");
+  if (kfb_hold != "foh" && kfb_hold != "zoh")
+    throw ConfigError("--kfb-hold", "unknown '" + kfb_hold + "' (expected foh or zoh)");
   if (!theta0.empty() && theta0 != "zero" && theta0 != "H1")
     throw ConfigError("--theta0", "unknown '" + theta0 + "' (expected zero or H1)");
   try {
@@ -228,6 +232,11 @@ void SearchOptions::validate() const {
   if (horizon / 2.0 - rule.window < 0.0)
     throw ConfigError("--horizon", "must be at least twice the success window (" +
                                        std::to_string(rule.window) + " s)");
+}
+
+std::string SearchOptions::regressorHold() const {
+  if (!regressor_hold.empty()) return regressor_hold;
+  return "zoh";
 }
 
 std::string SearchOptions::gainType() const {
@@ -281,6 +290,7 @@ YAML::Node searchExperimentYaml(const search::RandomPlant& plant, const SearchOp
   YAML::Node k;
   k["type"] = "tf";
   k["K"] = tfYaml(o.K);
+  k["discretization"] = o.kfb_hold;
   root["feedback_controller"] = k;
 
   YAML::Node c;
@@ -301,6 +311,8 @@ YAML::Node searchExperimentYaml(const search::RandomPlant& plant, const SearchOp
       if (ell == "monic") law["ell"] = polyYaml(o.L.monic());
     }
     if (o.method == "vfel") law["rho_bar"] = o.rho_bar;
+    if (o.method == "pit_fel_improved" || o.method == "vfel")
+      law["regressor_hold"] = o.regressorHold();
     if (!o.theta0.empty()) {
       int cols = 0, h = 0;
       thetaLayout(o, cols, h);

@@ -139,25 +139,25 @@ TEST(NoguchiRandomSearch, Sec3_5_PitFel_FailuresExactlyThePrintedOnes_L2Within5P
   EXPECT_EQ(a.ours_failed, (std::vector<int>{19, 20, 25, 29, 39, 46}));
   EXPECT_EQ(a.ours_success, 44);
   EXPECT_GE(a.within5, 40);
-  EXPECT_NEAR(a.median_ratio, 1.0, 0.05);
+  EXPECT_NEAR(a.median_ratio, 1.0, 0.02);
 }
 
 // Sec. 4.6, Tables 8-9: at least 40 of the 44 printed successes succeed with L2 within 5 %;
 // the printed failures No. 5, 19, 23, 29 fail; No. 34 and 46 are reported.
-// What we find (README): No. 5 and 19 fail as printed; No. 23 converges after a transient
-// far larger than the printed one (L2 > 100 vs 12.35) and counts as a success by our rule;
-// printed success No. 26 diverges through the f/G(t) loop of Note 4.2. No. 25 and 29 end near
-// the 1e-3 floor of the rule (their verdict changed with the law's regressor discretization).
+// What we find (README): 45/50, failures {5, 19, 29, 34, 46}; No. 5, 19, 29 fail as printed;
+// No. 23 (printed failure, 12.35) converges after a transient far larger than the printed
+// one (L2 > 100) and so counts as a success by our rule: the one plant of the chapter whose
+// verdict differs.
 TEST(NoguchiRandomSearch, Sec4_6_PitFelImproved_PrintedSuccessesAndFailures) {
   REQUIRE_LAWS();
   const auto a = report(4);
   const auto& runs = allRuns().table.at(4);
   EXPECT_GE(a.within5, 40);
-  for (int no : {5, 19}) EXPECT_FALSE(byNumber(runs, no).success) << "No. " << no;
+  EXPECT_NEAR(a.median_ratio, 1.0, 0.02);
+  for (int no : {5, 19, 29}) EXPECT_FALSE(byNumber(runs, no).success) << "No. " << no;
   EXPECT_TRUE(byNumber(runs, 23).success) << "No. 23 (printed failure): see README";
   EXPECT_GT(byNumber(runs, 23).metrics.l2, 100.0) << "the large transient of No. 23";
-  EXPECT_TRUE(byNumber(runs, 26).metrics.diverged) << "No. 26 (printed success): see README";
-  EXPECT_EQ(a.ours_success, 44);
+  EXPECT_EQ(a.ours_failed, (std::vector<int>{5, 19, 29, 34, 46}));
 }
 
 // Sec. 4.6: No. 34 and 46 (printed L2 859.09 and 259708) have the fastest loop poles of all
@@ -181,18 +181,13 @@ TEST(NoguchiRandomSearch, Sec4_6_No34And46_DivergeAlsoWithFeedbackOnly) {
 }
 
 // Sec. 5.7, Tables 12-13: 49/50 succeed over 1000 s and No. 8 is the failure; the L2
-// agreement is reported (distribution of ours / printed).
-// What we find (README): no run diverges, and No. 8 is the one run that has not converged
-// (final RMS 0.13, ten times any other); the 49 others end below 2e-2. With the current
-// regressor discretization of the law (first-order hold of y) 24 of them settle on a residual
-// of 1e-3 .. 5e-3 that no longer decreases, so our rule counts fewer successes than 49; with
-// the earlier zero-order-hold regressor all 49 kept decreasing (RMS ~ 1/t) and the rule gave
-// exactly 49/50 with No. 8.
+// agreement is reported (distribution of ours / printed). No run diverges, and No. 8 is the one
+// run that has not converged (its final RMS is several times any other's).
 TEST(NoguchiRandomSearch, Sec5_7_Vfel_49of50_No8TheFailure) {
   REQUIRE_LAWS();
   const auto a = report(5);
   const auto& runs = allRuns().table.at(5);
-  EXPECT_FALSE(byNumber(runs, 8).success);
+  EXPECT_EQ(a.ours_failed, (std::vector<int>{8}));
   double worst_other = 0.0;
   for (const auto& r : runs) {
     EXPECT_FALSE(r.metrics.diverged) << "No. " << r.number;
@@ -232,9 +227,9 @@ TEST(NoguchiRandomSearch, Table5_RetunedCh3FailuresConvergeOver5000s) {
 // Sec. 4.6: re-tuning only K_fb to (s^2 + s + 1)/(s^2 + 3s + 3) gives e -> 0 within 5000 s
 // for all six failures. What we find (README): none diverges (not even No. 46, whose plain
 // loop P K_fb is unstable); No. 19, 23, 34, 46 pass our rule; No. 5 and 29 settle at a
-// residual RMS of 1.1e-3 and 2.9e-3 that halves when Ts is halved (5.6e-4, 1.5e-3 at
-// Ts = 0.5 ms, measured with fel_sim): the sampled-data floor of the Ch. 4 law, above our
-// 1e-3 floor, so they count as failures at Ts = 1 ms.
+// residual RMS of about 1e-3 and 3.4e-3 that stops decreasing: the sampled-data floor of the
+// Ch. 4 law, above our 1e-3 floor, so they count as failures at Ts = 1 ms. The next test
+// shows that it is a floor of the discretization.
 TEST(NoguchiRandomSearch, Sec4_6_RetunedKfbCh4FailuresConvergeOver5000s) {
   REQUIRE_LAWS();
   const auto& r = allRuns().retuned.at(4);
@@ -246,4 +241,33 @@ TEST(NoguchiRandomSearch, Sec4_6_RetunedKfbCh4FailuresConvergeOver5000s) {
     EXPECT_LT(x.metrics.final_rms, 5e-3) << "No. " << x.number;
   }
   EXPECT_EQ(failedSet(r), (std::vector<int>{5, 29}));
+}
+
+// The reason No. 5 and 29 of the Sec. 4.6 re-tuned runs do not pass: their residual is
+// O(Ts) (it falls by about half when Ts is halved), i.e. the sample-and-hold floor of the
+// discrete-time loop, absent in the thesis's continuous-time simulation.
+TEST(NoguchiRandomSearch, Sec4_6_RetunedNo5And29_ResidualHalvesWithTs) {
+  REQUIRE_LAWS();
+  const auto plants = config::readPlantCsv(kData + "/random_search_ch4_plants.csv");
+  const auto& r1 = allRuns().retuned.at(4);
+  std::vector<config::SearchJob> jobs;
+  for (const auto& rt : config::readRetuned(kData + "/retuned.csv")) {
+    if (rt.chapter != 4 || (rt.number != 5 && rt.number != 29)) continue;
+    config::SearchOptions o;
+    o.method = "pit_fel_improved";
+    o.K = TransferFunction(rt.K_num, rt.K_den);
+    o.horizon = rt.horizon;
+    o.Ts = 0.5e-3;
+    jobs.push_back({rt.number, plants[static_cast<size_t>(rt.number - 1)], o});
+  }
+  ASSERT_EQ(jobs.size(), 2u);
+  const auto r2 = config::runSearch(jobs, 0);
+  for (const auto& x : r2) {
+    const double at1 = byNumber(r1, x.number).metrics.final_rms;
+    std::printf("[ Sec. 4.6 ] No. %d: final RMS %.3g at Ts = 1 ms, %.3g at 0.5 ms (ratio %.2f)\n",
+                x.number, at1, x.metrics.final_rms, x.metrics.final_rms / at1);
+    EXPECT_FALSE(x.metrics.diverged);
+    EXPECT_GT(x.metrics.final_rms / at1, 0.35) << "No. " << x.number;
+    EXPECT_LT(x.metrics.final_rms / at1, 0.65) << "No. " << x.number;
+  }
 }

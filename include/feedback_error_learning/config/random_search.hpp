@@ -76,10 +76,18 @@ struct SearchOptions {
   /// Theta(0): "zero" (all 0) or "H1" (H = 1, rest 0; VFEL needs it to start learning);
   /// empty = law default (pit_fel, pit_fel_improved: zero; vfel: H1).
   std::string theta0;
+  /// pit_fel_improved / vfel regressor hold of y: "foh" | "zoh"; empty = the search default
+  /// (zoh; README "Random-plant search").
+  std::string regressor_hold;
+  /// Discretization of K_fb (the tf controller's 'discretization'): "foh" (default: the
+  /// triangle hold, closest to the thesis's continuous-time K_fb) | "zoh".
+  std::string kfb_hold = "foh";
   search::SuccessRule rule;
   void validate() const;
   /// The gain type actually used.
   std::string gainType() const;
+  /// The regressor hold actually used (pit_fel_improved, vfel).
+  std::string regressorHold() const;
 };
 
 /// The experiment YAML of one plant (the same schema as config/experiments/*.yaml).

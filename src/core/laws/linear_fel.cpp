@@ -101,6 +101,15 @@ void LinearFelLaw::resetGain() {
   }
   A_ = Mat::Identity(k, k) / p_.sigma;
   B_ = theta_init_ / p_.sigma;
+  P_ = Mat::Identity(k, k) * p_.sigma;
+  since_resync_ = 0;
+}
+
+void LinearFelLaw::resyncGain() {
+  const Eigen::LDLT<Mat> ldlt(A_);
+  P_ = ldlt.solve(Mat::Identity(A_.rows(), A_.cols()));
+  theta_ = ldlt.solve(B_.transpose()).transpose();
+  since_resync_ = 0;
 }
 
 void LinearFelLaw::setRegressor(const TfMatrix& tf) {
@@ -117,22 +126,28 @@ void LinearFelLaw::setRegressor(const TfMatrix& tf) {
   reg_.B0 = E.block(0, n, n, p);
   reg_.B1 = E.block(0, n + p, n, p) / Ts_;
   reg_.B1.rightCols(p - m_).setZero();  // u / u~ columns: held exactly (ZOH)
+  if (p_.regressor_hold == LinearFelParams::Hold::kZoh) reg_.B1.setZero();  // y held too
+  reg_.foh = p_.regressor_hold == LinearFelParams::Hold::kFoh && reg_.B1.size() > 0;
+  reg_.Bp = reg_.B0 - reg_.B1;
   reg_.C = ss.C;
   reg_.D = ss.D;
   reg_.reset();
 }
 
-Vec LinearFelLaw::advanceRegressor(const Vec& v) {
+const Vec& LinearFelLaw::advanceRegressor(const Vec& v) {
   require(v.size() == reg_.inputs(), "regressor: input has the wrong size");
   if (reg_.has_prev) {
-    Vec x = reg_.Ad * reg_.x;
-    x.noalias() += reg_.B0 * reg_.prev;
-    x.noalias() += reg_.B1 * (v - reg_.prev);
-    reg_.x = x;
+    // x_k = Ad x_{k-1} + B0 v_{k-1} + B1 (v_k - v_{k-1}) = Ad x + (B0 - B1) v_{k-1} + B1 v_k
+    reg_.tmp.noalias() = reg_.Ad * reg_.x;
+    reg_.tmp.noalias() += reg_.Bp * reg_.prev;
+    if (reg_.foh) reg_.tmp.noalias() += reg_.B1 * v;
+    reg_.x.swap(reg_.tmp);
   }
   reg_.prev = v;
   reg_.has_prev = true;
-  return reg_.C * reg_.x + reg_.D * v;
+  reg_.out.noalias() = reg_.C * reg_.x;
+  reg_.out.noalias() += reg_.D * v;
+  return reg_.out;
 }
 
 void LinearFelLaw::driveV1ThroughPrefilter() {
@@ -165,11 +180,10 @@ void LinearFelLaw::driveV1ThroughPrefilter() {
   v1_states_ = a;
 }
 
-Vec LinearFelLaw::v1State() const {
-  if (nu_ == 0) return Vec();
-  return v1_states_ > 0 ? Vec(v1_.state().head(v1_states_)) : v1_.state();
+Eigen::VectorBlock<const Vec> LinearFelLaw::v1State() const {
+  const Vec& x = v1_.state();
+  return x.head(v1_states_ > 0 ? v1_states_ : x.size());
 }
-Vec LinearFelLaw::v2State() const { return nu_ > 0 ? v2_.state() : Vec(); }
 void LinearFelLaw::stepV1(const Vec& in) { if (nu_ > 0) v1_.step(in); }
 void LinearFelLaw::stepV2(const Vec& in) { if (nu_ > 0) v2_.step(in); }
 
@@ -198,16 +212,18 @@ void LinearFelLaw::gradientStep(const Vec& teach, const Vec& xi, double Ts) {
   ++updates_;
 }
 
-void LinearFelLaw::errorModelStep(const Vec& target, const Vec& xit, double Ts) {
-  const Vec eps = target - theta_ * xit;
-  last_eps_ = eps.norm();
+void LinearFelLaw::errorModelStep(const Eigen::Ref<const Vec>& target, const Eigen::Ref<const Vec>& xit,
+                                  double Ts) {
+  eps_ = target;
+  eps_.noalias() -= theta_ * xit;
+  last_eps_ = eps_.norm();
   if (!learning_enabled_) return;
   ++updates_;
   if (p_.gain == GainType::kFixed) {
     // Exact over the period with xi~ held: along xi~, eps decays as exp(-alpha |xi~|^2 t).
     const double n2 = xit.squaredNorm();
     const double g = n2 > 1e-300 ? -std::expm1(-p_.alpha * n2 * Ts) / n2 : p_.alpha * Ts;
-    theta_.noalias() += g * eps * xit.transpose();
+    theta_.noalias() += (g * eps_) * xit.transpose();
     return;
   }
   double a = 1.0, wgt = Ts;
@@ -215,12 +231,26 @@ void LinearFelLaw::errorModelStep(const Vec& target, const Vec& xit, double Ts) 
     a = std::exp(-p_.lambda * Ts);
     wgt = -std::expm1(-p_.lambda * Ts) / p_.lambda;
   }
-  A_ = a * A_;
-  A_.noalias() += wgt * xit * xit.transpose();
-  B_ = a * B_;
-  B_.noalias() += wgt * target * xit.transpose();
-  // Theta = B A^{-1}; A is symmetric positive definite (sigma^-1 I + Gram), so LDLT.
-  theta_ = A_.ldlt().solve(B_.transpose()).transpose();
+  // Information form (exactly (72)-(73)): A <- a A + w xi~ xi~^T, B <- a B + w t xi~^T.
+  if (a != 1.0) {
+    A_ *= a;
+    B_ *= a;
+  }
+  A_.noalias() += (wgt * xit) * xit.transpose();
+  B_.noalias() += (wgt * target) * xit.transpose();
+  if (++since_resync_ >= kResyncSteps) {
+    // Theta = B A^{-1}; A is symmetric positive definite (sigma^-1 I + Gram), so LDLT.
+    resyncGain();
+    return;
+  }
+  // Sherman–Morrison: with c = w / a, P_{k+1} = (P - c g g^T / (1 + c xi~^T g)) / a, g = P xi~,
+  // and P_{k+1} xi~ = g / (a (1 + c xi~^T g)); Theta_{k+1} = Theta_k + w eps xi~^T P_{k+1}.
+  g_.noalias() = P_ * xit;
+  const double c = wgt / a;
+  const double d = 1.0 + c * xit.dot(g_);
+  P_.noalias() -= ((c / d) * g_) * g_.transpose();
+  if (a != 1.0) P_ /= a;
+  theta_.noalias() += ((wgt / (a * d)) * eps_) * g_.transpose();
 }
 
 LawStatus LinearFelLaw::status() const {
@@ -268,11 +298,14 @@ void LinearFelLaw::setParameters(const std::map<std::string, Mat>& p) {
   if (hasA) {
     A_ = p.at("A");
     B_ = p.at("B");
-    theta_ = A_.ldlt().solve(B_.transpose()).transpose();
+    resyncGain();
   }
   if (p.count("theta")) {
     theta_ = p.at("theta");
-    if (p_.gain != GainType::kFixed) B_ = theta_ * A_;  // keep Theta = B A^{-1}
+    if (p_.gain != GainType::kFixed) {
+      B_ = theta_ * A_;  // keep Theta = B A^{-1}
+      resyncGain();
+    }
   }
 }
 
@@ -392,22 +425,20 @@ FelGradientLaw::FelGradientLaw(LinearFelParams p, const Prefilter::Params& pre, 
   initTheta(Mat::Zero(m_, 2 * m_ * nu_ + m_));
 }
 
-Vec FelGradientLaw::regressor(const LawInput& in) const {
-  Vec xi(theta_.cols());
+void FelGradientLaw::fillRegressor(const LawInput& in, Vec& xi) const {
   xi << v1State(), v2State(), in.r;
-  return xi;
 }
 
 LawOutput FelGradientLaw::output(const LawInput& in) const {
   LawOutput o;
   o.fb_reference = in.w;
   if (in.w_derivs.rows() > 1) o.fb_reference_dot = in.w_derivs.row(1).transpose();
-  o.u_ff = theta_ * regressor(in);
+  o.u_ff.noalias() = theta_ * regressorBuffer(in);
   return o;
 }
 
 void FelGradientLaw::update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) {
-  const Vec xi = regressor(in);
+  const Vec& xi = regressorBuffer(in);
   gradientStep(fb.u_fb, xi, Ts);
   stepV1(in.r);
   stepV2(out.u_ff);
@@ -469,24 +500,22 @@ FelMuramatsuLaw::FelMuramatsuLaw(LinearFelParams p, const Prefilter::Params& pre
   initTheta(Mat::Zero(1, k));
 }
 
-Vec FelMuramatsuLaw::regressor(const LawInput& in) const {
-  Vec xi(theta_.cols());
+void FelMuramatsuLaw::fillRegressor(const LawInput& in, Vec& xi) const {
   xi << v1State(), v2State(), in.r;
-  return xi;
 }
 
 LawOutput FelMuramatsuLaw::output(const LawInput& in) const {
   LawOutput o;
   o.fb_reference = in.w;
   if (in.w_derivs.rows() > 1) o.fb_reference_dot = in.w_derivs.row(1).transpose();
-  o.u_ff = theta_ * regressor(in);
+  o.u_ff.noalias() = theta_ * regressorBuffer(in);
   return o;
 }
 
 void FelMuramatsuLaw::update(const LawInput& in, const LawOutput&, const LawFeedback& fb, double Ts) {
-  Vec yu(2);
-  yu << fb.y, fb.u;
-  const Vec ro = advanceRegressor(yu);
+  yu_.resize(2);
+  yu_ << fb.y, fb.u;
+  const Vec& ro = advanceRegressor(yu_);
   const int k = static_cast<int>(theta_.cols());
   errorModelStep(ro.tail(1), ro.head(k), Ts);
   stepV1(in.r);
@@ -533,28 +562,26 @@ PitFelLaw::PitFelLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs
   driveV1ThroughPrefilter();
 }
 
-Vec PitFelLaw::regressor(const LawInput& in) const {
-  Vec xi(theta_.cols());
+void PitFelLaw::fillRegressor(const LawInput& in, Vec& xi) const {
   xi << v1State(), v2State(), in.r, in.xi_w;
-  return xi;
 }
 
 LawOutput PitFelLaw::output(const LawInput& in) const {
   LawOutput o;
   o.fb_reference = in.w;
   if (in.w_derivs.rows() > 1) o.fb_reference_dot = in.w_derivs.row(1).transpose();
-  o.u_ff = theta_ * regressor(in);
+  o.u_ff.noalias() = theta_ * regressorBuffer(in);
   return o;
 }
 
 void PitFelLaw::update(const LawInput& in, const LawOutput&, const LawFeedback& fb, double Ts) {
-  const Vec xi = regressor(in);
+  const Vec& xi = regressorBuffer(in);
   const int a = m_ * nu_;
   // u_g = F xi_f + G xi_g with Theta_k (the internal loop of (31), not the plant input).
-  const Vec ug = nu_ > 0 ? Vec(theta_.leftCols(2 * a) * xi.head(2 * a)) : Vec();
+  if (nu_ > 0) ug_.noalias() = theta_.leftCols(2 * a) * xi.head(2 * a);
   gradientStep(fb.u_fb, xi, Ts);
   stepV1(in.r);
-  stepV2(ug);
+  stepV2(ug_);
 }
 
 std::vector<std::string> PitFelLaw::columnLabels() const {
@@ -666,17 +693,15 @@ PitFelImprovedLaw::PitFelImprovedLaw(const PitFelImprovedLaw& o)
       bb_g_(o.bb_g_),
       bb_peak_(o.bb_peak_) {}
 
-Vec PitFelImprovedLaw::regressor(const LawInput& in) const {
-  Vec xi(theta_.cols());
+void PitFelImprovedLaw::fillRegressor(const LawInput& in, Vec& xi) const {
   xi << v1State(), in.xi_w, v2State(), in.r;
-  return xi;
 }
 
 LawOutput PitFelImprovedLaw::output(const LawInput& in) const {
   LawOutput o;
   o.fb_reference = in.w;
   if (in.w_derivs.rows() > 1) o.fb_reference_dot = in.w_derivs.row(1).transpose();
-  o.u_ff = theta_ * regressor(in);
+  o.u_ff.noalias() = theta_ * regressorBuffer(in);
   return o;
 }
 
@@ -693,9 +718,9 @@ void PitFelImprovedLaw::update(const LawInput& in, const LawOutput&, const LawFe
     bb_plant_->step(u2, Ts);
     bb_g_.step(u2);
   }
-  Vec yu(2 * m_);
-  yu << fb.y, fb.u;
-  const Vec ro = advanceRegressor(yu);
+  yu_.resize(2 * m_);
+  yu_ << fb.y, fb.u;
+  const Vec& ro = advanceRegressor(yu_);
   const int k = static_cast<int>(theta_.cols());
   errorModelStep(ro.tail(m_), ro.head(k), Ts);
   stepV1(in.r);
@@ -806,26 +831,24 @@ VfelLaw::VfelLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs, do
   driveV1ThroughPrefilter();
 }
 
-Vec VfelLaw::regressor(const LawInput& in) const {
-  Vec xi(theta_.cols());
+void VfelLaw::fillRegressor(const LawInput& in, Vec& xi) const {
   const int a = m_ * nu_;
   xi.head(a) = v1State();
   xi.segment(a, a) = v2State();
   for (int d = 0; d <= rho_bar_; ++d) xi.segment(2 * a + d * m_, m_) = in.w_derivs.row(d).transpose();
-  return xi;
 }
 
 LawOutput VfelLaw::output(const LawInput& in) const {
   LawOutput o;
-  o.fb_reference = theta_ * regressor(in);
+  o.fb_reference.noalias() = theta_ * regressorBuffer(in);
   o.u_ff = Vec::Zero(inputs_);
   return o;
 }
 
 void VfelLaw::update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) {
-  Vec yu(2 * m_);
-  yu << fb.y, out.fb_reference;
-  const Vec ro = advanceRegressor(yu);
+  yu_.resize(2 * m_);
+  yu_ << fb.y, out.fb_reference;
+  const Vec& ro = advanceRegressor(yu_);
   const int k = static_cast<int>(theta_.cols());
   errorModelStep(ro.tail(m_), ro.head(k), Ts);
   stepV1(in.r);

@@ -212,6 +212,11 @@ const bool kRegistered = registerSubcommand("random-search", [](CLI::App& app) -
   app.add_option("--kfb", c->kfb, "feedback controller 'num;den' (descending), default '0.505 0.5;0.01 1'");
   app.add_option("--ell", c->o.ell, "error-model filter: L | monic | default (default: L for pit_fel_improved, monic for vfel)");
   app.add_option("--rho-bar", c->o.rho_bar, "VFEL: highest w derivative fed forward")->capture_default_str();
+  app.add_option("--regressor-hold", c->o.regressor_hold,
+                 "pit_fel_improved / vfel: y in the regressor held by zoh | foh (default zoh; the "
+                 "laws' own default is foh)");
+  app.add_option("--kfb-hold", c->o.kfb_hold, "K_fb discretization: foh (triangle hold) | zoh")
+      ->capture_default_str();
   app.add_option("--theta0", c->o.theta0, "Theta(0): zero | H1 (default: the law's, 0 for FEL, H = 1 for VFEL)");
   app.add_option("--divergence-bound", c->o.divergence_bound, "stop a run when |e|, |u| or |y| exceeds this")
       ->capture_default_str();

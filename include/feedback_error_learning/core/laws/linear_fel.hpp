@@ -66,6 +66,12 @@ struct LinearFelParams {
   Mat theta0;               ///< Theta(0); empty = law default (0, VFEL: H = I)
   /// pit_fel_improved: simulate the Block B test loop of Fig. 82 (needs plant + controller).
   bool block_b = false;
+  /// Error-model laws: how the measured y is held between samples in the regressor block
+  /// (YAML regressor_hold: foh | zoh). kFoh (default) models y as linear between samples and
+  /// identifies Theta_0 without the O(Ts) bias; kZoh holds y_k like u_k, which makes the
+  /// learned FF lead by about Ts/2 and so cancel the sample-and-hold delay of the loop
+  /// (README "Random-plant search", the regressor-hold reading).
+  enum class Hold { kFoh, kZoh } regressor_hold = Hold::kFoh;
 };
 
 /// A frozen-parameter transfer-function view used for the true values and the identity check.
@@ -107,7 +113,11 @@ class LinearFelLaw : public LearningLaw {
   virtual int numParameters() const { return static_cast<int>(theta_.size()); }
   const Mat& theta() const { return theta_; }
   /// The FF regressor xi_k at the law input (size theta().cols()).
-  virtual Vec regressor(const LawInput& in) const = 0;
+  Vec regressor(const LawInput& in) const {
+    Vec xi(theta_.cols());
+    fillRegressor(in, xi);
+    return xi;
+  }
   /// Column labels of Theta (e.g. "F[0,0]", "H[0]", "J[1]"), for logs and true-param output.
   virtual std::vector<std::string> columnLabels() const = 0;
   /// The learned FF at frozen Theta as a transfer matrix r -> u_ff (u~ for VFEL) at s.
@@ -128,27 +138,42 @@ class LinearFelLaw : public LearningLaw {
  protected:
   LinearFelLaw(std::string id, LinearFelParams p, const Prefilter::Params& pre, int inputs,
                double Ts, int theta_cols, const std::string& key);
+  /// Writes xi_k into xi (sized theta().cols() by the caller; no allocation).
+  virtual void fillRegressor(const LawInput& in, Vec& xi) const = 0;
+  /// xi_k in a reused member buffer (the per-step path allocates nothing).
+  const Vec& regressorBuffer(const LawInput& in) const {
+    xi_buf_.resize(theta_.cols());
+    fillRegressor(in, xi_buf_);
+    return xi_buf_;
+  }
   /// Builds the regressor block from the TF matrix [y; u_learn] -> [xi~; (1/ell) u_learn].
   void setRegressor(const TfMatrix& tf);
   /// Sets the default Theta(0) unless p_.theta0 is given (checked against the size).
   void initTheta(const Mat& default_theta0);
   /// Learning step: gradient law Theta += alpha Ts teach xi^T.
   void gradientStep(const Vec& teach, const Vec& xi, double Ts);
-  /// Learning step: error model with target (1/ell)u and regressor xi~.
-  void errorModelStep(const Vec& target, const Vec& xit, double Ts);
+  /// Learning step: error model with target (1/ell)u and regressor xi~. The variable and
+  /// forgetting gains keep P = A^{-1} by the Sherman–Morrison rank-one update and step
+  /// Theta_{k+1} = Theta_k + w eps xi~^T P_{k+1}, which equals B_{k+1} A_{k+1}^{-1} exactly in
+  /// exact arithmetic; every kResyncSteps updates P and Theta are recomputed from A and B
+  /// (LDLT) so that round-off cannot accumulate.
+  void errorModelStep(const Eigen::Ref<const Vec>& target, const Eigen::Ref<const Vec>& xit, double Ts);
+  static constexpr unsigned kResyncSteps = 1000;
+  /// P = A^{-1} and Theta = B A^{-1} from the information matrices.
+  void resyncGain();
   /// Regressor block output [xi~; (1/ell) u] at step k for input [y; u].
   /// Advances the regressor block from t_{k-1} to t_k — the measured y by first-order hold
   /// (linear between y_{k-1} and y_k, y being a continuous signal), the held u / u~ by ZOH —
   /// and returns its output [xi~_k; (1/ell) u_k] for input [y_k; u_k]. Why: a ZOH of y lags
   /// the target (1/ell) u (built from a truly held u) by Ts/2, an O(Ts) bias in Theta.
-  Vec advanceRegressor(const Vec& yu);
+  const Vec& advanceRegressor(const Vec& yu);
   /// Replaces v1_ by the cascade V(s) W(s) driven by the held r (A_F, B_F of Fig. 38), so
   /// that xi_v = V w is exact for the held r instead of a ZOH of the continuous w.
   void driveV1ThroughPrefilter();
   /// V-filter blocks (state = xi, input = driving signal); empty when nu = 0.
   LtiBlock v1_, v2_;
-  Vec v1State() const;
-  Vec v2State() const;
+  Eigen::VectorBlock<const Vec> v1State() const;
+  const Vec& v2State() const { return v2_.state(); }
   void stepV1(const Vec& in);
   void stepV2(const Vec& in);
   /// TF matrix entries helpers.
@@ -163,14 +188,19 @@ class LinearFelLaw : public LearningLaw {
   Polynomial ell_;
   Mat theta_, theta_init_;
   Mat A_, B_;  ///< information matrix (variable / forgetting)
+  Mat P_;      ///< A^{-1} (variable / forgetting)
+  Vec eps_, g_, yu_;             ///< per-step buffers
+  mutable Vec xi_buf_;           ///< regressorBuffer()
+  unsigned since_resync_ = 0;
   double Ts_ = 1e-3;
   double last_eps_ = 0.0;
 
  private:
   /// Regressor block x_{k} = Ad x_{k-1} + B0 v_{k-1} + B1 (v_k - v_{k-1}), out = C x + D v.
   struct Regressor {
-    Mat Ad, B0, B1, C, D;
-    Vec x, prev;
+    Mat Ad, B0, B1, Bp, C, D;  // Bp = B0 - B1
+    bool foh = false;
+    Vec x, prev, tmp, out;
     bool has_prev = false;
     int inputs() const { return static_cast<int>(D.cols()); }
     void reset() {
@@ -188,9 +218,9 @@ class FelGradientLaw : public LinearFelLaw {
  public:
   FelGradientLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs, double Ts);
   std::string id() const override { return "fel_gradient"; }
+  void fillRegressor(const LawInput& in, Vec& xi) const override;
   LawOutput output(const LawInput& in) const override;
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) override;
-  Vec regressor(const LawInput& in) const override;
   std::vector<std::string> columnLabels() const override;
   CMat feedforwardAt(const Mat& theta, std::complex<double> s) const override;
   TrueValues trueValues(const InverseModel& inv) const override;
@@ -203,9 +233,9 @@ class FelMuramatsuLaw : public LinearFelLaw {
  public:
   FelMuramatsuLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs, double Ts);
   std::string id() const override { return "fel_muramatsu"; }
+  void fillRegressor(const LawInput& in, Vec& xi) const override;
   LawOutput output(const LawInput& in) const override;
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) override;
-  Vec regressor(const LawInput& in) const override;
   std::vector<std::string> columnLabels() const override;
   CMat feedforwardAt(const Mat& theta, std::complex<double> s) const override;
   TrueValues trueValues(const InverseModel& inv) const override;
@@ -219,13 +249,16 @@ class PitFelLaw : public LinearFelLaw {
  public:
   PitFelLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs, double Ts);
   std::string id() const override { return "pit_fel"; }
+  void fillRegressor(const LawInput& in, Vec& xi) const override;
   LawOutput output(const LawInput& in) const override;
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) override;
-  Vec regressor(const LawInput& in) const override;
   std::vector<std::string> columnLabels() const override;
   CMat feedforwardAt(const Mat& theta, std::complex<double> s) const override;
   TrueValues trueValues(const InverseModel& inv) const override;
   std::unique_ptr<LearningLaw> clone() const override { return std::make_unique<PitFelLaw>(*this); }
+
+ private:
+  Vec ug_;  ///< u_g = F xi_f + G xi_g (buffer)
 };
 
 /// Improved PIT-FEL (Ch. 4), eqs. (61)–(74): xi = [xi_v (V w); xi_w; xi_g (V u); r],
@@ -239,12 +272,12 @@ class PitFelImprovedLaw : public LinearFelLaw {
                     const Plant* plant = nullptr, const FeedbackController* controller = nullptr);
   PitFelImprovedLaw(const PitFelImprovedLaw& o);
   std::string id() const override { return "pit_fel_improved"; }
+  void fillRegressor(const LawInput& in, Vec& xi) const override;
   LawOutput output(const LawInput& in) const override;
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) override;
   void reset() override;
   void start() override;
   LawStatus status() const override;
-  Vec regressor(const LawInput& in) const override;
   std::vector<std::string> columnLabels() const override;
   CMat feedforwardAt(const Mat& theta, std::complex<double> s) const override;
   TrueValues trueValues(const InverseModel& inv) const override;
@@ -272,9 +305,9 @@ class VfelLaw : public LinearFelLaw {
  public:
   VfelLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs, double Ts);
   std::string id() const override { return "vfel"; }
+  void fillRegressor(const LawInput& in, Vec& xi) const override;
   LawOutput output(const LawInput& in) const override;
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) override;
-  Vec regressor(const LawInput& in) const override;
   std::vector<std::string> columnLabels() const override;
   CMat feedforwardAt(const Mat& theta, std::complex<double> s) const override;
   TrueValues trueValues(const InverseModel& inv) const override;
