@@ -2,8 +2,10 @@
 // Benchmark of the random-plant searches of Noguchi 2011 (Secs. 3.5, 4.6, 5.7), not a test:
 // the three searches (50 plants x 1000 s each at Ts = 1 ms by default) through the same
 // parallel runner as `fel_sim random-search`, with wall time, time per plant and per simulated
-// second, each as a ratio against a baseline measured in the same run: the FB-only search of
-// the same plants and length (same engine, same threads, no learning law).
+// second, each as a ratio against baselines measured in the same run: the FB-only search of
+// the same plants and length (same engine, same threads, no learning law), and for the
+// variable-gain laws (Ch. 4, 5) the same law with resync_steps = 1, i.e. Theta = B A^-1 by an
+// LDLT solve every step (the implementation before the rank-one update).
 //
 // usage: bench_random_search [plants_per_table=50] [horizon_s=1000] [jobs=0 (all cores)]
 #include <algorithm>
@@ -74,6 +76,20 @@ int main(int argc, char** argv) {
     o.method = ch == 3 ? "pit_fel" : ch == 4 ? "pit_fel_improved" : "vfel";
     if (!has(o.method.c_str())) {
       std::printf("%-22s (law not registered in this build)\n", o.method.c_str());
+      continue;
+    }
+    if (ch != 3) {
+      fel::config::SearchOptions os = o;
+      os.resync_steps = 1;
+      const Timing solve = timeSearch(plants, os, jobs);
+      std::snprintf(label, sizeof label, "Ch. %d solve/step", ch);
+      print(label, solve, base);
+      const Timing t = timeSearch(plants, o, jobs);
+      std::snprintf(label, sizeof label, "Ch. %d %s", ch, o.method.c_str());
+      print(label, t, base);
+      std::printf("%-22s %.2fx faster than the solve of every step\n", "", solve.wall / t.wall);
+      total += t.wall;
+      total_base += base.wall;
       continue;
     }
     const Timing t = timeSearch(plants, o, jobs);

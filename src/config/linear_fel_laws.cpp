@@ -14,6 +14,8 @@
 //   rho_bar: vfel: highest derivative of w fed forward (default: max prefilter degree)
 //   block_b: pit_fel_improved: simulate the Block B test loop of Fig. 82
 //   regressor_hold: foh | zoh (error-model laws: how y is held in the regressor; default foh)
+//   resync_steps: variable / forgetting gain: recompute Theta = B A^-1 by LDLT every N steps
+//            (rank-one updates in between; default 1000, 1 = solve every step)
 #include <vector>
 
 #include "feedback_error_learning/config/factory.hpp"
@@ -48,6 +50,8 @@ LinearFelParams parseCommon(const ConfigNode& n, const std::vector<std::string>&
     if (p.rho_bar < 0) n["rho_bar"].fail("must be >= 0");
   }
   p.block_b = n.get("block_b", false);
+  p.resync_steps = n.get("resync_steps", p.resync_steps);
+  if (p.resync_steps < 1) n["resync_steps"].fail("must be >= 1");
   if (n.has("regressor_hold")) {
     const std::string h = n["regressor_hold"].asString();
     if (h == "foh") p.regressor_hold = LinearFelParams::Hold::kFoh;
@@ -82,13 +86,13 @@ std::unique_ptr<LearningLaw> makePit(const ConfigNode& n, const LawContext& c) {
 }
 
 std::unique_ptr<LearningLaw> makePitImproved(const ConfigNode& n, const LawContext& c) {
-  const auto p = parseCommon(n, {"gain", "alpha", "sigma", "lambda", "f", "nu", "ell", "theta0", "block_b", "regressor_hold"});
+  const auto p = parseCommon(n, {"gain", "alpha", "sigma", "lambda", "f", "nu", "ell", "theta0", "block_b", "regressor_hold", "resync_steps"});
   if (p.gain == GainType::kFixed && !n.has("alpha")) n.fail("missing 'alpha' (gain: fixed)");
   return std::make_unique<PitFelImprovedLaw>(p, pre(c), c.inputs, c.Ts, c.plant, c.controller);
 }
 
 std::unique_ptr<LearningLaw> makeVfel(const ConfigNode& n, const LawContext& c) {
-  const auto p = parseCommon(n, {"gain", "alpha", "sigma", "lambda", "f", "nu", "ell", "theta0", "rho_bar", "regressor_hold"});
+  const auto p = parseCommon(n, {"gain", "alpha", "sigma", "lambda", "f", "nu", "ell", "theta0", "rho_bar", "regressor_hold", "resync_steps"});
   if (p.gain == GainType::kFixed && !n.has("alpha")) n.fail("missing 'alpha' (gain: fixed)");
   return std::make_unique<VfelLaw>(p, pre(c), c.inputs, c.Ts);
 }

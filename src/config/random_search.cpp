@@ -222,6 +222,7 @@ void SearchOptions::validate() const {
     throw ConfigError("--regressor-hold", "unknown '" + regressor_hold + "' (expected foh or zoh)");
   if (kfb_hold != "foh" && kfb_hold != "zoh")
     throw ConfigError("--kfb-hold", "unknown '" + kfb_hold + "' (expected foh or zoh)");
+  if (resync_steps < 0) throw ConfigError("--resync-steps", "must be >= 1 (0: the law default)");
   if (!theta0.empty() && theta0 != "zero" && theta0 != "H1")
     throw ConfigError("--theta0", "unknown '" + theta0 + "' (expected zero or H1)");
   try {
@@ -311,8 +312,10 @@ YAML::Node searchExperimentYaml(const search::RandomPlant& plant, const SearchOp
       if (ell == "monic") law["ell"] = polyYaml(o.L.monic());
     }
     if (o.method == "vfel") law["rho_bar"] = o.rho_bar;
-    if (o.method == "pit_fel_improved" || o.method == "vfel")
+    if (o.method == "pit_fel_improved" || o.method == "vfel") {
       law["regressor_hold"] = o.regressorHold();
+      if (o.resync_steps > 0 && gain != "fixed") law["resync_steps"] = o.resync_steps;
+    }
     if (!o.theta0.empty()) {
       int cols = 0, h = 0;
       thetaLayout(o, cols, h);

@@ -87,7 +87,6 @@ bool Simulation::stepOnce() {
   s.k = k_;
   s.t = t;
   s.y = plant_->output();
-  const Vec y_dot = plant_->outputRate();
   reference_.sampleInto(t, s.ref);
   compensator_.inputInto(t, s.ref, in_);
   const LawInput& in = in_;
@@ -97,10 +96,11 @@ bool Simulation::stepOnce() {
   s.u_ff = out.u_ff;
   ControllerInput& ci = ci_;
   ci.e = out.fb_reference - s.y;
-  if (out.fb_reference_dot.size() == ci.e.size() && y_dot.size() == ci.e.size())
-    ci.e_dot = out.fb_reference_dot - y_dot;
-  else
-    ci.e_dot.resize(0);
+  ci.e_dot.resize(0);
+  if (out.fb_reference_dot.size() == ci.e.size()) {  // y' only where derivative feedback uses it
+    const Vec y_dot = plant_->outputRate();
+    if (y_dot.size() == ci.e.size()) ci.e_dot = out.fb_reference_dot - y_dot;
+  }
   ci.y = s.y;
   ci.u_ff = s.u_ff;
   s.e = ci.e;
@@ -127,7 +127,11 @@ bool Simulation::stepOnce() {
     ++k_;
     return false;
   }
-  compensator_.update(in, out, LawFeedback{s.e, s.u_fb, s.u, s.y}, p_.Ts);
+  fb_.e = s.e;  // same sizes every step: no allocation
+  fb_.u_fb = s.u_fb;
+  fb_.u = s.u;
+  fb_.y = s.y;
+  compensator_.update(in, out, fb_, p_.Ts);
   controller_->step(ci);
   plant_->step(s.u, p_.Ts);
   ++k_;

@@ -138,6 +138,38 @@ TEST(LinearFel, VariableGainEqualsBatchLeastSquares) {
   EXPECT_EQ(law.status().gain_type, "variable");
 }
 
+// The rank-one (Sherman–Morrison) update between resyncs equals the LDLT solve of every step
+// (resync_steps = 1), for the variable and the forgetting gain, also between resync points.
+TEST(LinearFel, RankOneUpdateEqualsTheSolveOfEveryStep) {
+  for (GainType g : {GainType::kVariable, GainType::kForgetting}) {
+    LinearFelParams pa = params({1, 10, 25}, g), pb = pa;
+    pa.lambda = pb.lambda = 0.05;
+    pa.resync_steps = 1;
+    pb.resync_steps = 1000;
+    VfelLaw a(pa, pre1({0.04, 0.4, 1}), 1, 1e-3), b(pb, pre1({0.04, 0.4, 1}), 1, 1e-3);
+    Prefilter pf(pre1({0.04, 0.4, 1}), 1e-3);
+    const Mat th0 = b.theta();
+    double worst = 0.0;
+    for (int k = 0; k < 2500; ++k) {
+      Vec r(1);
+      r << std::sin(2.0 * M_PI * 0.2e-3 * k) + 0.3 * std::sin(0.0071 * k);
+      const LawInput in = inputFor(pf, r);
+      const LawOutput oa = a.output(in), ob = b.output(in);
+      LawFeedback fb;
+      fb.y = Vec::Constant(1, 0.8 * std::sin(2.0 * M_PI * 0.2e-3 * k - 0.3));
+      fb.u = fb.u_fb = fb.e = Vec::Zero(1);
+      a.update(in, oa, fb, 1e-3);
+      b.update(in, ob, fb, 1e-3);
+      worst = std::max(worst, (a.theta() - b.theta()).norm() / (1.0 + a.theta().norm()));
+      pf.step(r);
+    }
+    EXPECT_LT(worst, 1e-9) << gainTypeName(g);
+    const auto p = b.parameters();  // step 2500: 500 rank-one updates after the last resync
+    EXPECT_TRUE((p.at("B") * p.at("A").inverse()).isApprox(b.theta(), 1e-9)) << gainTypeName(g);
+    EXPECT_GT((b.theta() - th0).norm(), 1e-3) << "nothing was learned";
+  }
+}
+
 TEST(LinearFel, CloneResetStartAndFreeze) {
   auto p = params({1, 1.5});
   VfelLaw law(p, pre1({0.04, 0.4, 1}), 1, 1e-3);
@@ -282,6 +314,12 @@ TEST(LinearFelConfig, KeysAreCheckedAndNamed) {
   expectConfigError(cfg("vfel", "gain: variable, sigma: 10, f: [1], theta0: [[1, 2]]"), "theta0");
   expectConfigError(cfg("fel_muramatsu", "alpha: 1, f: [1, 10, 25], gain: variable, sigma: 3"), "gain");
   expectConfigError(cfg("pit_fel_improved", "gain: fixed, alpha: 1, f: [1, 2], block_b: true, zz: 1"), "zz");
+  EXPECT_NO_THROW(load(cfg("vfel", "gain: variable, sigma: 10, f: [1, 5], regressor_hold: zoh, resync_steps: 1")));
+  expectConfigError(cfg("vfel", "gain: variable, sigma: 10, f: [1, 5], regressor_hold: cubic"),
+                    "compensator.laws.vfel.regressor_hold");
+  expectConfigError(cfg("pit_fel_improved", "gain: variable, sigma: 10, f: [1], resync_steps: 0"),
+                    "compensator.laws.pit_fel_improved.resync_steps");
+  expectConfigError(cfg("pit_fel", "alpha: 0.5, f: [1], regressor_hold: zoh"), "regressor_hold");
 }
 
 TEST(LinearFelConfig, TrueValuesOfAnExperiment) {

@@ -82,6 +82,9 @@ struct SearchOptions {
   /// Discretization of K_fb (the tf controller's 'discretization'): "foh" (default: the
   /// triangle hold, closest to the thesis's continuous-time K_fb) | "zoh".
   std::string kfb_hold = "foh";
+  /// Variable gain: the laws' resync_steps (0 = the law default, 1000; 1 = LDLT solve every
+  /// step, the benchmark's baseline).
+  int resync_steps = 0;
   search::SuccessRule rule;
   void validate() const;
   /// The gain type actually used.

@@ -106,6 +106,7 @@ class Simulation {
   StepSignals last_;
   LawInput in_;          // per-step scratch, reused so the loop does not allocate
   ControllerInput ci_;
+  LawFeedback fb_;
   /// Histories of r, w, fb_reference, u_ff, e, u_fb, u, y (in that order, see kSignals).
   std::vector<SignalHistory> hist_;
 };

@@ -54,6 +54,7 @@ LinearFelLaw::LinearFelLaw(std::string id, LinearFelParams p, const Prefilter::P
       [[fallthrough]];
     case GainType::kVariable:
       require(p_.sigma > 0.0 && std::isfinite(p_.sigma), key_ + ".sigma: must be > 0");
+      require(p_.resync_steps >= 1, key_ + ".resync_steps: must be >= 1");
       break;
   }
   if (nu_ > 0) {
@@ -238,7 +239,7 @@ void LinearFelLaw::errorModelStep(const Eigen::Ref<const Vec>& target, const Eig
   }
   A_.noalias() += (wgt * xit) * xit.transpose();
   B_.noalias() += (wgt * target) * xit.transpose();
-  if (++since_resync_ >= kResyncSteps) {
+  if (++since_resync_ >= p_.resync_steps) {
     // Theta = B A^{-1}; A is symmetric positive definite (sigma^-1 I + Gram), so LDLT.
     resyncGain();
     return;

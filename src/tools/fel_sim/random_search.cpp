@@ -217,6 +217,8 @@ const bool kRegistered = registerSubcommand("random-search", [](CLI::App& app) -
                  "laws' own default is foh)");
   app.add_option("--kfb-hold", c->o.kfb_hold, "K_fb discretization: foh (triangle hold) | zoh")
       ->capture_default_str();
+  app.add_option("--resync-steps", c->o.resync_steps,
+                 "variable gain: LDLT resync of Theta = B A^-1 every N steps (0: law default 1000; 1: every step)");
   app.add_option("--theta0", c->o.theta0, "Theta(0): zero | H1 (default: the law's, 0 for FEL, H = 1 for VFEL)");
   app.add_option("--divergence-bound", c->o.divergence_bound, "stop a run when |e|, |u| or |y| exceeds this")
       ->capture_default_str();

@@ -72,6 +72,9 @@ struct LinearFelParams {
   /// learned FF lead by about Ts/2 and so cancel the sample-and-hold delay of the loop
   /// (README "Random-plant search", the regressor-hold reading).
   enum class Hold { kFoh, kZoh } regressor_hold = Hold::kFoh;
+  /// Variable / forgetting gain: P = A^{-1} and Theta are recomputed from A and B (LDLT) every
+  /// resync_steps updates and follow the rank-one update in between; 1 = solve every step.
+  int resync_steps = 1000;
 };
 
 /// A frozen-parameter transfer-function view used for the true values and the identity check.
@@ -155,10 +158,9 @@ class LinearFelLaw : public LearningLaw {
   /// Learning step: error model with target (1/ell)u and regressor xi~. The variable and
   /// forgetting gains keep P = A^{-1} by the Sherman–Morrison rank-one update and step
   /// Theta_{k+1} = Theta_k + w eps xi~^T P_{k+1}, which equals B_{k+1} A_{k+1}^{-1} exactly in
-  /// exact arithmetic; every kResyncSteps updates P and Theta are recomputed from A and B
+  /// exact arithmetic; every resync_steps updates P and Theta are recomputed from A and B
   /// (LDLT) so that round-off cannot accumulate.
   void errorModelStep(const Eigen::Ref<const Vec>& target, const Eigen::Ref<const Vec>& xit, double Ts);
-  static constexpr unsigned kResyncSteps = 1000;
   /// P = A^{-1} and Theta = B A^{-1} from the information matrices.
   void resyncGain();
   /// Regressor block output [xi~; (1/ell) u] at step k for input [y; u].
@@ -191,7 +193,7 @@ class LinearFelLaw : public LearningLaw {
   Mat P_;      ///< A^{-1} (variable / forgetting)
   Vec eps_, g_, yu_;             ///< per-step buffers
   mutable Vec xi_buf_;           ///< regressorBuffer()
-  unsigned since_resync_ = 0;
+  int since_resync_ = 0;
   double Ts_ = 1e-3;
   double last_eps_ = 0.0;
 
