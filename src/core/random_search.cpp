@@ -88,10 +88,12 @@ void SuccessRule::validate() const {
   require(rms_max > 0.0, "success rule: rms_max must be > 0");
   require(ratio > 0.0, "success rule: ratio must be > 0");
   require(floor >= 0.0, "success rule: floor must be >= 0");
+  require(peak_max > 0.0, "success rule: peak_max must be > 0");
 }
 
 bool SuccessRule::succeeded(const RunMetrics& m) const {
   if (m.diverged || !std::isfinite(m.l2) || !std::isfinite(m.final_rms)) return false;
+  if (m.max_abs > peak_max) return false;  // a blow-up, even if it recovers
   if (!(m.final_rms < rms_max)) return false;
   if (m.final_rms < floor) return true;
   return m.final_rms <= ratio * m.mid_rms;
@@ -99,7 +101,7 @@ bool SuccessRule::succeeded(const RunMetrics& m) const {
 
 std::string SuccessRule::describe() const {
   std::ostringstream s;
-  s << "no divergence, RMS(e) over the last " << window << " s < " << rms_max
+  s << "no divergence, max |e| <= " << peak_max << ", RMS(e) over the last " << window << " s < " << rms_max
     << ", and <= " << ratio << " x RMS(e) over [T/2 - " << window << ", T/2] unless < " << floor;
   return s.str();
 }

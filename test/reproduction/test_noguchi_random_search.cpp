@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <limits>
 #include <set>
 
 #include "feedback_error_learning/config/factory.hpp"
@@ -144,20 +145,44 @@ TEST(NoguchiRandomSearch, Sec3_5_PitFel_FailuresExactlyThePrintedOnes_L2Within5P
 
 // Sec. 4.6, Tables 8-9: at least 40 of the 44 printed successes succeed with L2 within 5 %;
 // the printed failures No. 5, 19, 23, 29 fail; No. 34 and 46 are reported.
-// What we find (README): 45/50, failures {5, 19, 29, 34, 46}; No. 5, 19, 29 fail as printed;
-// No. 23 (printed failure, 12.35) converges after a transient far larger than the printed
-// one (L2 > 100) and so counts as a success by our rule: the one plant of the chapter whose
-// verdict differs.
+// What we find (README): the failure set is the printed one. No. 5 and 19 diverge; No. 23 and
+// 29 recover after a blow-up (max |e| 1.2e3 and 1.0e2 against a unit reference), which the
+// rule's peak bound (10) calls a failure; without that bound No. 23 would count as a success.
 TEST(NoguchiRandomSearch, Sec4_6_PitFelImproved_PrintedSuccessesAndFailures) {
   REQUIRE_LAWS();
   const auto a = report(4);
   const auto& runs = allRuns().table.at(4);
   EXPECT_GE(a.within5, 40);
   EXPECT_NEAR(a.median_ratio, 1.0, 0.02);
-  for (int no : {5, 19, 29}) EXPECT_FALSE(byNumber(runs, no).success) << "No. " << no;
-  EXPECT_TRUE(byNumber(runs, 23).success) << "No. 23 (printed failure): see README";
-  EXPECT_GT(byNumber(runs, 23).metrics.l2, 100.0) << "the large transient of No. 23";
-  EXPECT_EQ(a.ours_failed, (std::vector<int>{5, 19, 29, 34, 46}));
+  EXPECT_EQ(a.ours_failed, (std::vector<int>{5, 19, 23, 29, 34, 46}));
+  const SearchRun& no23 = byNumber(runs, 23);
+  std::printf("[ Ch. 4    ] No. 23: max |e| %.4g, L2 %.4g, final RMS %.3g; No. 29: max |e| %.4g\n",
+              no23.metrics.max_abs, no23.metrics.l2, no23.metrics.final_rms,
+              byNumber(runs, 29).metrics.max_abs);
+  EXPECT_GT(no23.metrics.max_abs, 100.0) << "the blow-up of No. 23";
+  search::SuccessRule no_peak;
+  no_peak.peak_max = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(no_peak.succeeded(no23.metrics)) << "No. 23 converges after its blow-up";
+}
+
+// Sec. 4.6: "No. 1 (6.8761) and No. 47 (3.8099) have a large initial overshoot, hence a large
+// L2 norm, but learning succeeded" — they are the two largest peaks among the printed
+// successes, above the unit reference amplitude, and they succeed.
+TEST(NoguchiRandomSearch, Sec4_6_No1And47_LargeOvershootButSuccess) {
+  REQUIRE_LAWS();
+  const auto& runs = allRuns().table.at(4);
+  std::vector<std::pair<double, int>> peaks;
+  for (const auto& p : printed())
+    if (p.chapter == 4 && !p.failed) peaks.emplace_back(byNumber(runs, p.number).metrics.max_abs, p.number);
+  std::sort(peaks.rbegin(), peaks.rend());
+  ASSERT_GE(peaks.size(), 3u);
+  std::printf("[ Ch. 4    ] largest peaks of the printed successes: No. %d %.3g, No. %d %.3g, next No. %d %.3g\n",
+              peaks[0].second, peaks[0].first, peaks[1].second, peaks[1].first, peaks[2].second,
+              peaks[2].first);
+  const std::set<int> top{peaks[0].second, peaks[1].second};
+  EXPECT_EQ(top, (std::set<int>{1, 47}));
+  EXPECT_GT(peaks[1].first, 2.0);
+  for (int no : {1, 47}) EXPECT_TRUE(byNumber(runs, no).success) << "No. " << no;
 }
 
 // Sec. 4.6: No. 34 and 46 (printed L2 859.09 and 259708) have the fastest loop poles of all
@@ -197,6 +222,20 @@ TEST(NoguchiRandomSearch, Sec5_7_Vfel_49of50_No8TheFailure) {
               byNumber(runs, 8).metrics.final_rms, worst_other);
   EXPECT_LT(worst_other, 2e-2);
   EXPECT_GT(byNumber(runs, 8).metrics.final_rms, 5.0 * worst_other);
+}
+
+// Sec. 5.7: "No. 29 (3.9722) and No. 34 (2.9989) have a larger L2 norm because of slight
+// overshoot, but succeed": both overshoot the unit reference (max |e| > 1) and succeed.
+TEST(NoguchiRandomSearch, Sec5_7_No29And34_OvershootButSucceed) {
+  REQUIRE_LAWS();
+  const auto& runs = allRuns().table.at(5);
+  for (int no : {29, 34}) {
+    const auto& r = byNumber(runs, no);
+    std::printf("[ Ch. 5    ] No. %d: max |e| %.3g, L2 %.4f, success %d\n", no, r.metrics.max_abs,
+                r.metrics.l2, r.success);
+    EXPECT_GT(r.metrics.max_abs, 1.0) << "No. " << no;
+    EXPECT_TRUE(r.success) << "No. " << no;
+  }
 }
 
 // Sec. 5.7: No. 8 succeeds when the horizon is 5000 s (so 50/50 on [0, 5000] s).

@@ -76,6 +76,10 @@ with s.case("bad_input_exits_2_naming_it"):
         (["--method", "pit_fel", "--gain", "variable", "--generate", "2"], "--gain"),
         (["--method", "fb_only", "--generate", "2", "--horizon", "50"], "--horizon"),
         (["--method", "fb_only", "--generate", "2", "--retuned"], "--retuned"),
+        (["--method", "vfel", "--generate", "2", "--regressor-hold", "cubic"], "--regressor-hold"),
+        (["--method", "vfel", "--generate", "2", "--kfb-hold", "tustin"], "--kfb-hold"),
+        (["--method", "vfel", "--generate", "2", "--resync-steps", "-1"], "--resync-steps"),
+        (["--method", "vfel", "--generate", "2", "--success-peak", "0"], "success rule"),
     ):
         r = run(*argv)
         assert r.returncode == 2, (argv, r.returncode, r.stdout, r.stderr)

@@ -159,6 +159,17 @@ TEST(RandomSearch, SuccessRule) {
   m.diverged = false;
   m.final_rms = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(r.succeeded(m));
+  m.final_rms = 1e-4;     // converged, but after a blow-up of 12x the reference amplitude
+  m.max_abs = 12.0;
+  EXPECT_FALSE(r.succeeded(m));
+  r.peak_max = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(r.succeeded(m));
+  m.max_abs = 2.6;        // Ch. 4 No. 1 / 47: a large overshoot that still counts as success
+  r = SuccessRule();
+  EXPECT_TRUE(r.succeeded(m));
+  r.peak_max = 0.0;
+  EXPECT_THROW(r.validate(), Error);
+  r = SuccessRule();
   r.window = 0.0;
   EXPECT_THROW(r.validate(), Error);
   r = SuccessRule();

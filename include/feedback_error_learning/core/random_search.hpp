@@ -86,22 +86,20 @@ struct RunMetrics {
 };
 
 /// The success rule (our reading of the thesis's "learning succeeds", e -> 0, judged there by
-/// eye on plots of e(t) for a unit-amplitude sine): no blow-up, the RMS of e over the last
-/// `window` seconds below `rms_max` (1 % of the reference amplitude), and still decreasing,
-/// final_rms <= ratio * mid_rms, unless final_rms is already below `floor` (0.1 % of the
-/// amplitude: invisible on such a plot). For T = 1000 s the comparison window is [450, 500] s.
-///
-/// Why the floor is 1e-3 and not 1e-6: with the 1 ms sampled-data loop, the Ch. 4 law
-/// (pit_fel_improved, variable gain) settles on a residual RMS of 3e-5 .. 2e-3 that no longer
-/// decreases and halves when Ts is halved (a discretization floor, measured; README); the
-/// continuous-time thesis has no such floor. The Ch. 3 law decays to 1e-14 and VFEL keeps
-/// decreasing (RMS ~ 1/t), so the floor decides only Ch. 4 runs.
+/// eye on plots of e(t) for a unit-amplitude sine): no blow-up — no divergence and max |e|
+/// over [0, T] at most `peak_max` (10 x the reference amplitude; the thesis's own examples of
+/// a large overshoot that still succeeds, Ch. 4 No. 1 and 47, peak at 2.6) — the RMS of e
+/// over the last `window` seconds below `rms_max` (1 % of the reference amplitude), and still
+/// decreasing, final_rms <= ratio * mid_rms, unless final_rms is already below `floor` (0.1 %
+/// of the amplitude: invisible on such a plot). For T = 1000 s the comparison window is
+/// [450, 500] s.
 struct SuccessRule {
   double window = 50.0;   ///< [s]
   double rms_max = 1e-2;
   double ratio = 0.9;
   double floor = 1e-3;
-  void validate() const;  ///< window > 0, rms_max > 0, 0 < ratio, floor >= 0
+  double peak_max = 10.0;  ///< max |e| over [0, T] (infinity: no peak bound)
+  void validate() const;  ///< window > 0, rms_max > 0, 0 < ratio, floor >= 0, peak_max > 0
   bool succeeded(const RunMetrics& m) const;
   /// One-line description for reports.
   std::string describe() const;

@@ -227,6 +227,8 @@ const bool kRegistered = registerSubcommand("random-search", [](CLI::App& app) -
       ->capture_default_str();
   app.add_option("--success-ratio", c->o.rule.ratio,
                  "success: final RMS <= ratio x RMS over [T/2 - window, T/2]")->capture_default_str();
+  app.add_option("--success-peak", c->o.rule.peak_max, "success: max |e| over [0, T] at most this ('inf': no bound)")
+      ->capture_default_str();
   app.add_option("--success-floor", c->o.rule.floor, "success: no decrease needed below this RMS")
       ->capture_default_str();
   app.add_option("--chapter", c->chapter, "compare with this chapter's printed table (default: detect)");
