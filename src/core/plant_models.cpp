@@ -66,6 +66,27 @@ auto pairField(P& p, const std::string& name) -> decltype(&p.m1) {
   if (name == "d") return &p.d;
   return nullptr;
 }
+
+// Params p with the pair parameter `name` set to value and validated (p is left untouched on
+// any error); the name check is that of pairField.
+template <typename P>
+P withPairParameter(const P& p, const std::string& type, const std::vector<std::string>& names,
+                    const std::string& name, double value) {
+  P q = p;
+  double* field = pairField(q, name);
+  if (!field) unknownParameter(type, name, names);
+  *field = value;
+  q.validate();
+  return q;
+}
+
+template <typename P>
+double pairParameter(const P& p, const std::string& type, const std::vector<std::string>& names,
+                     const std::string& name) {
+  const double* field = pairField(p, name);
+  if (!field) unknownParameter(type, name, names);
+  return *field;
+}
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -183,19 +204,12 @@ Vec CoupledCartsPlant::outputRate() const {
 }
 
 void CoupledCartsPlant::setParameter(const std::string& name, double value) {
-  Params q = p_;
-  double* field = pairField(q, name);
-  if (!field) unknownParameter(type(), name, parameterNames());
-  *field = value;
-  q.validate();
-  p_ = q;
+  p_ = withPairParameter(p_, type(), parameterNames(), name, value);
   setModel(modelOf(p_));
 }
 
 double CoupledCartsPlant::parameter(const std::string& name) const {
-  const double* field = pairField(p_, name);
-  if (!field) unknownParameter(type(), name, parameterNames());
-  return *field;
+  return pairParameter(p_, type(), parameterNames(), name);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -233,19 +247,12 @@ Vec TwoInertiaPlant::outputRate() const {
 }
 
 void TwoInertiaPlant::setParameter(const std::string& name, double value) {
-  Params q = p_;
-  double* field = pairField(q, name);
-  if (!field) unknownParameter(type(), name, parameterNames());
-  *field = value;
-  q.validate();
-  p_ = q;
+  p_ = withPairParameter(p_, type(), parameterNames(), name, value);
   setModel(modelOf(p_));
 }
 
 double TwoInertiaPlant::parameter(const std::string& name) const {
-  const double* field = pairField(p_, name);
-  if (!field) unknownParameter(type(), name, parameterNames());
-  return *field;
+  return pairParameter(p_, type(), parameterNames(), name);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -254,6 +254,14 @@ void LinearFelLaw::errorModelStep(const Eigen::Ref<const Vec>& target, const Eig
   theta_.noalias() += ((wgt / (a * d)) * eps_) * g_.transpose();
 }
 
+LawOutput LinearFelLaw::output(const LawInput& in) const {
+  LawOutput o;
+  o.fb_reference = in.w;
+  if (in.w_derivs.rows() > 1) o.fb_reference_dot = in.w_derivs.row(1).transpose();
+  o.u_ff.noalias() = theta_ * regressorBuffer(in);
+  return o;
+}
+
 LawStatus LinearFelLaw::status() const {
   LawStatus s = LearningLaw::status();
   s.gain_type = gainTypeName(p_.gain);
@@ -430,13 +438,6 @@ void FelGradientLaw::fillRegressor(const LawInput& in, Vec& xi) const {
   xi << v1State(), v2State(), in.r;
 }
 
-LawOutput FelGradientLaw::output(const LawInput& in) const {
-  LawOutput o;
-  o.fb_reference = in.w;
-  if (in.w_derivs.rows() > 1) o.fb_reference_dot = in.w_derivs.row(1).transpose();
-  o.u_ff.noalias() = theta_ * regressorBuffer(in);
-  return o;
-}
 
 void FelGradientLaw::update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) {
   const Vec& xi = regressorBuffer(in);
@@ -505,13 +506,6 @@ void FelMuramatsuLaw::fillRegressor(const LawInput& in, Vec& xi) const {
   xi << v1State(), v2State(), in.r;
 }
 
-LawOutput FelMuramatsuLaw::output(const LawInput& in) const {
-  LawOutput o;
-  o.fb_reference = in.w;
-  if (in.w_derivs.rows() > 1) o.fb_reference_dot = in.w_derivs.row(1).transpose();
-  o.u_ff.noalias() = theta_ * regressorBuffer(in);
-  return o;
-}
 
 void FelMuramatsuLaw::update(const LawInput& in, const LawOutput&, const LawFeedback& fb, double Ts) {
   yu_.resize(2);
@@ -567,13 +561,6 @@ void PitFelLaw::fillRegressor(const LawInput& in, Vec& xi) const {
   xi << v1State(), v2State(), in.r, in.xi_w;
 }
 
-LawOutput PitFelLaw::output(const LawInput& in) const {
-  LawOutput o;
-  o.fb_reference = in.w;
-  if (in.w_derivs.rows() > 1) o.fb_reference_dot = in.w_derivs.row(1).transpose();
-  o.u_ff.noalias() = theta_ * regressorBuffer(in);
-  return o;
-}
 
 void PitFelLaw::update(const LawInput& in, const LawOutput&, const LawFeedback& fb, double Ts) {
   const Vec& xi = regressorBuffer(in);
@@ -698,13 +685,6 @@ void PitFelImprovedLaw::fillRegressor(const LawInput& in, Vec& xi) const {
   xi << v1State(), in.xi_w, v2State(), in.r;
 }
 
-LawOutput PitFelImprovedLaw::output(const LawInput& in) const {
-  LawOutput o;
-  o.fb_reference = in.w;
-  if (in.w_derivs.rows() > 1) o.fb_reference_dot = in.w_derivs.row(1).transpose();
-  o.u_ff.noalias() = theta_ * regressorBuffer(in);
-  return o;
-}
 
 void PitFelImprovedLaw::update(const LawInput& in, const LawOutput&, const LawFeedback& fb, double Ts) {
   const int a = m_ * nu_;

@@ -104,6 +104,9 @@ class LinearFelLaw : public LearningLaw {
   void reset() override;
   /// Zeroes the signal filters (a law that was inactive has stale filter states); keeps Theta.
   void start() override;
+  /// The 2-DOF FEL output (all laws but VFEL): fb_reference = w, fb_reference_dot = w'
+  /// (when the prefilter provides it), u_ff = Theta_k xi_k.
+  LawOutput output(const LawInput& in) const override;
   LawStatus status() const override;
   /// "theta" (always); "A", "B" (information matrix, variable / forgetting gain).
   std::map<std::string, Mat> parameters() const override;
@@ -221,7 +224,6 @@ class FelGradientLaw : public LinearFelLaw {
   FelGradientLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs, double Ts);
   std::string id() const override { return "fel_gradient"; }
   void fillRegressor(const LawInput& in, Vec& xi) const override;
-  LawOutput output(const LawInput& in) const override;
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) override;
   std::vector<std::string> columnLabels() const override;
   CMat feedforwardAt(const Mat& theta, std::complex<double> s) const override;
@@ -236,7 +238,6 @@ class FelMuramatsuLaw : public LinearFelLaw {
   FelMuramatsuLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs, double Ts);
   std::string id() const override { return "fel_muramatsu"; }
   void fillRegressor(const LawInput& in, Vec& xi) const override;
-  LawOutput output(const LawInput& in) const override;
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) override;
   std::vector<std::string> columnLabels() const override;
   CMat feedforwardAt(const Mat& theta, std::complex<double> s) const override;
@@ -252,7 +253,6 @@ class PitFelLaw : public LinearFelLaw {
   PitFelLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs, double Ts);
   std::string id() const override { return "pit_fel"; }
   void fillRegressor(const LawInput& in, Vec& xi) const override;
-  LawOutput output(const LawInput& in) const override;
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) override;
   std::vector<std::string> columnLabels() const override;
   CMat feedforwardAt(const Mat& theta, std::complex<double> s) const override;
@@ -275,7 +275,6 @@ class PitFelImprovedLaw : public LinearFelLaw {
   PitFelImprovedLaw(const PitFelImprovedLaw& o);
   std::string id() const override { return "pit_fel_improved"; }
   void fillRegressor(const LawInput& in, Vec& xi) const override;
-  LawOutput output(const LawInput& in) const override;
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) override;
   void reset() override;
   void start() override;
