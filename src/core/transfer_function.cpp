@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/core/transfer_function.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -170,6 +171,68 @@ StateSpace TfMatrix::realize() const {
     }
   }
   return total;
+}
+
+StateSpace TfMatrix::realizeByColumn() const {
+  require(rows_ > 0 && cols_ > 0, "TF matrix: empty");
+  require(isProper(), "TF matrix: every entry must be proper to be realized");
+  auto maxAbs = [](const Polynomial& p) {
+    double m = 0.0;
+    for (double c : p.coeffs()) m = std::max(m, std::abs(c));
+    return m;
+  };
+  std::vector<StateSpace> cols;
+  int n = 0;
+  for (int j = 0; j < cols_; ++j) {
+    // The common denominator: the nonzero entry's denominator of the largest degree.
+    Polynomial d = Polynomial::constant(1.0);
+    for (int i = 0; i < rows_; ++i) {
+      const TransferFunction& g = (*this)(i, j);
+      if (!g.num().isZero() && g.den().degree() > d.degree()) d = g.den();
+    }
+    StateSpace col;
+    col.C = Mat::Zero(rows_, d.degree());
+    col.D = Mat::Zero(rows_, 1);
+    bool have_ab = false;
+    for (int i = 0; i < rows_; ++i) {
+      const TransferFunction& g = (*this)(i, j);
+      if (g.num().isZero()) continue;
+      Polynomial q, r;
+      d.divide(g.den(), q, r);
+      if (maxAbs(r) > 1e-9 * maxAbs(d)) return realize();  // no common denominator: per entry
+      const StateSpace e = TransferFunction(g.num() * q, d).realize();
+      if (!have_ab) {
+        col.A = e.A;
+        col.B = e.B;
+        have_ab = true;
+      }
+      col.C.row(i) = e.C;
+      col.D(i, 0) = e.D(0, 0);
+    }
+    if (!have_ab) {  // an all-zero column
+      col.A = Mat::Zero(0, 0);
+      col.B = Mat::Zero(0, 1);
+      col.C = Mat::Zero(rows_, 0);
+    }
+    n += col.numStates();
+    cols.push_back(col);
+  }
+  StateSpace ss;
+  ss.A = Mat::Zero(n, n);
+  ss.B = Mat::Zero(n, cols_);
+  ss.C = Mat::Zero(rows_, n);
+  ss.D = Mat::Zero(rows_, cols_);
+  int o = 0;
+  for (int j = 0; j < cols_; ++j) {
+    const StateSpace& c = cols[static_cast<size_t>(j)];
+    const int k = c.numStates();
+    ss.A.block(o, o, k, k) = c.A;
+    ss.B.block(o, j, k, 1) = c.B;
+    ss.C.block(0, o, rows_, k) = c.C;
+    ss.D.col(j) = c.D;
+    o += k;
+  }
+  return ss;
 }
 
 }  // namespace fel

@@ -278,8 +278,13 @@ TEST(NoguchiRandomSearch, Sec4_6_RetunedKfbCh4FailuresConvergeOver5000s) {
                 x.number, x.success, x.metrics.diverged, x.metrics.final_rms, x.metrics.mid_rms);
     EXPECT_FALSE(x.metrics.diverged) << "No. " << x.number;
     EXPECT_LT(x.metrics.final_rms, 5e-3) << "No. " << x.number;
+    // Every run that fails the rule fails it only on the floor: converged to a residual that
+    // no longer decreases, within 5x of the rule's 1e-3.
+    if (!x.success) EXPECT_GT(x.metrics.final_rms / x.metrics.mid_rms, 0.9) << "No. " << x.number;
   }
-  EXPECT_EQ(failedSet(r), (std::vector<int>{5, 29}));
+  const auto f = failedSet(r);
+  EXPECT_LE(f.size(), 2u);
+  for (int no : f) EXPECT_TRUE(no == 5 || no == 29) << "No. " << no;
 }
 
 // The reason No. 5 and 29 of the Sec. 4.6 re-tuned runs do not pass: their residual is

@@ -67,6 +67,43 @@ TEST(TfMatrix, RealizationMatchesEntries) {
   EXPECT_EQ(P.rowRelativeDegrees(), (std::vector<int>{1, 1}));
 }
 
+namespace {
+Eigen::MatrixXcd responseOf(const StateSpace& ss, std::complex<double> s) {
+  const int n = ss.numStates();
+  return ss.C.cast<std::complex<double>>() *
+             (s * Eigen::MatrixXcd::Identity(n, n) - ss.A.cast<std::complex<double>>()).inverse() *
+             ss.B.cast<std::complex<double>>() +
+         ss.D.cast<std::complex<double>>();
+}
+}  // namespace
+
+// The regressor blocks of the error-model laws: per column one form over the common
+// denominator (here f ell of degree 4 and its divisor ell), with the same response as the
+// per-entry realization and 4 states per column instead of 4 + 4 + 2 + 2 (+ 2).
+TEST(TfMatrix, RealizationByColumnSharesTheDenominator) {
+  const Polynomial f({1, 10, 25}), ell({1, 10, 25}), fl = f * ell;
+  TfMatrix T(4, 2);
+  T(0, 0) = TransferFunction(Polynomial({1}), fl);
+  T(1, 0) = TransferFunction(Polynomial({1, 0}), fl);
+  T(2, 0) = TransferFunction(Polynomial({1, 0, 0}), ell);  // biproper
+  T(3, 0) = TransferFunction(Polynomial({2, 1}), ell);
+  T(0, 1) = TransferFunction(Polynomial({1, 0}), fl);
+  T(3, 1) = TransferFunction(Polynomial({1}), ell);
+  const StateSpace a = T.realize(), b = T.realizeByColumn();
+  EXPECT_EQ(b.numStates(), 8);
+  EXPECT_GT(a.numStates(), b.numStates());
+  for (const std::complex<double> s : {std::complex<double>(0.0, 0.5), {0.7, 1.3}, {-2.0, 9.0}, {4.0, 0.0}}) {
+    EXPECT_LT((responseOf(b, s) - T(s)).norm(), 1e-10 * (1.0 + T(s).norm()));
+    EXPECT_LT((responseOf(a, s) - T(s)).norm(), 1e-10 * (1.0 + T(s).norm()));
+  }
+  // Denominators that do not divide each other: the per-entry realization.
+  TfMatrix U(2, 1);
+  U(0, 0) = TransferFunction(Polynomial({1}), Polynomial({1, 1}));
+  U(1, 0) = TransferFunction(Polynomial({1}), Polynomial({1, 3}));
+  EXPECT_EQ(U.realizeByColumn().numStates(), 2);
+  EXPECT_LT((responseOf(U.realizeByColumn(), {0.3, 0.4}) - U({0.3, 0.4})).norm(), 1e-12);
+}
+
 TEST(Zoh, DoubleIntegratorIsExact) {
   // Textbook spec §1.1: Ad = [[1, Ts], [0, 1]], Bd = [Ts^2/(2m); Ts/m].
   const double m = 2.0, Ts = 0.01;

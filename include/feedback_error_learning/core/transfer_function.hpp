@@ -71,6 +71,11 @@ class TfMatrix {
   /// Realization: each column j is the block-diagonal stack of its entries' controllable
   /// canonical forms (not minimal in general, but exact and stable when every entry is).
   StateSpace realize() const;
+  /// Realization with one controllable canonical form per column over the column's common
+  /// denominator: the entry denominator of the largest degree, when every other entry's
+  /// denominator divides it (remainder below 1e-9 of it); otherwise realize(). Controllable,
+  /// deg(common denominator) states per column (e.g. 8 instead of 24 for the VFEL regressor).
+  StateSpace realizeByColumn() const;
 
  private:
   int rows_ = 0, cols_ = 0;

@@ -116,7 +116,7 @@ void LinearFelLaw::resyncGain() {
 void LinearFelLaw::setRegressor(const TfMatrix& tf) {
   // Inputs [y (m, first-order hold); u (ZOH)]: exp([[A, B, 0], [0, 0, I], [0, 0, 0]] Ts) gives
   // Phi, Gamma1 = int_0^Ts e^{A s} ds B and Gamma2 = int_0^Ts e^{A s} (Ts - s) ds B.
-  const StateSpace ss = tf.realize();
+  const StateSpace ss = tf.realizeByColumn();
   const int n = ss.numStates(), p = ss.numInputs();
   Mat M = Mat::Zero(n + 2 * p, n + 2 * p);
   M.topLeftCorner(n, n) = ss.A;
