@@ -12,15 +12,14 @@ simulation:
     - {name: l2_e, kind: l2, signal: e}
     - {name: rms_e_last20s, kind: rms, signal: e, from: 80.0}
 plant:
-  # P = [[4/(s^2+5s), 1/(s^2+5s)], [2/(s^2-s), 3/(s^2-s)]] as a MINIMAL state space
-  # (x = [y1, y1', y2, y2']): the column-stacked realization of the TF matrix has 8 states, and
-  # its 4 extra unobservable modes include the unstable pole s = 1, which round-off excites
-  # (the FB-only loop then "diverges" at ~43 s although K = 10 I stabilises P).
+  # P = [[4/(s^2+5s), 1/(s^2+5s)], [2/(s^2-s), 3/(s^2-s)]]. The rows share a denominator, so
+  # the compact realization (TfMatrix::realizeCompact, by rows) is the minimal 4-state one;
+  # the per-entry realization would have 8 states, and its 4 extra unobservable modes include
+  # the unstable pole s = 1, which round-off excites (FB only then "diverges" at ~43 s).
   type: lti
-  ss:
-    A: [[0, 1, 0, 0], [0, -5, 0, 0], [0, 0, 0, 1], [0, 0, 0, 1]]
-    B: [[0, 0], [4, 1], [0, 0], [2, 3]]
-    C: [[1, 0, 0, 0], [0, 0, 1, 0]]
+  tf:
+    - [{num: [4], den: [1, 5, 0]}, {num: [1], den: [1, 5, 0]}]
+    - [{num: [2], den: [1, -1, 0]}, {num: [3], den: [1, -1, 0]}]
 reference:
   channels:
     - {type: sine, amplitude: 1.0, period: 5.0}

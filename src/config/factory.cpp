@@ -141,7 +141,7 @@ std::unique_ptr<Plant> makeLtiPlant(const ConfigNode& n) {
   if (n.has("tf")) {
     const TfMatrix g = parseTfMatrix(n["tf"]);
     if (!g.isStrictlyProper()) n["tf"].fail("the plant must be strictly proper");
-    p.ss = g.realize();
+    p.ss = g.realizeCompact();  // x0 refers to its states (README "Plants")
   } else {
     p.ss = parseSs(n["ss"]);
   }

@@ -173,6 +173,30 @@ StateSpace TfMatrix::realize() const {
   return total;
 }
 
+TfMatrix TfMatrix::transpose() const {
+  TfMatrix t(cols_, rows_);
+  for (int i = 0; i < rows_; ++i)
+    for (int j = 0; j < cols_; ++j) t(j, i) = (*this)(i, j);
+  return t;
+}
+
+StateSpace TfMatrix::realizeByRow() const {
+  const StateSpace d = transpose().realizeByColumn();
+  StateSpace ss;
+  ss.A = d.A.transpose();
+  ss.B = d.C.transpose();
+  ss.C = d.B.transpose();
+  ss.D = d.D.transpose();
+  return ss;
+}
+
+StateSpace TfMatrix::realizeCompact() const {
+  StateSpace best = realize();
+  for (StateSpace cand : {realizeByColumn(), realizeByRow()})
+    if (cand.numStates() < best.numStates()) best = cand;
+  return best;
+}
+
 StateSpace TfMatrix::realizeByColumn() const {
   require(rows_ > 0 && cols_ > 0, "TF matrix: empty");
   require(isProper(), "TF matrix: every entry must be proper to be realized");

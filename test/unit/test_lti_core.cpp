@@ -104,6 +104,28 @@ TEST(TfMatrix, RealizationByColumnSharesTheDenominator) {
   EXPECT_LT((responseOf(U.realizeByColumn(), {0.3, 0.4}) - U({0.3, 0.4})).norm(), 1e-12);
 }
 
+// Noguchi 4.4.3's plant: rows share a denominator, columns do not; the compact realization is
+// the minimal 4-state one (poles 0, 0, -5, 1), the per-entry one has 8 states.
+TEST(TfMatrix, CompactRealizationOfNoguchi443IsMinimal) {
+  TfMatrix P(2, 2);
+  const Polynomial d1({1, 5, 0}), d2({1, -1, 0});
+  P(0, 0) = TransferFunction(Polynomial({4}), d1);
+  P(0, 1) = TransferFunction(Polynomial({1}), d1);
+  P(1, 0) = TransferFunction(Polynomial({2}), d2);
+  P(1, 1) = TransferFunction(Polynomial({3}), d2);
+  const StateSpace c = P.realizeCompact();
+  EXPECT_EQ(P.realize().numStates(), 8);
+  EXPECT_EQ(P.realizeByColumn().numStates(), 8);
+  EXPECT_EQ(P.realizeByRow().numStates(), 4);
+  EXPECT_EQ(c.numStates(), 4);
+  for (const std::complex<double> s : {std::complex<double>(0.0, 0.5), {0.7, 1.3}, {-2.0, 9.0}})
+    EXPECT_LT((responseOf(c, s) - P(s)).norm(), 1e-10 * (1.0 + P(s).norm()));
+  // SISO keeps the controllable canonical form (the tie goes to realize()).
+  const TfMatrix g(TransferFunction(Polynomial({1, 2}), Polynomial({1, 3, 5})));
+  EXPECT_TRUE(g.realizeCompact().A.isApprox(g.realize().A));
+  EXPECT_TRUE(g.realizeCompact().C.isApprox(g.realize().C));
+}
+
 TEST(Zoh, DoubleIntegratorIsExact) {
   // Textbook spec §1.1: Ad = [[1, Ts], [0, 1]], Bd = [Ts^2/(2m); Ts/m].
   const double m = 2.0, Ts = 0.01;

@@ -76,6 +76,15 @@ class TfMatrix {
   /// denominator divides it (remainder below 1e-9 of it); otherwise realize(). Controllable,
   /// deg(common denominator) states per column (e.g. 8 instead of 24 for the VFEL regressor).
   StateSpace realizeByColumn() const;
+  /// The dual: one observable canonical form per row over the row's common denominator
+  /// (otherwise realize()).
+  StateSpace realizeByRow() const;
+  /// The one of realize(), realizeByColumn(), realizeByRow() with the fewest states (ties:
+  /// that order, so a SISO entry keeps its controllable canonical form). Minimal when every
+  /// column or every row shares one denominator and no pole cancels, e.g. Noguchi 4.4.3's
+  /// [[4, 1]/(s² + 5s); [2, 3]/(s² − s)]: 4 states instead of 8.
+  StateSpace realizeCompact() const;
+  TfMatrix transpose() const;
 
  private:
   int rows_ = 0, cols_ = 0;
