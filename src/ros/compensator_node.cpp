@@ -217,11 +217,7 @@ void CompensatorNode::onTimer(const ros::WallTimerEvent&) {
       else if (!awaiting_) computeStep(true);
     }
   }
-  const ros::WallTime now = ros::WallTime::now();
-  if ((now - last_diag_).toSec() >= 1.0) {
-    last_diag_ = now;
-    diag_->force_update();
-  }
+  if (wallPeriodDue(last_diag_, 1.0)) diag_->force_update();
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -136,11 +136,7 @@ void ControllerNode::onTimer(const ros::WallTimerEvent&) {
     started_ = true;
     process();
   }
-  const ros::WallTime now = ros::WallTime::now();
-  if ((now - last_diag_).toSec() >= 1.0) {
-    last_diag_ = now;
-    diag_->force_update();
-  }
+  if (wallPeriodDue(last_diag_, 1.0)) diag_->force_update();
 }
 
 }  // namespace graph

@@ -184,8 +184,7 @@ void PlantNode::onTimer(const ros::WallTimerEvent&) {
       }
     }
   }
-  if ((now - last_diag_).toSec() >= 1.0) {
-    last_diag_ = now;
+  if (wallPeriodDue(last_diag_, 1.0)) {
     diag_->force_update();
     std::lock_guard<std::mutex> lock(m_);
     if (!finished_) publishStatus();

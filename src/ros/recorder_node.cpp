@@ -276,10 +276,7 @@ void RecorderNode::onTimer(const ros::WallTimerEvent&) {
     }
     if (next_row_ >= loop_->steps) finalize();
   }
-  if ((now - last_diag_).toSec() >= 1.0) {
-    last_diag_ = now;
-    diag_->force_update();
-  }
+  if (wallPeriodDue(last_diag_, 1.0)) diag_->force_update();
 }
 
 void RecorderNode::finalize() {

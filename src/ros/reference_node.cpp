@@ -64,11 +64,7 @@ void ReferenceNode::onTimer(const ros::WallTimerEvent&) {
     started_ = true;
     publishUpTo(std::max(plant_step_ + 1, 0ULL) + static_cast<unsigned long long>(opt_.reference_window));
   }
-  const ros::WallTime now = ros::WallTime::now();
-  if ((now - last_diag_).toSec() >= 1.0) {
-    last_diag_ = now;
-    diag_->force_update();
-  }
+  if (wallPeriodDue(last_diag_, 1.0)) diag_->force_update();
 }
 
 }  // namespace graph

@@ -45,6 +45,15 @@ YAML::Node readExperiment(const ros::NodeHandle& nh, const ros::NodeHandle& pnh,
 /// every adapter; in a nodelet manager all nodelets agree on it. @throws std::runtime_error.
 void enterWorkingDirectory(const ros::NodeHandle& nh);
 
+/// True (and `last` := now) when at least `period_s` of wall time has passed since `last`: the
+/// adapters' 1 Hz diagnostics throttle.
+inline bool wallPeriodDue(ros::WallTime& last, double period_s) {
+  const ros::WallTime now = ros::WallTime::now();
+  if ((now - last).toSec() < period_s) return false;
+  last = now;
+  return true;
+}
+
 /// Options of the node graph, from simulation.mode, simulation.lockstep, simulation.realtime
 /// and the launch-level `graph/nodes` parameter.
 struct GraphOptions {
