@@ -215,8 +215,9 @@ void SearchOptions::validate() const {
   if (!(sigma > 0.0)) throw ConfigError("--sigma", "must be > 0");
   if (!(horizon > 0.0)) throw ConfigError("--horizon", "must be > 0 [s]");
   if (!(Ts > 0.0)) throw ConfigError("--Ts", "must be > 0 [s]");
-  if (!ell.empty() && ell != "L" && ell != "monic" && ell != "default")
-    throw ConfigError("--ell", "unknown '" + ell + "' (expected L, monic or default)");
+  if (!ell.empty() && ell != "L" && ell != "monic" && ell != "default" && ell != "poly")
+    throw ConfigError("--ell", "unknown '" + ell + "' (expected L, monic, default or coefficients)");
+  if (ell == "poly" && ell_poly.isZero()) throw ConfigError("--ell", "the polynomial must be nonzero");
   if (rho_bar < 0) throw ConfigError("--rho-bar", "must be >= 0");
   if (!regressor_hold.empty() && regressor_hold != "foh" && regressor_hold != "zoh")
     throw ConfigError("--regressor-hold", "unknown '" + regressor_hold + "' (expected foh or zoh)");
@@ -310,6 +311,7 @@ YAML::Node searchExperimentYaml(const search::RandomPlant& plant, const SearchOp
       const std::string ell = o.ell.empty() ? (o.method == "vfel" ? "monic" : "L") : o.ell;
       if (ell == "L") law["ell"] = polyYaml(o.L);
       if (ell == "monic") law["ell"] = polyYaml(o.L.monic());
+      if (ell == "poly") law["ell"] = polyYaml(o.ell_poly);
     }
     if (o.method == "vfel") law["rho_bar"] = o.rho_bar;
     if (o.method == "pit_fel_improved" || o.method == "vfel") {

@@ -80,6 +80,8 @@ with s.case("bad_input_exits_2_naming_it"):
         (["--method", "vfel", "--generate", "2", "--kfb-hold", "tustin"], "--kfb-hold"),
         (["--method", "vfel", "--generate", "2", "--resync-steps", "-1"], "--resync-steps"),
         (["--method", "vfel", "--generate", "2", "--success-peak", "0"], "success rule"),
+        (["--method", "vfel", "--generate", "2", "--ell", "1 x"], "--ell"),
+        (["--method", "vfel", "--generate", "2", "--ell", "1 -5"], "compensator.laws.vfel.ell"),
     ):
         r = run(*argv)
         assert r.returncode == 2, (argv, r.returncode, r.stdout, r.stderr)

@@ -70,6 +70,8 @@ struct SearchOptions {
   /// (L / lead(L) = (s + 5)^2), or "default" (the law's own default). Defaults: "L" for
   /// pit_fel_improved, "monic" for vfel (Ch. 5 asks for a monic ell).
   std::string ell;
+  /// ell = "poly": this polynomial (CLI: --ell '1 5' for s + 5).
+  Polynomial ell_poly{std::vector<double>{}};
   /// VFEL: highest w derivative fed forward (rho_bar); thesis unclear between 1 and 2
   /// (spec §10.2 item 10); default 2 = deg L.
   int rho_bar = 2;

@@ -93,6 +93,10 @@ int runSearchCli(SearchCli c) {
     if (semi == std::string::npos) throw config::ConfigError("--kfb", "expected 'num;den' (descending coefficients)");
     c.o.K = TransferFunction(parsePoly(c.kfb.substr(0, semi), "--kfb"), parsePoly(c.kfb.substr(semi + 1), "--kfb"));
   }
+  if (!c.o.ell.empty() && c.o.ell != "L" && c.o.ell != "monic" && c.o.ell != "default") {
+    c.o.ell_poly = parsePoly(c.o.ell, "--ell");
+    c.o.ell = "poly";
+  }
   c.o.validate();
 
   std::vector<search::RandomPlant> plants;
@@ -210,7 +214,8 @@ const bool kRegistered = registerSubcommand("random-search", [](CLI::App& app) -
                "run the thesis's re-tuned failures of this table (data/noguchi/retuned.csv: Table 5, "
                "Sec. 4.6 K_fb, Ch. 5 No. 8), 5000 s");
   app.add_option("--kfb", c->kfb, "feedback controller 'num;den' (descending), default '0.505 0.5;0.01 1'");
-  app.add_option("--ell", c->o.ell, "error-model filter: L | monic | default (default: L for pit_fel_improved, monic for vfel)");
+  app.add_option("--ell", c->o.ell, "error-model filter: L | monic | default | coefficients, e.g. '1 5' (default: L for "
+                 "pit_fel_improved, monic for vfel)");
   app.add_option("--rho-bar", c->o.rho_bar, "VFEL: highest w derivative fed forward")->capture_default_str();
   app.add_option("--regressor-hold", c->o.regressor_hold,
                  "pit_fel_improved / vfel: y in the regressor held by zoh | foh (default zoh; the "
