@@ -124,12 +124,12 @@ void LinearFelLaw::setRegressor(const TfMatrix& tf) {
   M.block(n, n + p, p, p) = Mat::Identity(p, p);
   const Mat E = expm(M * Ts_);
   reg_.Ad = E.topLeftCorner(n, n);
-  reg_.B0 = E.block(0, n, n, p);
+  const Mat B0 = E.block(0, n, n, p);
   reg_.B1 = E.block(0, n + p, n, p) / Ts_;
   reg_.B1.rightCols(p - m_).setZero();  // u / u~ columns: held exactly (ZOH)
   if (p_.regressor_hold == LinearFelParams::Hold::kZoh) reg_.B1.setZero();  // y held too
   reg_.foh = p_.regressor_hold == LinearFelParams::Hold::kFoh && reg_.B1.size() > 0;
-  reg_.Bp = reg_.B0 - reg_.B1;
+  reg_.Bp = B0 - reg_.B1;
   reg_.C = ss.C;
   reg_.D = ss.D;
   reg_.reset();

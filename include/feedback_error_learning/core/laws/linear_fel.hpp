@@ -168,9 +168,10 @@ class LinearFelLaw : public LearningLaw {
   void resyncGain();
   /// Regressor block output [xi~; (1/ell) u] at step k for input [y; u].
   /// Advances the regressor block from t_{k-1} to t_k — the measured y by first-order hold
-  /// (linear between y_{k-1} and y_k, y being a continuous signal), the held u / u~ by ZOH —
-  /// and returns its output [xi~_k; (1/ell) u_k] for input [y_k; u_k]. Why: a ZOH of y lags
-  /// the target (1/ell) u (built from a truly held u) by Ts/2, an O(Ts) bias in Theta.
+  /// (linear between y_{k-1} and y_k, y being a continuous signal; or by ZOH with
+  /// regressor_hold = zoh), the held u / u~ by ZOH — and returns its output
+  /// [xi~_k; (1/ell) u_k] for input [y_k; u_k] (a member buffer). Why foh: a ZOH of y lags the
+  /// target (1/ell) u (built from a truly held u) by Ts/2, an O(Ts) bias in Theta.
   const Vec& advanceRegressor(const Vec& yu);
   /// Replaces v1_ by the cascade V(s) W(s) driven by the held r (A_F, B_F of Fig. 38), so
   /// that xi_v = V w is exact for the held r instead of a ZOH of the continuous w.
@@ -201,9 +202,10 @@ class LinearFelLaw : public LearningLaw {
   double last_eps_ = 0.0;
 
  private:
-  /// Regressor block x_{k} = Ad x_{k-1} + B0 v_{k-1} + B1 (v_k - v_{k-1}), out = C x + D v.
+  /// Regressor block x_{k} = Ad x_{k-1} + B0 v_{k-1} + B1 (v_k - v_{k-1}), out = C x + D v,
+  /// stored as Bp = B0 - B1 and B1 (B1 = 0 for zoh).
   struct Regressor {
-    Mat Ad, B0, B1, Bp, C, D;  // Bp = B0 - B1
+    Mat Ad, B1, Bp, C, D;
     bool foh = false;
     Vec x, prev, tmp, out;
     bool has_prev = false;
