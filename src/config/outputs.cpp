@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -63,6 +65,12 @@ YAML::Node jsonToYaml(const nlohmann::json& j) {
 
 void writeFileAtomic(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp";
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
+    std::filesystem::create_directories(parent, ec);
+    if (ec) throw std::runtime_error(path + ": cannot create the directory " + parent.string() + ": " + ec.message());
+  }
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     if (!f) throw std::runtime_error(path + ": cannot open for writing");

@@ -50,7 +50,7 @@ with s.case("generated_plants_satisfy_the_selection_rule"):
         assert max(np.roots(cl).real) < 0, f"unstable loop {v}"
 
 with s.case("result_csv_columns_and_generate_plus_run"):
-    out = os.path.join(tmp, "gen_run.csv")
+    out = os.path.join(tmp, "new", "dir", "gen_run.csv")  # --out creates missing directories
     r = run("--method", "fb_only", "--generate", "3", "--seed", "5", "--horizon", "120",
             "--out", out, "--jobs", "2")
     assert r.returncode == 0, r.stderr
@@ -58,7 +58,7 @@ with s.case("result_csv_columns_and_generate_plus_run"):
     assert list(rows[0].keys())[:6] == ["index", "l2_norm", "final_rms", "max_abs_e", "diverged",
                                         "success"], rows[0].keys()
     assert [int(x["index"]) for x in rows] == [1, 2, 3]
-    assert os.path.exists(os.path.join(tmp, "gen_run_plants.csv"))
+    assert os.path.exists(os.path.join(tmp, "new", "dir", "gen_run_plants.csv"))
     assert "0/3 succeeded" in r.stdout, r.stdout  # FB only never reaches e -> 0
 
 with s.case("thesis_table_is_recognised"):
