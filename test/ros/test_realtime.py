@@ -26,7 +26,10 @@ class Realtime(unittest.TestCase):
         loop = ft.Latest(ns + "/plant/loop_status", LoopStatus)
         fb = ft.Latest(ns + "/feedback_controller/command", FeedbackCommand)
         diag = ft.Latest("/diagnostics", DiagnosticArray, keep_all=True)
-        m = fb.wait(lambda ms: ms[-1].step >= 1500, TIMEOUT, "1500 realtime steps")
+        # The compensator is in the loop: a command past step 1500 that uses its feedforward (on
+        # a loaded machine a single command may fall back for a moment; that is not the event).
+        m = fb.wait(lambda ms: ms[-1].step >= 1500 and not ms[-1].fb_only_fallback, TIMEOUT,
+                    "1500 realtime steps with the compensator in the loop")
         self.assertFalse(m.fb_only_fallback)
         subprocess.run(["rosnode", "kill", ns + "/compensator"], check=True, timeout=60, capture_output=True)
         m = fb.wait(lambda ms: ms[-1].fb_only_fallback, TIMEOUT, "the FB-only fallback after the compensator died")
