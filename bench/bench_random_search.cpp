@@ -78,23 +78,20 @@ int main(int argc, char** argv) {
       std::printf("%-22s (law not registered in this build)\n", o.method.c_str());
       continue;
     }
+    // The variable-gain laws (Ch. 4, 5) also against the LDLT solve of every step.
+    Timing solve;
     if (ch != 3) {
       fel::config::SearchOptions os = o;
       os.resync_steps = 1;
-      const Timing solve = timeSearch(plants, os, jobs);
+      solve = timeSearch(plants, os, jobs);
       std::snprintf(label, sizeof label, "Ch. %d solve/step", ch);
       print(label, solve, base);
-      const Timing t = timeSearch(plants, o, jobs);
-      std::snprintf(label, sizeof label, "Ch. %d %s", ch, o.method.c_str());
-      print(label, t, base);
-      std::printf("%-22s %.2fx faster than the solve of every step\n", "", solve.wall / t.wall);
-      total += t.wall;
-      total_base += base.wall;
-      continue;
     }
     const Timing t = timeSearch(plants, o, jobs);
     std::snprintf(label, sizeof label, "Ch. %d %s", ch, o.method.c_str());
     print(label, t, base);
+    if (solve.plants > 0)
+      std::printf("%-22s %.2fx faster than the solve of every step\n", "", solve.wall / t.wall);
     total += t.wall;
     total_base += base.wall;
   }

@@ -96,11 +96,16 @@ bool Simulation::stepOnce() {
   s.u_ff = out.u_ff;
   ControllerInput& ci = ci_;
   ci.e = out.fb_reference - s.y;
-  ci.e_dot.resize(0);
-  if (out.fb_reference_dot.size() == ci.e.size()) {  // y' only where derivative feedback uses it
+  // y' only where derivative feedback uses it; e_dot keeps its storage from step to step.
+  bool has_e_dot = false;
+  if (out.fb_reference_dot.size() == ci.e.size()) {
     const Vec y_dot = plant_->outputRate();
-    if (y_dot.size() == ci.e.size()) ci.e_dot = out.fb_reference_dot - y_dot;
+    if (y_dot.size() == ci.e.size()) {
+      ci.e_dot = out.fb_reference_dot - y_dot;
+      has_e_dot = true;
+    }
   }
+  if (!has_e_dot) ci.e_dot.resize(0);
   ci.y = s.y;
   ci.u_ff = s.u_ff;
   s.e = ci.e;

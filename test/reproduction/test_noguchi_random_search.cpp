@@ -282,9 +282,7 @@ TEST(NoguchiRandomSearch, Sec4_6_RetunedKfbCh4FailuresConvergeOver5000s) {
     // no longer decreases, within 5x of the rule's 1e-3.
     if (!x.success) EXPECT_GT(x.metrics.final_rms / x.metrics.mid_rms, 0.9) << "No. " << x.number;
   }
-  const auto f = failedSet(r);
-  EXPECT_LE(f.size(), 2u);
-  for (int no : f) EXPECT_TRUE(no == 5 || no == 29) << "No. " << no;
+  EXPECT_EQ(failedSet(r), (std::vector<int>{5, 29}));
 }
 
 // The reason No. 5 and 29 of the Sec. 4.6 re-tuned runs do not pass: their residual is
