@@ -26,7 +26,7 @@ find_package(Threads REQUIRED)
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp rosbag std_msgs std_srvs rosgraph_msgs diagnostic_msgs diagnostic_updater
-  nodelet pluginlib message_generation)
+  nodelet pluginlib topic_tools message_generation)
 
 # ---------------------------------------------------------------------------------------------
 # Messages and services
@@ -41,7 +41,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_config ${PROJECT_NAME}_ros
   CATKIN_DEPENDS roscpp rosbag std_msgs std_srvs rosgraph_msgs diagnostic_msgs
-                 diagnostic_updater nodelet pluginlib message_runtime
+                 diagnostic_updater nodelet pluginlib topic_tools message_runtime
   DEPENDS EIGEN3)
 
 # ---------------------------------------------------------------------------------------------
@@ -102,9 +102,11 @@ if(FEL_ROS_SRC)
   add_dependencies(${PROJECT_NAME}_ros ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
   target_compile_options(${PROJECT_NAME}_ros PRIVATE ${FEL_WARNINGS})
 
-  file(GLOB FEL_NODE_SRC CONFIGURE_DEPENDS src/nodes/*_node.cpp)
+  # src/nodes/<name>_main.cpp -> executable <name>_node (the type the launch files start).
+  file(GLOB FEL_NODE_SRC CONFIGURE_DEPENDS src/nodes/*_main.cpp)
   foreach(src ${FEL_NODE_SRC})
-    get_filename_component(node ${src} NAME_WE)
+    get_filename_component(main ${src} NAME_WE)
+    string(REGEX REPLACE "_main$" "_node" node ${main})
     add_executable(${node} ${src})
     target_link_libraries(${node} PRIVATE ${PROJECT_NAME}_ros)
     target_compile_options(${node} PRIVATE ${FEL_WARNINGS})

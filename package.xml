@@ -21,6 +21,7 @@
   <depend>diagnostic_updater</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
+  <depend>topic_tools</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <depend>nlohmann-json-dev</depend>

@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "feedback_error_learning/config/factory.hpp"
+#include "feedback_error_learning/config/experiment.hpp"
 
 int main(int argc, char** argv) {
   using clk = std::chrono::steady_clock;

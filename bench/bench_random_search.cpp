@@ -14,8 +14,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "feedback_error_learning/config/factory.hpp"
-#include "feedback_error_learning/config/random_search.hpp"
+#include "feedback_error_learning/config/experiment.hpp"
+#include "feedback_error_learning/config/studies/random_search.hpp"
 
 #ifndef FEL_SOURCE_DIR
 #define FEL_SOURCE_DIR "."

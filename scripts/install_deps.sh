@@ -9,7 +9,7 @@ PKGS=(
   catkin ros-base-dev ros-message-generation ros-std-msgs ros-std-srvs libstd-srvs-dev
   librosbag-dev librosbag-storage-dev python3-rosbag libtf2-ros-dev
   libdiagnostic-updater-dev libdynamic-reconfigure-config-init-mutex-dev
-  libnodelet-dev libnodeletlib-dev libnodeletlib-tools pluginlib-dev
+  libnodelet-dev libnodeletlib-dev libnodeletlib-tools pluginlib-dev libtopic-tools-dev
   python3-rostest python3-roslaunch python3-rosnode python3-rostopic python3-rosservice
   python3-rosmsg rosbash python3-catkin-pkg
   python3-rospy python3-roslib python3-rosunit python3-diagnostic-msgs python3-rosgraph-msgs python3-std-srvs python3-std-msgs

@@ -1,35 +1,27 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/config/true_values.hpp"
 
+#include "feedback_error_learning/config/parsers.hpp"
+#include "feedback_error_learning/core/controllers/lti_controller.hpp"
+#include "feedback_error_learning/core/plants/lti_plant.hpp"
+#include "feedback_error_learning/core/plants/model_car.hpp"
+#include "feedback_error_learning/core/plants/parametric_lti_plant.hpp"
+
 namespace fel {
 namespace config {
 
 TfMatrix linearPlantModel(const Experiment& ex) {
   const ConfigNode pc(ex.yaml["plant"], "plant");
-  if (pc.has("tf")) return parseTfMatrix(pc["tf"]);
+  if (pc.has("tf")) return parseTfMatrix(pc["tf"]);  // the transfer matrix as written
   if (const auto* lti = dynamic_cast<const LtiPlant*>(ex.plant.get())) return ssToTf(lti->params().ss);
-  const std::string type = pc["type"].asString();
-  if (type == "model_car") {
+  // The parametric LTI plants (coupled carts, two-inertia system) give their own model.
+  if (const auto* par = dynamic_cast<const ParametricLtiPlant*>(ex.plant.get())) return ssToTf(par->model());
+  if (const auto* car = dynamic_cast<const ModelCarPlant*>(ex.plant.get())) {
     // Linearisation (41)-(45): x0' = (v/l) u, x1' = v x0, y = x1  =>  P = (v^2/l) / s^2.
-    const double v = pc.get("v", 1.5), l = pc.get("l", 0.25);  // the plant's defaults
+    const double v = car->params().v, l = car->params().l;
     return TfMatrix(TransferFunction(Polynomial::constant(v * v / l), Polynomial({1.0, 0.0, 0.0})));
   }
-  if (type == "coupled_carts") {
-    const double m1 = pc.get("m1", 0.5), m2 = pc.get("m2", 0.3), k = pc.get("k", 0.5),
-                 d = pc.get("d", 0.1);  // the plant's defaults
-    StateSpace ss;  // (49)-(50), x = [y1, y1', y2, y2']
-    ss.A = Mat::Zero(4, 4);
-    ss.A << 0, 1, 0, 0, -k / m1, -d / m1, k / m1, d / m1, 0, 0, 0, 1, k / m2, d / m2, -k / m2, -d / m2;
-    ss.B = Mat::Zero(4, 2);
-    ss.B(1, 0) = 1.0 / m1;
-    ss.B(3, 1) = 1.0 / m2;
-    ss.C = Mat::Zero(2, 4);
-    ss.C(0, 0) = 1.0;
-    ss.C(1, 2) = 1.0;
-    ss.D = Mat::Zero(2, 2);
-    return ssToTf(ss);
-  }
-  pc["type"].fail("no linear model for plant type '" + type + "' (true values need an LTI model)");
+  pc["type"].fail("no linear model for plant type '" + ex.plant->type() + "' (true values need an LTI model)");
 }
 
 TfMatrix controllerModel(const Experiment& ex) {

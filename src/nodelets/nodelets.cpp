@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "feedback_error_learning/ros/compensator_node.hpp"
-#include "feedback_error_learning/ros/controller_node.hpp"
+#include "feedback_error_learning/ros/feedback_controller_node.hpp"
 #include "feedback_error_learning/ros/plant_node.hpp"
 #include "feedback_error_learning/ros/recorder_node.hpp"
 #include "feedback_error_learning/ros/reference_node.hpp"
@@ -33,7 +33,7 @@ class AdapterNodelet : public nodelet::Nodelet {
 
 class PlantNodelet : public AdapterNodelet<PlantNode> {};
 class ReferenceNodelet : public AdapterNodelet<ReferenceNode> {};
-class FeedbackControllerNodelet : public AdapterNodelet<ControllerNode> {};
+class FeedbackControllerNodelet : public AdapterNodelet<FeedbackControllerNode> {};
 class CompensatorNodelet : public AdapterNodelet<CompensatorNode> {};
 class RecorderNodelet : public AdapterNodelet<RecorderNode> {};
 

@@ -6,8 +6,11 @@
 
 #include "feedback_error_learning/FeedforwardCommand.h"
 #include "feedback_error_learning/LearningStatus.h"
-#include "feedback_error_learning/config/factory.hpp"
-#include "feedback_error_learning/config/outputs.hpp"
+#include "feedback_error_learning/config/experiment.hpp"
+#include "feedback_error_learning/config/io/files.hpp"
+#include "feedback_error_learning/config/io/parameter_file.hpp"
+#include "feedback_error_learning/ros/conversions.hpp"
+#include "feedback_error_learning/ros/param_bridge.hpp"
 
 namespace fel {
 namespace graph {
@@ -34,7 +37,7 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
   opt_ = GraphOptions::parse(r["simulation"], nh_);
   comp_ = std::move(ex.compensator);
   const config::ConfigNode c = r.has("compensator") ? r["compensator"] : config::ConfigNode(YAML::Node(YAML::NodeType::Map), "compensator");
-  parameter_dir_ = expandHome(c.get("parameter_dir", "~/.ros/fel_parameters"));
+  parameter_dir_ = config::expandHome(c.get("parameter_dir", "~/.ros/fel_parameters"));
   status_decimation_ = c.get("status_decimation", 100);
   if (status_decimation_ < 1) c["status_decimation"].fail("must be >= 1 [steps]");
   std::stable_sort(sim_.events.begin(), sim_.events.end(),
@@ -275,7 +278,7 @@ bool CompensatorNode::onSave(msg::SaveParameters::Request& req, msg::SaveParamet
   std::string law;
   std::map<std::string, Mat> blocks;
   try {
-    checkPlainName(req.name, "save_parameters: name");
+    config::checkPlainName(req.name, "save_parameters: name");
     {
       std::lock_guard<std::mutex> lock(m_);  // a snapshot between two steps
       law = comp_.activeId();
@@ -285,7 +288,7 @@ bool CompensatorNode::onSave(msg::SaveParameters::Request& req, msg::SaveParamet
       res.message = "the active law '" + law + "' has no learned parameters to save";
       return true;
     }
-    makeDirs(parameter_dir_);
+    config::makeDirs(parameter_dir_);
     res.path = parameter_dir_ + "/" + req.name;
     config::saveParameters(res.path, law, blocks);  // atomic: temporary file + rename
   } catch (const std::exception& e) {
@@ -300,7 +303,7 @@ bool CompensatorNode::onSave(msg::SaveParameters::Request& req, msg::SaveParamet
 bool CompensatorNode::onLoad(msg::LoadParameters::Request& req, msg::LoadParameters::Response& res) {
   res.success = false;
   try {
-    checkPlainName(req.name, "load_parameters: name");
+    config::checkPlainName(req.name, "load_parameters: name");
     res.path = parameter_dir_ + "/" + req.name;
     std::string law;
     const auto blocks = config::loadParameters(res.path, &law);

@@ -9,7 +9,9 @@
 
 #include "feedback_error_learning/LoopStatus.h"
 #include "feedback_error_learning/PlantOutput.h"
-#include "feedback_error_learning/config/factory.hpp"
+#include "feedback_error_learning/config/experiment.hpp"
+#include "feedback_error_learning/ros/conversions.hpp"
+#include "feedback_error_learning/ros/param_bridge.hpp"
 
 namespace fel {
 namespace graph {
@@ -25,11 +27,7 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
   sim_ = config::makeSimulationParams(simn);
   opt_ = GraphOptions::parse(simn, nh_);
   plant_ = config::makePlant(r["plant"]);
-  for (size_t i = 0; i < sim_.events.size(); ++i) {  // as loadExperiment: check them now, not at t
-    const auto& e = sim_.events[i];
-    if (e.kind == ScheduledEvent::Kind::kPlantParameter)
-      simn["events"].at(i).wrap([&] { auto p = plant_->clone(); p->setParameter(e.name, e.value); return 0; });
-  }
+  config::checkEvents(simn, sim_, *plant_);  // as loadExperiment (laws: the compensator's check)
   std::stable_sort(sim_.events.begin(), sim_.events.end(),
                    [](const ScheduledEvent& a, const ScheduledEvent& b) { return a.t < b.t; });
   n_ = sim_.numSteps();
@@ -96,7 +94,7 @@ void PlantNode::beginStep() {
 }
 
 bool PlantNode::endStep(const Vec& e, const Vec& u, const Vec& y) {
-  if (diverged(e, u, y, sim_.divergence_bound)) {  // engine: the step is recorded, nothing stepped
+  if (sim_.diverged(e, u, y)) {  // engine: the step is recorded, nothing stepped
     diverged_ = true;
     diverged_at_ = static_cast<double>(k_) * sim_.Ts;
     ++k_;

@@ -6,7 +6,12 @@
 #include <cstdio>
 #include <limits>
 
-#include "feedback_error_learning/config/factory.hpp"
+#include "feedback_error_learning/config/experiment.hpp"
+#include "feedback_error_learning/config/io/files.hpp"
+#include "feedback_error_learning/ros/conversions.hpp"
+#include "feedback_error_learning/ros/graph_options.hpp"
+#include "feedback_error_learning/ros/param_bridge.hpp"
+#include "feedback_error_learning/ros/publish_gate.hpp"
 
 namespace fel {
 namespace graph {
@@ -35,8 +40,7 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
   const config::ConfigNode simn = r["simulation"];
   sim_ = config::makeSimulationParams(simn);
   lockstep_ = GraphOptions::parse(simn, nh_).lockstep();
-  decimation_ = simn.get("decimation", 1);
-  if (decimation_ < 1) simn["decimation"].fail("must be >= 1");
+  decimation_ = config::parseDecimation(simn);
   const auto plant = config::makePlant(r["plant"]);
   m_ = plant->numOutputs();
   n_in_ = plant->numInputs();
@@ -45,11 +49,11 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
   const config::ConfigNode rc = r.has("recorder") ? r["recorder"] : config::ConfigNode(YAML::Node(YAML::NodeType::Map), "recorder");
   rc.allowKeys({"out_dir", "experiment", "bag", "bag_name", "topics", "trace", "exit_when_done"});
   experiment_ = rc.get("experiment", baseName(nh_.getNamespace()).c_str());
-  out_dir_ = expandHome(rc.get("out_dir", ("~/.ros/fel/" + experiment_).c_str()));
+  out_dir_ = config::expandHome(rc.get("out_dir", ("~/.ros/fel/" + experiment_).c_str()));
   bag_name_ = rc.get("bag_name", (experiment_ + ".bag").c_str());
   rc.optional("bag_name").wrap([&] {
     try {
-      checkPlainName(bag_name_, "bag_name");
+      config::checkPlainName(bag_name_, "bag_name");
     } catch (const std::runtime_error& e) {
       throw Error(e.what());
     }
@@ -73,7 +77,7 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
     hist_[name] = SignalHistory(width, sim_.Ts, n);
   }
   trace_writer_ = std::make_unique<config::TraceWriter>(m_, n_in_, nx_, decimation_);
-  makeDirs(out_dir_);
+  config::makeDirs(out_dir_);
   if (bag) {
     std::lock_guard<std::mutex> lock(bag_m_);
     openBag(bag_name_, topics_);
@@ -115,7 +119,7 @@ RecorderNode::~RecorderNode() {
 }
 
 std::string RecorderNode::openBag(const std::string& name, const std::vector<std::string>& topics) {
-  checkPlainName(name, "bag_name");
+  config::checkPlainName(name, "bag_name");
   if (recording_) throw std::runtime_error("already recording to " + bag_path_ + "; call recorder/stop first");
   bag_path_ = out_dir_ + "/" + name;
   bag_.open(bag_path_ + ".active", rosbag::bagmode::Write);

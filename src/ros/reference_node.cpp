@@ -4,7 +4,9 @@
 #include <algorithm>
 
 #include "feedback_error_learning/Reference.h"
-#include "feedback_error_learning/config/factory.hpp"
+#include "feedback_error_learning/config/experiment.hpp"
+#include "feedback_error_learning/ros/conversions.hpp"
+#include "feedback_error_learning/ros/param_bridge.hpp"
 
 namespace fel {
 namespace graph {

@@ -24,9 +24,9 @@
 #include <thread>
 #include <vector>
 
-#include "feedback_error_learning/config/factory.hpp"
+#include "feedback_error_learning/config/experiment.hpp"
 #include "feedback_error_learning/config/true_values.hpp"
-#include "feedback_error_learning/core/laws/linear_fel.hpp"
+#include "feedback_error_learning/core/laws/linear/linear_fel_law.hpp"
 
 namespace noguchi {
 

@@ -8,7 +8,7 @@
 #include <complex>
 #include <thread>
 
-#include "feedback_error_learning/config/factory.hpp"
+#include "feedback_error_learning/config/experiment.hpp"
 
 using namespace fel;
 using namespace fel::config;

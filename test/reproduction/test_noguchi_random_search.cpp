@@ -15,8 +15,8 @@
 #include <limits>
 #include <set>
 
-#include "feedback_error_learning/config/factory.hpp"
-#include "feedback_error_learning/config/random_search.hpp"
+#include "feedback_error_learning/config/experiment.hpp"
+#include "feedback_error_learning/config/studies/random_search.hpp"
 
 using namespace fel;
 using fel::config::SearchRun;

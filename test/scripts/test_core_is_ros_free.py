@@ -45,7 +45,7 @@ with s.case("build_check_rejects_a_ros_include"):
     check = src / "cmake/check_core_includes.cmake"
     with tempfile.TemporaryDirectory() as tmp:
         bad = Path(tmp) / "bad.cpp"
-        bad.write_text('#include "feedback_error_learning/core/engine.hpp"\n#include <ros/ros.h>\n')
+        bad.write_text('#include "feedback_error_learning/core/sim/engine.hpp"\n#include <ros/ros.h>\n')
         r = subprocess.run(["cmake", f"-DFILES={bad}", "-P", str(check)], capture_output=True, text=True)
         assert r.returncode != 0, "the include check accepted <ros/ros.h>"
         assert "ros/ros.h" in r.stderr and "bad.cpp" in r.stderr, r.stderr[-500:]

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "feedback_error_learning/config/factory.hpp"
-#include "feedback_error_learning/core/parallel_pid.hpp"
+#include "feedback_error_learning/config/experiment.hpp"
+#include "feedback_error_learning/core/controllers/parallel_pid.hpp"
 
 using namespace fel;
 using namespace fel::config;

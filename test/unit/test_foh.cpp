@@ -5,8 +5,12 @@
 
 #include <cmath>
 
-#include "feedback_error_learning/core/controller.hpp"
-#include "feedback_error_learning/core/parallel_pid.hpp"
+#include "feedback_error_learning/core/controllers/controller.hpp"
+#include "feedback_error_learning/core/controllers/parallel_pid.hpp"
+#include "feedback_error_learning/core/controllers/lti_controller.hpp"
+#include "feedback_error_learning/core/lti/lti_block.hpp"
+#include "feedback_error_learning/core/lti/polynomial.hpp"
+#include "feedback_error_learning/core/lti/transfer_function.hpp"
 
 using namespace fel;
 

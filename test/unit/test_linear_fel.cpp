@@ -5,10 +5,15 @@
 
 #include <cmath>
 
-#include "feedback_error_learning/config/factory.hpp"
+#include "feedback_error_learning/config/experiment.hpp"
 #include "feedback_error_learning/config/true_values.hpp"
-#include "feedback_error_learning/core/laws/fel_references.hpp"
-#include "feedback_error_learning/core/laws/linear_fel.hpp"
+#include "feedback_error_learning/core/laws/linear/fel_gradient.hpp"
+#include "feedback_error_learning/core/laws/linear/fel_muramatsu.hpp"
+#include "feedback_error_learning/core/laws/linear/pit_fel.hpp"
+#include "feedback_error_learning/core/laws/linear/pit_fel_improved.hpp"
+#include "feedback_error_learning/core/laws/linear/vfel.hpp"
+#include "feedback_error_learning/core/references/multisine.hpp"
+#include "feedback_error_learning/core/references/square.hpp"
 
 using namespace fel;
 
@@ -32,9 +37,9 @@ LawInput inputFor(const Prefilter& pf, const Vec& r) {
 LinearFelParams params(std::vector<double> f, GainType g = GainType::kFixed) {
   LinearFelParams p;
   p.f = Polynomial(f);
-  p.gain = g;
-  p.alpha = 2.0;
-  p.sigma = 100.0;
+  p.gain.type = g;
+  p.gain.alpha = 2.0;
+  p.gain.sigma = 100.0;
   return p;
 }
 
@@ -58,13 +63,13 @@ TEST(LinearFel, PreconditionsThrow) {
   EXPECT_THROW(PitFelLaw(params({1}), pre1({1, 4, 4}), 2, 1e-3), Error);          // not square
   EXPECT_THROW(PitFelLaw(params({1}), pre1({1, 4, 4}), 1, 0.0), Error);           // Ts
   auto bad_alpha = params({1});
-  bad_alpha.alpha = 0.0;
+  bad_alpha.gain.alpha = 0.0;
   EXPECT_THROW(PitFelLaw(bad_alpha, pre1({1, 4, 4}), 1, 1e-3), Error);
   auto bad_sigma = params({1}, GainType::kVariable);
-  bad_sigma.sigma = -1.0;
+  bad_sigma.gain.sigma = -1.0;
   EXPECT_THROW(PitFelImprovedLaw(bad_sigma, pre1({1, 4, 4}), 1, 1e-3), Error);
   auto bad_lambda = params({1}, GainType::kForgetting);
-  bad_lambda.lambda = -1.0;
+  bad_lambda.gain.lambda = -1.0;
   EXPECT_THROW(PitFelImprovedLaw(bad_lambda, pre1({1, 4, 4}), 1, 1e-3), Error);
   // Improper filters: ell of too low a degree, VFEL rho_bar above the prefilter degree.
   auto low_ell = params({1});
@@ -143,9 +148,9 @@ TEST(LinearFel, VariableGainEqualsBatchLeastSquares) {
 TEST(LinearFel, RankOneUpdateEqualsTheSolveOfEveryStep) {
   for (GainType g : {GainType::kVariable, GainType::kForgetting}) {
     LinearFelParams pa = params({1, 10, 25}, g), pb = pa;
-    pa.lambda = pb.lambda = 0.05;
-    pa.resync_steps = 1;
-    pb.resync_steps = 1000;
+    pa.gain.lambda = pb.gain.lambda = 0.05;
+    pa.gain.resync_steps = 1;
+    pb.gain.resync_steps = 1000;
     VfelLaw a(pa, pre1({0.04, 0.4, 1}), 1, 1e-3), b(pb, pre1({0.04, 0.4, 1}), 1, 1e-3);
     Prefilter pf(pre1({0.04, 0.4, 1}), 1e-3);
     const Mat th0 = b.theta();

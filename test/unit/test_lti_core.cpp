@@ -4,8 +4,9 @@
 
 #include <cmath>
 
-#include "feedback_error_learning/core/lti_block.hpp"
-#include "feedback_error_learning/core/plant.hpp"
+#include "feedback_error_learning/core/lti/lti_block.hpp"
+#include "feedback_error_learning/core/plants/plant.hpp"
+#include "feedback_error_learning/core/plants/lti_plant.hpp"
 
 using namespace fel;
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "feedback_error_learning/core/metrics.hpp"
+#include "feedback_error_learning/core/sim/metrics.hpp"
 
 using namespace fel;
 

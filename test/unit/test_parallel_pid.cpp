@@ -5,8 +5,13 @@
 
 #include <cmath>
 
-#include "feedback_error_learning/core/parallel_pid.hpp"
-#include "feedback_error_learning/core/plant.hpp"
+#include "feedback_error_learning/core/controllers/parallel_pid.hpp"
+#include "feedback_error_learning/core/plants/plant.hpp"
+#include "feedback_error_learning/core/controllers/disturbance_observer.hpp"
+#include "feedback_error_learning/core/controllers/lti_controller.hpp"
+#include "feedback_error_learning/core/lti/polynomial.hpp"
+#include "feedback_error_learning/core/lti/transfer_function.hpp"
+#include "feedback_error_learning/core/plants/lti_plant.hpp"
 
 using namespace fel;
 

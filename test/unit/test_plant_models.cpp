@@ -7,7 +7,13 @@
 #include <cmath>
 #include <complex>
 
-#include "feedback_error_learning/core/plant_models.hpp"
+#include "feedback_error_learning/core/lti/state_space.hpp"
+#include "feedback_error_learning/core/plants/coupled_carts.hpp"
+#include "feedback_error_learning/core/plants/model_car.hpp"
+#include "feedback_error_learning/core/plants/plant.hpp"
+#include "feedback_error_learning/core/plants/two_inertia.hpp"
+#include "feedback_error_learning/core/plants/two_link.hpp"
+
 
 using namespace fel;
 using cd = std::complex<double>;

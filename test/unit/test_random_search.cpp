@@ -10,9 +10,9 @@
 #include <limits>
 
 #include "feedback_error_learning/config/config_node.hpp"
-#include "feedback_error_learning/config/factory.hpp"
-#include "feedback_error_learning/config/random_search.hpp"
-#include "feedback_error_learning/core/random_search.hpp"
+#include "feedback_error_learning/config/experiment.hpp"
+#include "feedback_error_learning/config/studies/random_search.hpp"
+#include "feedback_error_learning/core/studies/random_search.hpp"
 
 using namespace fel;
 using namespace fel::search;

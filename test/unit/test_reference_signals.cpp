@@ -6,8 +6,13 @@
 #include <cmath>
 #include <numeric>
 
-#include "feedback_error_learning/core/laws/fel_references.hpp"
-#include "feedback_error_learning/core/reference_signals.hpp"
+#include "feedback_error_learning/core/references/m_sequence.hpp"
+#include "feedback_error_learning/core/references/multisine.hpp"
+#include "feedback_error_learning/core/references/reference.hpp"
+#include "feedback_error_learning/core/references/sine.hpp"
+#include "feedback_error_learning/core/references/square.hpp"
+#include "feedback_error_learning/core/references/step.hpp"
+
 
 using namespace fel;
 

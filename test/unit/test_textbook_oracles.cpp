@@ -6,8 +6,9 @@
 
 #include <cmath>
 
-#include "feedback_error_learning/config/factory.hpp"
-#include "feedback_error_learning/core/plant.hpp"
+#include "feedback_error_learning/config/experiment.hpp"
+#include "feedback_error_learning/core/plants/plant.hpp"
+#include "feedback_error_learning/core/plants/lti_plant.hpp"
 
 using namespace fel;
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "feedback_error_learning/core/polynomial.hpp"
+#include "feedback_error_learning/core/lti/polynomial.hpp"
 #include "feedback_error_learning/core/types.hpp"
 
 namespace fel {
@@ -75,12 +75,14 @@ class ConfigNode {
   /// @throws ConfigError at this node's path.
   [[noreturn]] void fail(const std::string& message) const;
 
-  /// Runs `fn`, turning a core fel::Error into a ConfigError at this node's path.
+  /// Runs `fn`, turning a core fel::Error into a ConfigError at this node's path (at the child
+  /// `<path>.<key>` when the error names a key).
   template <typename F>
   auto wrap(F&& fn) const -> decltype(fn()) {
     try {
       return fn();
     } catch (const fel::Error& e) {
+      if (!e.key().empty()) throw ConfigError(child(e.key()), e.detail());
       fail(e.what());
     }
   }

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "feedback_error_learning/config/factory.hpp"
-#include "feedback_error_learning/core/laws/linear_fel.hpp"
+#include "feedback_error_learning/config/experiment.hpp"
+#include "feedback_error_learning/core/laws/linear/linear_fel_law.hpp"
 
 namespace fel {
 namespace config {

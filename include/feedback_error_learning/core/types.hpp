@@ -15,15 +15,31 @@ using Vec = Eigen::VectorXd;
 using Mat = Eigen::MatrixXd;
 
 /// Thrown when a precondition of the core is violated (bad parameter, bad dimension). The
-/// message names the offending parameter so that the config layer can prefix its YAML path.
+/// message names the offending parameter. An error about one parameter of a block can carry
+/// that parameter's key, relative to the block's configuration section (e.g. "alpha" of a law):
+/// the config layer then reports it at "<section>.<key>" (ConfigNode::wrap), so the core never
+/// needs to know where in a YAML file the block was configured.
 class Error : public std::invalid_argument {
  public:
-  explicit Error(const std::string& what) : std::invalid_argument(what) {}
+  explicit Error(const std::string& what) : std::invalid_argument(what), detail_(what) {}
+  Error(const std::string& key, const std::string& message)
+      : std::invalid_argument(key + ": " + message), key_(key), detail_(message) {}
+  /// The parameter's key ("" when the error names none).
+  const std::string& key() const { return key_; }
+  /// The message without the key.
+  const std::string& detail() const { return detail_; }
+
+ private:
+  std::string key_, detail_;
 };
 
 /// Throws fel::Error(message) unless `condition` holds.
 inline void require(bool condition, const std::string& message) {
   if (!condition) throw Error(message);
+}
+/// Throws fel::Error(key, message) unless `condition` holds.
+inline void requireKey(bool condition, const std::string& key, const std::string& message) {
+  if (!condition) throw Error(key, message);
 }
 
 /// True when every entry of `v` is finite (no NaN, no Inf).

@@ -39,8 +39,9 @@
 #include "feedback_error_learning/Reference.h"
 #include "feedback_error_learning/SaveParameters.h"
 #include "feedback_error_learning/SetLearningLaw.h"
-#include "feedback_error_learning/core/engine.hpp"
-#include "feedback_error_learning/ros/common.hpp"
+#include "feedback_error_learning/core/sim/engine.hpp"
+#include "feedback_error_learning/ros/graph_options.hpp"
+#include "feedback_error_learning/ros/publish_gate.hpp"
 
 namespace fel {
 namespace graph {

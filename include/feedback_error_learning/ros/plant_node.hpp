@@ -28,8 +28,9 @@
 
 #include "feedback_error_learning/FeedbackCommand.h"
 #include "feedback_error_learning/SetParameter.h"
-#include "feedback_error_learning/core/engine.hpp"
-#include "feedback_error_learning/ros/common.hpp"
+#include "feedback_error_learning/core/sim/engine.hpp"
+#include "feedback_error_learning/ros/graph_options.hpp"
+#include "feedback_error_learning/ros/publish_gate.hpp"
 
 namespace fel {
 namespace graph {

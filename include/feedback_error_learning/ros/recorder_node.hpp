@@ -40,9 +40,9 @@
 #include "feedback_error_learning/PlantOutput.h"
 #include "feedback_error_learning/Reference.h"
 #include "feedback_error_learning/StartRecording.h"
-#include "feedback_error_learning/config/outputs.hpp"
-#include "feedback_error_learning/core/engine.hpp"
-#include "feedback_error_learning/ros/common.hpp"
+#include "feedback_error_learning/config/io/summary.hpp"
+#include "feedback_error_learning/config/io/trace_writer.hpp"
+#include "feedback_error_learning/core/sim/engine.hpp"
 
 namespace fel {
 namespace graph {

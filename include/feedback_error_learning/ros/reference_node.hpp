@@ -15,8 +15,9 @@
 #include <memory>
 
 #include "feedback_error_learning/PlantOutput.h"
-#include "feedback_error_learning/core/engine.hpp"
-#include "feedback_error_learning/ros/common.hpp"
+#include "feedback_error_learning/core/sim/engine.hpp"
+#include "feedback_error_learning/ros/graph_options.hpp"
+#include "feedback_error_learning/ros/publish_gate.hpp"
 
 namespace fel {
 namespace graph {

@@ -12,8 +12,8 @@
 #include <sstream>
 
 #include "feedback_error_learning/config/config_node.hpp"
-#include "feedback_error_learning/config/outputs.hpp"
-#include "feedback_error_learning/config/random_search.hpp"
+#include "feedback_error_learning/config/io/files.hpp"
+#include "feedback_error_learning/config/studies/random_search.hpp"
 #include "subcommand.hpp"
 
 #ifndef FEL_DATA_DIR
@@ -105,7 +105,8 @@ int runSearchCli(SearchCli c) {
     plants = search::generatePlants(c.generate, c.seed, search::GenerationParams(), &draws);
     std::string file = c.write_plants;
     if (file.empty()) {
-      const std::string base = c.out.empty() ? "random_search" : c.out.substr(0, c.out.rfind(".csv"));
+      // Outputs belong under out/: without --out the plants go to out/random_search_plants.csv.
+      const std::string base = c.out.empty() ? "out/random_search" : c.out.substr(0, c.out.rfind(".csv"));
       file = base + "_plants.csv";
     }
     std::ostringstream seed;
@@ -203,7 +204,7 @@ const bool kRegistered = registerSubcommand("random-search", [](CLI::App& app) -
   auto* gen = app.add_option("--generate", c->generate, "draw N plants by the thesis protocol instead");
   app.add_option("--seed", c->seed, "seed of --generate")->capture_default_str();
   pl->excludes(gen);
-  app.add_option("--write-plants", c->write_plants, "where --generate writes its plant CSV (default: <out>_plants.csv)");
+  app.add_option("--write-plants", c->write_plants, "where --generate writes its plant CSV (default: <out>_plants.csv, or out/random_search_plants.csv without --out)");
   app.add_flag("--no-run", c->no_run, "with --generate: only write the plants");
   app.add_option("--horizon,-T", c->o.horizon, "simulated time per plant [s]")->capture_default_str();
   app.add_option("--Ts", c->o.Ts, "control period [s]")->capture_default_str();

@@ -1,14 +1,16 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // fel_sim run <experiment.yaml> [--out DIR] [--set key=value]... [--decimation N]
-#include <sys/stat.h>
 
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 
-#include "feedback_error_learning/config/factory.hpp"
-#include "feedback_error_learning/config/outputs.hpp"
+#include "feedback_error_learning/config/experiment.hpp"
+#include "feedback_error_learning/config/io/files.hpp"
+#include "feedback_error_learning/config/io/parameter_file.hpp"
+#include "feedback_error_learning/config/io/summary.hpp"
+#include "feedback_error_learning/config/io/trace_writer.hpp"
 #include "subcommand.hpp"
 
 namespace fel {
@@ -30,19 +32,6 @@ std::string stem(const std::string& path) {
   std::string b = slash == std::string::npos ? path : path.substr(slash + 1);
   const auto dot = b.find_last_of('.');
   return dot == std::string::npos ? b : b.substr(0, dot);
-}
-
-void makeDirs(const std::string& dir) {
-  std::string cur;
-  for (size_t i = 0; i <= dir.size(); ++i) {
-    if (i == dir.size() || dir[i] == '/') {
-      if (!cur.empty()) ::mkdir(cur.c_str(), 0755);
-    }
-    if (i < dir.size()) cur += dir[i];
-  }
-  struct stat st;
-  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
-    throw std::runtime_error(dir + ": cannot create the output directory");
 }
 
 int runExperiment(const RunOptions& o) {
@@ -81,13 +70,13 @@ int runExperiment(const RunOptions& o) {
     }
   });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  makeDirs(o.out);
+  config::makeDirs(o.out);
   config::writeFileAtomic(o.out + "/trace.csv", trace.csv());
   config::writeFileAtomic(o.out + "/summary.json",
                           config::summaryJson(ex.name, r, ex.yaml, wall).dump(2) + "\n");
   for (const auto& sv : saves) {
     const auto slash = sv.second.find_last_of('/');
-    if (slash != std::string::npos && slash > 0) makeDirs(sv.second.substr(0, slash));
+    if (slash != std::string::npos && slash > 0) config::makeDirs(sv.second.substr(0, slash));
     config::saveParameters(sv.second, sv.first, sim.compensator().law(sv.first).parameters());
     if (!o.quiet) std::printf("  saved the parameters of %s to %s\n", sv.first.c_str(), sv.second.c_str());
   }

@@ -33,8 +33,5 @@ inline bool registerSubcommand(const std::string& name, Setup s) {
   return true;
 }
 
-/// Loads an experiment YAML with `--set` overrides; throws config::ConfigError on bad input.
-struct LoadedExperiment;
-
 }  // namespace sim
 }  // namespace fel

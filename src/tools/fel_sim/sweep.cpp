@@ -3,7 +3,6 @@
 // Runs the experiment on the grid x * y (in parallel threads) and writes one table CSV per
 // metric: rows = x values, columns = y values (the layout of Morita's Tables 6.1-6.4, which
 // `fel_sim tune` reads). A diverged run gets the metric value "inf".
-#include <sys/stat.h>
 
 #include <atomic>
 #include <cstdio>
@@ -13,8 +12,8 @@
 #include <sstream>
 #include <thread>
 
-#include "feedback_error_learning/config/factory.hpp"
-#include "feedback_error_learning/config/outputs.hpp"
+#include "feedback_error_learning/config/experiment.hpp"
+#include "feedback_error_learning/config/io/files.hpp"
 #include "subcommand.hpp"
 
 namespace fel {
@@ -119,13 +118,7 @@ const bool kRegistered = registerSubcommand("sweep", [](CLI::App& app) -> Runner
   app.add_option("--jobs,-j", o->jobs, "parallel runs (default: hardware threads)");
   app.add_flag("--quiet,-q", o->quiet, "no progress output");
   return [o] {
-    std::string cur;
-    for (size_t i = 0; i <= o->out.size(); ++i) {
-      if (i == o->out.size() || o->out[i] == '/') {
-        if (!cur.empty()) ::mkdir(cur.c_str(), 0755);
-      }
-      if (i < o->out.size()) cur += o->out[i];
-    }
+    config::makeDirs(o->out);
     return runSweep(*o);
   };
 });

@@ -13,9 +13,11 @@
 #include <sstream>
 
 #include "feedback_error_learning/config/config_node.hpp"
-#include "feedback_error_learning/config/outputs.hpp"
-#include "feedback_error_learning/core/polynomial.hpp"
-#include "feedback_error_learning/core/update_rule.hpp"
+#include <nlohmann/json.hpp>
+
+#include "feedback_error_learning/config/io/files.hpp"
+#include "feedback_error_learning/core/lti/polynomial.hpp"
+#include "feedback_error_learning/core/studies/update_rule.hpp"
 #include "subcommand.hpp"
 
 namespace fel {

@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file files.hpp
+/// File-system rules every output follows: atomic writes, one directory-creation helper, plain
+/// names for files that a request or parameter names, "~/" expansion.
+#pragma once
+
+#include <string>
+
+namespace fel {
+namespace config {
+
+/// Writes `content` to `path` atomically (a temporary file in the same directory, then a
+/// rename), creating missing parent directories. @throws std::runtime_error naming the path.
+void writeFileAtomic(const std::string& path, const std::string& content);
+
+/// mkdir -p. @throws std::runtime_error naming the directory.
+void makeDirs(const std::string& dir);
+
+/// A checked plain file name: not empty, no '/', no "..". @throws std::runtime_error naming
+/// `what` otherwise.
+void checkPlainName(const std::string& name, const char* what);
+
+/// `path` with a leading "~/" expanded to $HOME.
+std::string expandHome(const std::string& path);
+
+}  // namespace config
+}  // namespace fel

@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file parameter_file.hpp
+/// Versioned files of learned parameters (save_parameters / load_parameters, weights_file).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <map>
+#include <string>
+
+#include "feedback_error_learning/core/types.hpp"
+
+namespace fel {
+namespace config {
+
+/// Versioned parameter file: {"format": "feedback_error_learning/parameters", "version": 1,
+/// "law": id, "blocks": {name: {"rows", "cols", "data" (row-major)}}}.
+nlohmann::json parametersToJson(const std::string& law, const std::map<std::string, Mat>& blocks);
+/// @throws std::runtime_error naming the field on a bad file (wrong format, version or sizes).
+std::map<std::string, Mat> parametersFromJson(const nlohmann::json& j, std::string* law = nullptr);
+/// Written atomically. @throws std::runtime_error naming the path.
+void saveParameters(const std::string& path, const std::string& law, const std::map<std::string, Mat>& blocks);
+/// @throws std::runtime_error naming the path and the field.
+std::map<std::string, Mat> loadParameters(const std::string& path, std::string* law = nullptr);
+
+}  // namespace config
+}  // namespace fel

@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file controller.hpp
+/// Feedback controllers u_fb = K_fb(e), e = fb_reference - y.
+///
+/// Per-step order (DESIGN §3): u_fb_k = output(in_k) (const; may have direct feedthrough),
+/// then step(in_k) advances the controller state.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "feedback_error_learning/core/types.hpp"
+
+namespace fel {
+
+/// What the controller sees at step k.
+struct ControllerInput {
+  Vec e;      ///< fb_reference_k - y_k
+  Vec e_dot;  ///< d/dt of e (fb_reference rate - output rate) when both are known; else empty
+  /// Optional loop signals for controllers that need more than e (e.g. the disturbance
+  /// observer): the plant output y_k and the feedforward u_ff_k that will be added to u_fb_k.
+  /// Empty when the caller does not provide them.
+  Vec y;
+  Vec u_ff;
+};
+
+class FeedbackController {
+ public:
+  virtual ~FeedbackController() = default;
+  virtual std::string type() const = 0;
+  virtual int numInputs() const = 0;   ///< size of e
+  virtual int numOutputs() const = 0;  ///< size of u_fb
+  virtual Vec output(const ControllerInput& in) const = 0;
+  virtual void step(const ControllerInput& in) = 0;
+  virtual void reset() = 0;
+  virtual Vec state() const { return Vec(); }
+  virtual std::unique_ptr<FeedbackController> clone() const = 0;
+};
+
+}  // namespace fel

@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file compensator.hpp
+/// The learning feedforward compensator: the prefilter W = L^{-1} shared by all laws, and the
+/// set of configured laws of which one is active. Switching is ros_control-style: a request is
+/// validated when it is made (requestLaw) and applied between two steps (at the start of the
+/// next output()).
+///
+/// Per-step order: in_k = input(ref_k) (prefilter output/state at k), out_k = output(in_k),
+/// then update(in_k, out_k, fb_k, Ts) steps the active law and the prefilter to k+1.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "feedback_error_learning/core/laws/learning_law.hpp"
+#include "feedback_error_learning/core/laws/prefilter.hpp"
+#include "feedback_error_learning/core/references/reference.hpp"
+
+namespace fel {
+
+class Compensator {
+ public:
+  Compensator() = default;
+  Compensator(Prefilter prefilter, int num_inputs);
+  Compensator(const Compensator& o);
+  Compensator& operator=(const Compensator& o);
+  Compensator(Compensator&&) = default;
+  Compensator& operator=(Compensator&&) = default;
+
+  /// Adds a law (replacing one with the same id). @throws Error if its sizes do not fit.
+  void addLaw(std::unique_ptr<LearningLaw> law);
+  bool hasLaw(const std::string& id) const { return laws_.count(id) > 0; }
+  std::vector<std::string> lawIds() const;
+  /// Makes `id` active immediately (for set-up). @throws Error if unknown.
+  void activate(const std::string& id);
+  /// Validates and queues a switch, applied before the next step; `reset` resets that law.
+  /// @throws Error (and queues nothing) if the id is unknown.
+  void requestLaw(const std::string& id, bool reset = false);
+  /// Applies a queued switch now (called at the start of every step by output()).
+  void applyPending();
+  const std::string& activeId() const { return active_; }
+  LearningLaw& active();
+  const LearningLaw& active() const;
+  LearningLaw& law(const std::string& id);
+
+  void setLearningEnabled(bool on);
+  bool learningEnabled() const { return learning_enabled_; }
+  /// Resets the prefilter, every law's filters and parameters.
+  void reset();
+
+  int numChannels() const { return prefilter_.size(); }
+  int numInputs() const { return num_inputs_; }
+  const Prefilter& prefilter() const { return prefilter_; }
+
+  /// The law input at step k for reference sample `ref`.
+  LawInput input(double t, const ReferenceSample& ref) const;
+  /// In-place input() (no allocation once `in` is sized).
+  void inputInto(double t, const ReferenceSample& ref, LawInput& in) const;
+  LawOutput output(const LawInput& in);
+  void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts);
+
+ private:
+  Prefilter prefilter_;
+  int num_inputs_ = 0;
+  int max_order_ = 0;
+  std::map<std::string, std::unique_ptr<LearningLaw>> laws_;
+  std::string active_;
+  std::string pending_;
+  bool pending_reset_ = false;
+  bool learning_enabled_ = true;
+};
+
+}  // namespace fel

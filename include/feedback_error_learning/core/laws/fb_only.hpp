@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file fb_only.hpp
+/// The feedback-only law every compensator has (`fb_only`).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "feedback_error_learning/core/laws/learning_law.hpp"
+
+namespace fel {
+
+/// Feedback only: fb_reference = w (or r when `use_prefilter` is false), u_ff = 0.
+class FbOnlyLaw : public LearningLaw {
+ public:
+  FbOnlyLaw(int channels, int inputs, bool use_prefilter = true)
+      : m_(channels), n_(inputs), use_prefilter_(use_prefilter) {}
+  std::string id() const override { return "fb_only"; }
+  int numChannels() const override { return m_; }
+  int numInputs() const override { return n_; }
+  LawOutput output(const LawInput& in) const override;
+  void update(const LawInput&, const LawOutput&, const LawFeedback&, double) override {}
+  void reset() override {}
+  std::unique_ptr<LearningLaw> clone() const override { return std::make_unique<FbOnlyLaw>(*this); }
+
+ private:
+  int m_, n_;
+  bool use_prefilter_;
+};
+
+}  // namespace fel

@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file learning_law.hpp
+/// The learning-law interface every feedforward compensator law implements (DESIGN §2):
+/// fb_only, the linear FEL family (fel_gradient, fel_muramatsu, pit_fel, pit_fel_improved,
+/// vfel) and the neural laws (nn_online, nn_offline, nn_integrated, nn_cascade).
+///
+/// Per-step order (DESIGN §3), called by the Compensator:
+///   1. out_k = output(in_k)                      (const)
+///   2. the controller forms e_k, u_fb_k, u_k     (outside)
+///   3. update(in_k, out_k, fb_k, Ts)             advances the law's filters to k+1 and, when
+///                                                learning is enabled, its parameters.
+/// Laws are owned by the Compensator and switched between two steps; an inactive law is not
+/// stepped, and keeps its learned parameters. start() is called when a law becomes active
+/// (it may re-initialise its signal filters, never its learned parameters), stop() when it
+/// stops being active.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "feedback_error_learning/core/types.hpp"
+
+namespace fel {
+
+/// Signals the compensator gives every law at step k.
+struct LawInput {
+  double t = 0.0;
+  Vec r, r_dot, r_ddot;  ///< reference and its derivatives
+  Vec w;                 ///< prefiltered reference W r
+  Mat w_derivs;          ///< row j: d^j w / dt^j (j = 0..max prefilter degree)
+  Vec xi_w;              ///< prefilter state (Noguchi's xi_w)
+};
+
+/// What a law produces at step k.
+struct LawOutput {
+  Vec fb_reference;      ///< reference the feedback controller tracks (w for FEL, r for NN, u~ for VFEL)
+  Vec fb_reference_dot;  ///< its rate if known (for derivative feedback), else empty
+  Vec u_ff;              ///< feedforward added at the plant input (0 for VFEL)
+};
+
+/// What the feedback loop produced at step k (the teaching signals).
+struct LawFeedback {
+  Vec e, u_fb, u, y;
+};
+
+/// Snapshot for status messages and logs.
+struct LawStatus {
+  std::string law;
+  std::string gain_type;  ///< "fixed" / "variable" / "forgetting" / "" where not applicable
+  bool learning_enabled = true;
+  Mat theta;              ///< the learned parameters as one matrix (rows x cols), may be empty
+  double epsilon_norm = 0.0;  ///< |learning error| at the last update (law-specific)
+  unsigned long long updates = 0;
+  std::map<std::string, double> values;  ///< law-specific scalars (e.g. "block_b_y2_abs")
+};
+
+class LearningLaw {
+ public:
+  virtual ~LearningLaw() = default;
+  /// Law id as used by set_learning_law ("pit_fel", "nn_online", ...).
+  virtual std::string id() const = 0;
+  /// Sizes it needs: reference channels m and plant inputs.
+  virtual int numChannels() const = 0;
+  virtual int numInputs() const = 0;
+
+  virtual LawOutput output(const LawInput& in) const = 0;
+  virtual void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb,
+                      double Ts) = 0;
+  /// Back to the initial parameters and zero filter states.
+  virtual void reset() = 0;
+  virtual void start() {}
+  virtual void stop() {}
+
+  void setLearningEnabled(bool on) { learning_enabled_ = on; }
+  bool learningEnabled() const { return learning_enabled_; }
+  virtual LawStatus status() const;
+
+  /// Named parameter blocks (e.g. "theta", "W1", "W2") for save/load. The default has none.
+  virtual std::map<std::string, Mat> parameters() const { return {}; }
+  /// @throws Error naming the block when a name is unknown or a size does not fit; then nothing
+  ///         is changed.
+  virtual void setParameters(const std::map<std::string, Mat>& p);
+
+  virtual std::unique_ptr<LearningLaw> clone() const = 0;
+
+ protected:
+  bool learning_enabled_ = true;
+  unsigned long long updates_ = 0;
+};
+
+}  // namespace fel

@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file error_model_regressor.hpp
+/// The regressor block of the error-model laws (fel_muramatsu, pit_fel_improved, vfel).
+///
+/// The error-model laws learn from the linear model (1/ell) u = Theta_0 xi~ with the regressor
+/// in its equivalent form (Noguchi 2011, Secs. 2.3, 4.2, 5.2): xi~ is a fixed LTI image of the
+/// measured (y, u) (or (y, u~) for VFEL), realised as one controllable-canonical block, exactly
+/// discretized; with zero initial states this equals (69)/(128) exactly in continuous time.
+///
+/// Inputs [y; u]: the measured y by first-order hold (linear between y_{k-1} and y_k, y being a
+/// continuous signal; or by ZOH), the held u by ZOH. Why foh: a ZOH of y lags the target
+/// (1/ell) u (built from a truly held u) by Ts/2, an O(Ts) bias in Theta. The zoh choice holds
+/// y_k like u_k, which makes the learned FF lead by about Ts/2 and so cancel the sample-and-hold
+/// delay of the loop (doc/reproduction/random_search.md, the regressor-hold reading).
+#pragma once
+
+#include "feedback_error_learning/core/lti/state_space.hpp"
+#include "feedback_error_learning/core/lti/transfer_function.hpp"
+
+namespace fel {
+
+class ErrorModelRegressor {
+ public:
+  ErrorModelRegressor() = default;
+  /// Realizes `tf` ([y; u] -> [xi~; (1/ell) u]) per column over its common denominators and
+  /// discretizes it over Ts; the first `y_inputs` inputs are y (held by `y_hold`), the rest u
+  /// (ZOH).
+  ErrorModelRegressor(const TfMatrix& tf, int y_inputs, double Ts, Hold y_hold);
+
+  bool empty() const { return Ad_.size() == 0 && D_.size() == 0; }
+  int inputs() const { return static_cast<int>(D_.cols()); }
+  /// Zero state, no previous input.
+  void reset();
+  /// Advances the block from t_{k-1} to t_k and returns its output [xi~_k; (1/ell) u_k] for the
+  /// input v_k = [y_k; u_k] (a member buffer: no allocation).
+  const Vec& advance(const Vec& v);
+
+ private:
+  // x_{k} = Ad x_{k-1} + B0 v_{k-1} + B1 (v_k - v_{k-1}), out = C x + D v, stored as
+  // Bp = B0 - B1 and B1 (B1 = 0 for zoh).
+  Mat Ad_, B1_, Bp_, C_, D_;
+  bool foh_ = false;
+  Vec x_, prev_, tmp_, out_;
+  bool has_prev_ = false;
+};
+
+}  // namespace fel

@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file lti_block.hpp
+/// A discrete-time LTI block stepping at Ts with its input held over the period (ZOH).
+///
+/// Per-step order (DESIGN §3): y_k = output(u_k) = C x_k + D u_k (const), then step(u_k)
+/// advances x_{k+1} = Ad x_k + Bd u_k.
+#pragma once
+
+#include "feedback_error_learning/core/lti/state_space.hpp"
+#include "feedback_error_learning/core/lti/transfer_function.hpp"
+
+namespace fel {
+
+class LtiBlock {
+ public:
+  LtiBlock() = default;
+  /// @pre Ts > 0; ss consistent.
+  LtiBlock(const StateSpace& ss, double Ts);
+  LtiBlock(const TfMatrix& tf, double Ts) : LtiBlock(tf.realize(), Ts) {}
+  LtiBlock(const TransferFunction& tf, double Ts) : LtiBlock(tf.realize(), Ts) {}
+  /// With the chosen input hold (Hold::kFoh: see discretizeFoh; the state is then xi, and the
+  /// first step starts from x = 0, i.e. xi_0 = -G2 u_0).
+  LtiBlock(const StateSpace& ss, double Ts, Hold hold);
+
+  int numStates() const { return static_cast<int>(d_.Ad.rows()); }
+  int numInputs() const { return static_cast<int>(d_.Bd.cols()); }
+  int numOutputs() const { return static_cast<int>(d_.C.rows()); }
+  double Ts() const { return d_.Ts; }
+  const StateSpace& continuous() const { return ss_; }
+  const DiscreteStateSpace& discrete() const { return d_; }
+  bool hasFeedthrough() const { return d_.D.size() > 0 && d_.D.cwiseAbs().maxCoeff() > 0.0; }
+  Hold hold() const { return hold_; }
+
+  /// y_k = C x_k + D u_k. @pre u.size() == numInputs()
+  Vec output(const Vec& u) const;
+  /// y_k = C x_k (valid for strictly proper ZOH blocks, or when the input is unknown yet).
+  Vec stateOutput() const { return d_.C * x_; }
+  /// x_{k+1} = Ad x_k + Bd u_k.
+  void step(const Vec& u);
+  /// step() for a single-input block, without building a vector.
+  void stepScalar(double u);
+  const Vec& state() const { return x_; }
+  void setState(const Vec& x);
+  void reset() { x_.setZero(numStates()); fresh_ = true; }
+
+ private:
+  StateSpace ss_;
+  DiscreteStateSpace d_;
+  Vec x_;
+  Hold hold_ = Hold::kZoh;
+  Mat g2_;            // FOH only
+  bool fresh_ = true; // FOH: no step taken yet since construction/reset
+  Vec tmp_;  // scratch for the allocation-free step
+};
+
+}  // namespace fel

@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file parametric_lti_plant.hpp
+/// The base of the LTI plants given by physical parameters (coupled carts, two-inertia system).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "feedback_error_learning/core/lti/state_space.hpp"
+#include "feedback_error_learning/core/plants/plant.hpp"
+
+namespace fel {
+
+/// Base of the parametric LTI plants: the state-space model is rebuilt from the physical
+/// parameters whenever one changes; integrated by exact ZOH (default) or RK4.
+class ParametricLtiPlant : public OdePlant {
+ public:
+  ParametricLtiPlant(Vec x0, int substeps, Integrator integrator);
+  int numInputs() const override { return ss_.numInputs(); }
+  int numOutputs() const override { return ss_.numOutputs(); }
+  Vec output() const override { return ss_.C * x_; }
+  void step(const Vec& u, double Ts) override;
+  /// The current continuous-time model.
+  const StateSpace& model() const { return ss_; }
+  Integrator integrator() const { return integrator_; }
+
+ protected:
+  /// Sets the model (called by the subclass after any parameter change).
+  void setModel(StateSpace ss);
+  Vec derivative(double t, const Vec& x, const Vec& u) const override;
+
+ private:
+  StateSpace ss_;
+  Integrator integrator_;
+  DiscreteStateSpace zoh_;  // cached for the last Ts; invalidated by setModel
+};
+
+}  // namespace fel

@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file reference.hpp
+/// The reference interface: one channel r(t) with its derivatives (analytic where they exist),
+/// and the vector reference of all channels. The signals are one file each in this folder.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "feedback_error_learning/core/types.hpp"
+
+namespace fel {
+
+/// One sample of a (vector) reference.
+struct ReferenceSample {
+  Vec r, r_dot, r_ddot;
+};
+
+/// A scalar reference channel r(t).
+class ReferenceChannel {
+ public:
+  virtual ~ReferenceChannel() = default;
+  virtual std::string type() const = 0;
+  /// r, r', r'' at time t [s]. Discontinuous signals (step, square) give 0 derivatives.
+  virtual void sample(double t, double& r, double& r_dot, double& r_ddot) const = 0;
+  /// Peak |r|, |r'|, |r''| (used e.g. to normalise NN inputs); 0 when unknown.
+  virtual void peaks(double& r, double& r_dot, double& r_ddot) const;
+  virtual std::unique_ptr<ReferenceChannel> clone() const = 0;
+};
+
+/// A vector reference: one channel per output.
+class Reference {
+ public:
+  Reference() = default;
+  explicit Reference(std::vector<std::unique_ptr<ReferenceChannel>> channels);
+  Reference(const Reference& o);
+  Reference& operator=(const Reference& o);
+  Reference(Reference&&) = default;
+  Reference& operator=(Reference&&) = default;
+
+  int size() const { return static_cast<int>(channels_.size()); }
+  ReferenceSample sample(double t) const;
+  /// In-place sample (no allocation once `s` is sized).
+  void sampleInto(double t, ReferenceSample& s) const;
+  const ReferenceChannel& channel(int i) const { return *channels_.at(static_cast<size_t>(i)); }
+
+ private:
+  std::vector<std::unique_ptr<ReferenceChannel>> channels_;
+};
+
+}  // namespace fel

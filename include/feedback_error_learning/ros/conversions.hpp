@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file conversions.hpp
+/// Message vectors <-> Eigen, the sim-time stamp of a step, and the adapters' wall-clock
+/// throttle.
+#pragma once
+
+#include <ros/ros.h>
+
+#include <vector>
+
+#include "feedback_error_learning/core/types.hpp"
+
+namespace fel {
+namespace graph {
+
+inline Vec toVec(const std::vector<double>& v) {
+  return v.empty() ? Vec() : Vec(Eigen::Map<const Vec>(v.data(), static_cast<Eigen::Index>(v.size())));
+}
+inline std::vector<double> toStd(const Vec& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+/// Header stamp of step k: t_k = k Ts (the sim time every node agrees on).
+inline ros::Time stampOf(unsigned long long k, double Ts) { return ros::Time(static_cast<double>(k) * Ts); }
+
+/// True (and `last` := now) when at least `period_s` of wall time has passed since `last`: the
+/// adapters' 1 Hz diagnostics throttle.
+inline bool wallPeriodDue(ros::WallTime& last, double period_s) {
+  const ros::WallTime now = ros::WallTime::now();
+  if ((now - last).toSec() < period_s) return false;
+  last = now;
+  return true;
+}
+
+}  // namespace graph
+}  // namespace fel

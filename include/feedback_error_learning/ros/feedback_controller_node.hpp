@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file controller_node.hpp
+/// The `feedback_controller` node: a thin adapter over a core fel::FeedbackController.
+///
+/// Parameters: the experiment's `feedback_controller` section (private, ~), `simulation`, and
+/// `plant` (for the channel count and the input dimension, checked as fel_sim checks them).
+/// Subscribes `plant/output` (y_k) and `compensator/feedforward` (fb_reference_k, u_ff_k);
+/// realtime also `reference/output` (for the FB-only fallback). Publishes `~command`
+/// (FeedbackCommand e_k, u_fb_k, u_k = u_fb_k + u_ff_k, y_k).
+///
+/// lockstep, step k (engine.hpp step 4): once y_k and the feedforward of step k are both
+/// there, e_k = fb_reference_k - y_k (and e'_k = fb_reference'_k - y'_k when both rates are
+/// known), u_fb_k = K(e_k), u_k = u_fb_k + u_ff_k; publish; then the controller steps with e_k.
+/// realtime: computed when y_k arrives with the latest feedforward held; when none has come
+/// for simulation.realtime.compensator_timeout steps the loop goes on FB only (u_ff = 0,
+/// fb_reference = r_k) and says so (diagnostics WARN, FeedbackCommand.fb_only_fallback).
+#pragma once
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <ros/ros.h>
+
+#include <map>
+#include <memory>
+
+#include "feedback_error_learning/FeedforwardCommand.h"
+#include "feedback_error_learning/PlantOutput.h"
+#include "feedback_error_learning/Reference.h"
+#include "feedback_error_learning/core/sim/engine.hpp"
+#include "feedback_error_learning/ros/graph_options.hpp"
+#include "feedback_error_learning/ros/publish_gate.hpp"
+
+namespace fel {
+namespace graph {
+
+class FeedbackControllerNode {
+ public:
+  /// @throws config::ConfigError naming the parameter on a bad value.
+  FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  int exitCode() const { return 0; }
+
+ private:
+  void onPlant(const feedback_error_learning::PlantOutput::ConstPtr& m);
+  void onFeedforward(const feedback_error_learning::FeedforwardCommand::ConstPtr& m);
+  void onReference(const feedback_error_learning::Reference::ConstPtr& m);
+  void onTimer(const ros::WallTimerEvent&);
+  void process();  // lockstep: computes every step whose inputs are complete
+  void compute(const feedback_error_learning::PlantOutput& y, const Vec& fb_reference,
+               const Vec& fb_reference_dot, const Vec& u_ff, unsigned long long ff_step, bool fallback);
+
+  ros::NodeHandle nh_, pnh_;
+  PublishGate gate_;  // before the publishers: their connect callbacks use it
+  SimulationParams sim_;
+  GraphOptions opt_;
+  std::unique_ptr<FeedbackController> controller_;
+  int inputs_ = 0;
+  unsigned long long next_ = 0, computed_ = 0, ff_late_ = 0, fallback_steps_ = 0;
+  bool started_ = false, fallback_ = false;
+  std::map<unsigned long long, feedback_error_learning::PlantOutput::ConstPtr> ys_;
+  std::map<unsigned long long, feedback_error_learning::FeedforwardCommand::ConstPtr> ffs_;
+  std::map<unsigned long long, feedback_error_learning::Reference::ConstPtr> refs_;
+  feedback_error_learning::FeedforwardCommand::ConstPtr latest_ff_;
+  ros::Publisher pub_;
+  ros::Subscriber plant_sub_, ff_sub_, ref_sub_;
+  ros::WallTimer timer_;
+  std::unique_ptr<diagnostic_updater::Updater> diag_;
+  ros::WallTime last_diag_;
+};
+
+}  // namespace graph
+}  // namespace fel

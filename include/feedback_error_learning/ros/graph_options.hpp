@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file graph_options.hpp
+/// Options of the node graph (DESIGN §4): the timing mode and its keys simulation.lockstep.* /
+/// simulation.realtime.*, and the launch-level `graph/nodes` parameter.
+#pragma once
+
+#include <ros/ros.h>
+
+#include <string>
+#include <vector>
+
+#include "feedback_error_learning/config/config_node.hpp"
+
+namespace fel {
+namespace graph {
+
+/// Options of the node graph, from simulation.mode, simulation.lockstep, simulation.realtime
+/// and the launch-level `graph/nodes` parameter.
+struct GraphOptions {
+  std::string mode = "lockstep";   ///< lockstep | realtime
+  int reference_window = 100;      ///< lockstep & realtime: the reference runs this many steps ahead of the plant
+  double startup_timeout = 120.0;  ///< [s wall] waiting for the graph's connections before failing
+  double stall_warning = 5.0;      ///< [s wall] lockstep: a step waiting longer is reported (WARN)
+  int compensator_timeout = 20;    ///< [steps] realtime: no fresh u_ff for this long -> FB only
+  std::vector<std::string> nodes;  ///< graph/nodes: the nodes taking part (for the start-up gate)
+  /// @throws config::ConfigError naming simulation.lockstep.<key> / simulation.realtime.<key>.
+  static GraphOptions parse(const config::ConfigNode& simulation, const ros::NodeHandle& nh);
+  bool lockstep() const { return mode == "lockstep"; }
+  bool has(const std::string& node) const;
+};
+
+}  // namespace graph
+}  // namespace fel

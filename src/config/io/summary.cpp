@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "feedback_error_learning/config/io/summary.hpp"
+
+#include "feedback_error_learning/config/io/json.hpp"
+
+namespace fel {
+namespace config {
+
+nlohmann::json summaryJson(const std::string& experiment, const SimulationResult& r,
+                           const YAML::Node& config, double wall_seconds) {
+  nlohmann::json j;
+  j["experiment"] = experiment;
+  j["diverged"] = r.diverged;
+  j["diverged_at"] = r.diverged ? nlohmann::json(r.diverged_at) : nlohmann::json(nullptr);
+  j["steps"] = r.steps;
+  j["wall_seconds"] = wall_seconds;
+  nlohmann::json m = nlohmann::json::object();
+  for (const auto& kv : r.metrics) m[kv.first] = numberJson(kv.second);
+  j["metrics"] = m;
+  nlohmann::json st;
+  st["law"] = r.final_status.law;
+  st["gain_type"] = r.final_status.gain_type;
+  st["learning_enabled"] = r.final_status.learning_enabled;
+  st["updates"] = r.final_status.updates;
+  st["theta"] = matrixJson(r.final_status.theta);
+  j["final_status"] = st;
+  j["config"] = yamlToJson(config);
+  return j;
+}
+
+}  // namespace config
+}  // namespace fel

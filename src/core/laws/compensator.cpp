@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "feedback_error_learning/core/laws/compensator.hpp"
+
+#include <algorithm>
+
+namespace fel {
+
+Compensator::Compensator(Prefilter prefilter, int num_inputs)
+    : prefilter_(std::move(prefilter)), num_inputs_(num_inputs) {
+  require(num_inputs > 0, "compensator: plant must have at least one input");
+  for (int i = 0; i < prefilter_.size(); ++i) max_order_ = std::max(max_order_, prefilter_.degree(i));
+  max_order_ = std::max(max_order_, 1);
+}
+
+Compensator::Compensator(const Compensator& o)
+    : prefilter_(o.prefilter_), num_inputs_(o.num_inputs_), max_order_(o.max_order_),
+      active_(o.active_), pending_(o.pending_), pending_reset_(o.pending_reset_),
+      learning_enabled_(o.learning_enabled_) {
+  for (const auto& kv : o.laws_) laws_[kv.first] = kv.second->clone();
+}
+
+Compensator& Compensator::operator=(const Compensator& o) {
+  if (this != &o) {
+    Compensator c(o);
+    *this = std::move(c);
+  }
+  return *this;
+}
+
+void Compensator::addLaw(std::unique_ptr<LearningLaw> law) {
+  require(law != nullptr, "compensator: null law");
+  require(law->numChannels() == numChannels(),
+          "compensator.laws." + law->id() + ": has " + std::to_string(law->numChannels()) +
+              " reference channels, the prefilter has " + std::to_string(numChannels()));
+  require(law->numInputs() == num_inputs_,
+          "compensator.laws." + law->id() + ": has " + std::to_string(law->numInputs()) +
+              " outputs, the plant has " + std::to_string(num_inputs_) + " inputs");
+  law->setLearningEnabled(learning_enabled_);
+  const std::string id = law->id();
+  laws_[id] = std::move(law);
+  if (active_.empty()) active_ = id;
+}
+
+std::vector<std::string> Compensator::lawIds() const {
+  std::vector<std::string> ids;
+  for (const auto& kv : laws_) ids.push_back(kv.first);
+  return ids;
+}
+
+void Compensator::activate(const std::string& id) {
+  require(laws_.count(id) > 0, "compensator: unknown or unconfigured law '" + id + "'");
+  if (!active_.empty() && active_ != id) laws_.at(active_)->stop();
+  active_ = id;
+  laws_.at(id)->start();
+}
+
+void Compensator::requestLaw(const std::string& id, bool reset) {
+  std::string known;
+  for (const auto& kv : laws_) known += (known.empty() ? "" : ", ") + kv.first;
+  require(laws_.count(id) > 0, "unknown or unconfigured law '" + id + "' (configured: " + known + ")");
+  pending_ = id;
+  pending_reset_ = reset;
+}
+
+void Compensator::applyPending() {
+  if (pending_.empty()) return;
+  const std::string id = pending_;
+  pending_.clear();
+  if (pending_reset_) laws_.at(id)->reset();
+  pending_reset_ = false;
+  if (id != active_) activate(id);
+}
+
+LearningLaw& Compensator::active() {
+  require(!active_.empty(), "compensator: no law configured");
+  return *laws_.at(active_);
+}
+
+const LearningLaw& Compensator::active() const {
+  require(!active_.empty(), "compensator: no law configured");
+  return *laws_.at(active_);
+}
+
+LearningLaw& Compensator::law(const std::string& id) {
+  require(laws_.count(id) > 0, "compensator: unknown law '" + id + "'");
+  return *laws_.at(id);
+}
+
+void Compensator::setLearningEnabled(bool on) {
+  learning_enabled_ = on;
+  for (auto& kv : laws_) kv.second->setLearningEnabled(on);
+}
+
+void Compensator::reset() {
+  prefilter_.reset();
+  for (auto& kv : laws_) kv.second->reset();
+}
+
+LawInput Compensator::input(double t, const ReferenceSample& ref) const {
+  LawInput in;
+  inputInto(t, ref, in);
+  return in;
+}
+
+void Compensator::inputInto(double t, const ReferenceSample& ref, LawInput& in) const {
+  in.t = t;
+  in.r = ref.r;
+  in.r_dot = ref.r_dot;
+  in.r_ddot = ref.r_ddot;
+  prefilter_.outputInto(ref.r, in.w);
+  prefilter_.derivativesInto(ref.r, max_order_, in.w_derivs);
+  prefilter_.stateInto(in.xi_w);
+}
+
+LawOutput Compensator::output(const LawInput& in) {
+  applyPending();
+  return active().output(in);
+}
+
+void Compensator::update(const LawInput& in, const LawOutput& out, const LawFeedback& fb,
+                         double Ts) {
+  active().update(in, out, fb, Ts);
+  prefilter_.step(in.r);
+}
+
+}  // namespace fel

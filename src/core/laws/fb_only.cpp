@@ -1,0 +1,15 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "feedback_error_learning/core/laws/fb_only.hpp"
+
+namespace fel {
+
+LawOutput FbOnlyLaw::output(const LawInput& in) const {
+  LawOutput o;
+  o.fb_reference = use_prefilter_ ? in.w : in.r;
+  if (use_prefilter_ && in.w_derivs.rows() > 1) o.fb_reference_dot = in.w_derivs.row(1).transpose();
+  else if (!use_prefilter_) o.fb_reference_dot = in.r_dot;
+  o.u_ff = Vec::Zero(n_);
+  return o;
+}
+
+}  // namespace fel

@@ -1,0 +1,21 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "feedback_error_learning/core/laws/learning_law.hpp"
+
+namespace fel {
+
+LawStatus LearningLaw::status() const {
+  LawStatus s;
+  s.law = id();
+  s.learning_enabled = learning_enabled_;
+  s.updates = updates_;
+  const auto p = parameters();
+  auto it = p.find("theta");
+  if (it != p.end()) s.theta = it->second;
+  return s;
+}
+
+void LearningLaw::setParameters(const std::map<std::string, Mat>& p) {
+  if (!p.empty()) throw Error("law '" + id() + "' has no parameter block '" + p.begin()->first + "'");
+}
+
+}  // namespace fel

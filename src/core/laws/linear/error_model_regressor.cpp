@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "feedback_error_learning/core/laws/linear/error_model_regressor.hpp"
+
+namespace fel {
+
+ErrorModelRegressor::ErrorModelRegressor(const TfMatrix& tf, int y_inputs, double Ts, Hold y_hold) {
+  // Inputs [y (first-order hold); u (ZOH)]: exp([[A, B, 0], [0, 0, I], [0, 0, 0]] Ts) gives
+  // Phi, Gamma1 = int_0^Ts e^{A s} ds B and Gamma2 = int_0^Ts e^{A s} (Ts - s) ds B.
+  const StateSpace ss = tf.realizeByColumn();
+  const int n = ss.numStates(), p = ss.numInputs();
+  Mat M = Mat::Zero(n + 2 * p, n + 2 * p);
+  M.topLeftCorner(n, n) = ss.A;
+  M.block(0, n, n, p) = ss.B;
+  M.block(n, n + p, p, p) = Mat::Identity(p, p);
+  const Mat E = expm(M * Ts);
+  Ad_ = E.topLeftCorner(n, n);
+  const Mat B0 = E.block(0, n, n, p);
+  B1_ = E.block(0, n + p, n, p) / Ts;
+  B1_.rightCols(p - y_inputs).setZero();  // u / u~ columns: held exactly (ZOH)
+  if (y_hold == Hold::kZoh) B1_.setZero();  // y held too
+  foh_ = y_hold == Hold::kFoh && B1_.size() > 0;
+  Bp_ = B0 - B1_;
+  C_ = ss.C;
+  D_ = ss.D;
+  reset();
+}
+
+void ErrorModelRegressor::reset() {
+  x_.setZero(Ad_.rows());
+  has_prev_ = false;
+}
+
+const Vec& ErrorModelRegressor::advance(const Vec& v) {
+  require(v.size() == inputs(), "regressor: input has the wrong size");
+  if (has_prev_) {
+    // x_k = Ad x_{k-1} + B0 v_{k-1} + B1 (v_k - v_{k-1}) = Ad x + (B0 - B1) v_{k-1} + B1 v_k
+    tmp_.noalias() = Ad_ * x_;
+    tmp_.noalias() += Bp_ * prev_;
+    if (foh_) tmp_.noalias() += B1_ * v;
+    x_.swap(tmp_);
+  }
+  prev_ = v;
+  has_prev_ = true;
+  out_.noalias() = C_ * x_;
+  out_.noalias() += D_ * v;
+  return out_;
+}
+
+}  // namespace fel

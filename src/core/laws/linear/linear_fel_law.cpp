@@ -1,0 +1,292 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "feedback_error_learning/core/laws/linear/linear_fel_law.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fel {
+
+using cd = std::complex<double>;
+
+LinearFelLaw::LinearFelLaw(std::string id, LinearFelParams p, const Prefilter::Params& pre,
+                           int inputs, double Ts)
+    : p_(std::move(p)), pre_(pre), inputs_(inputs), id_(std::move(id)), Ts_(Ts) {
+  require(Ts > 0.0, "Ts must be > 0");
+  pre_.validate();
+  m_ = static_cast<int>(pre_.L.size());
+  require(inputs_ > 0, "the plant needs at least one input");
+  for (const auto& l : pre_.L) {
+    rho_j_.push_back(l.degree());
+    rho_ += l.degree();
+    rho_max_ = std::max(rho_max_, l.degree());
+  }
+  // FF filter f(s): monic Hurwitz, nu = deg f (every thesis example states f).
+  requireKey(!p_.f.isZero(), "f", "must be a nonzero polynomial");
+  requireKey(std::abs(p_.f.leading() - 1.0) < 1e-12, "f",
+             "must be monic (leading coefficient 1), got " + std::to_string(p_.f.leading()));
+  requireKey(p_.f.isHurwitz(), "f", "must be Hurwitz (all roots in Re s < 0)");
+  nu_ = p_.f.degree();
+  gain_ = AdaptationGain(p_.gain);
+  if (nu_ > 0) {
+    // A_f = I_m ⊗ companion(f), B_f = I_m ⊗ e_nu; the state is the filter output xi.
+    StateSpace ss;
+    ss.A = Mat::Zero(m_ * nu_, m_ * nu_);
+    ss.B = Mat::Zero(m_ * nu_, m_);
+    for (int j = 0; j < m_; ++j) {
+      const int o = j * nu_;
+      for (int i = 0; i + 1 < nu_; ++i) ss.A(o + i, o + i + 1) = 1.0;
+      for (int i = 0; i < nu_; ++i) ss.A(o + nu_ - 1, o + i) = -p_.f.coeff(i);
+      ss.B(o + nu_ - 1, j) = 1.0;
+    }
+    ss.C = Mat::Identity(m_ * nu_, m_ * nu_);
+    ss.D = Mat::Zero(m_ * nu_, m_);
+    v1_ = LtiBlock(ss, Ts);
+    v2_ = LtiBlock(ss, Ts);
+  }
+}
+
+void LinearFelLaw::initTheta(const Mat& default_theta0) {
+  if (p_.theta0.size() == 0) {
+    theta_init_ = default_theta0;
+  } else if (p_.theta0.size() == 1 && default_theta0.size() != 1) {
+    theta_init_ = Mat::Constant(default_theta0.rows(), default_theta0.cols(), p_.theta0(0, 0));
+  } else {
+    requireKey(p_.theta0.rows() == default_theta0.rows() && p_.theta0.cols() == default_theta0.cols(),
+               "theta0", "must be " + std::to_string(default_theta0.rows()) + "x" +
+                   std::to_string(default_theta0.cols()) + " (columns: the regressor), got " +
+                   std::to_string(p_.theta0.rows()) + "x" + std::to_string(p_.theta0.cols()));
+    theta_init_ = p_.theta0;
+  }
+  theta_ = theta_init_;
+  gain_.reset(theta_init_);
+}
+
+void LinearFelLaw::setRegressor(const TfMatrix& tf) {
+  reg_ = ErrorModelRegressor(tf, m_, Ts_, p_.regressor_hold);
+}
+
+void LinearFelLaw::driveV1ThroughPrefilter() {
+  if (nu_ == 0) return;
+  const int a = m_ * nu_;
+  StateSpace ss;
+  ss.A = Mat::Zero(a + rho_, a + rho_);
+  ss.B = Mat::Zero(a + rho_, m_);
+  ss.A.topLeftCorner(a, a) = v1_.continuous().A;
+  int o = a;
+  for (int j = 0; j < m_; ++j) {
+    const Polynomial& l = pre_.L[static_cast<size_t>(j)];
+    const int rj = l.degree();
+    const double c = l.leading();
+    const int vin = j * nu_ + nu_ - 1;  // B_f entry of channel j
+    if (rj == 0) {
+      ss.B(vin, j) = 1.0 / c;  // w_j = r_j / c_j
+      continue;
+    }
+    const Polynomial lm = l.monic();
+    for (int i = 0; i + 1 < rj; ++i) ss.A(o + i, o + i + 1) = 1.0;
+    for (int i = 0; i < rj; ++i) ss.A(o + rj - 1, o + i) = -lm.coeff(i);
+    ss.B(o + rj - 1, j) = 1.0;
+    ss.A(vin, o) = 1.0 / c;  // B_f C_w: w_j = x_{w,j,1} / c_j
+    o += rj;
+  }
+  ss.C = Mat::Identity(a + rho_, a + rho_);
+  ss.D = Mat::Zero(a + rho_, m_);
+  v1_ = LtiBlock(ss, Ts_);
+  v1_states_ = a;
+}
+
+Eigen::VectorBlock<const Vec> LinearFelLaw::v1State() const {
+  const Vec& x = v1_.state();
+  return x.head(v1_states_ > 0 ? v1_states_ : x.size());
+}
+void LinearFelLaw::stepV1(const Vec& in) { if (nu_ > 0) v1_.step(in); }
+void LinearFelLaw::stepV2(const Vec& in) { if (nu_ > 0) v2_.step(in); }
+
+TransferFunction LinearFelLaw::tfOver(int k, const Polynomial& den, double gain) {
+  return TransferFunction(Polynomial::monomial(k) * gain, den);
+}
+
+void LinearFelLaw::addLabels(std::vector<std::string>& v, const std::string& block, int n) {
+  for (int i = 0; i < n; ++i) v.push_back(block + "[" + std::to_string(i) + "]");
+}
+
+void LinearFelLaw::reset() {
+  theta_ = theta_init_;
+  gain_.reset(theta_init_);
+  start();
+  last_eps_ = 0.0;
+  updates_ = 0;
+}
+
+void LinearFelLaw::start() {
+  v1_.reset();
+  v2_.reset();
+  if (!reg_.empty()) reg_.reset();
+}
+
+void LinearFelLaw::gradientStep(const Vec& teach, const Vec& xi, double Ts) {
+  if (!learning_enabled_) return;
+  last_eps_ = teach.norm();
+  gain_.gradientStep(theta_, teach, xi, Ts);
+  ++updates_;
+}
+
+void LinearFelLaw::errorModelStep(double Ts) {
+  const Vec& ro = reg_.advance(yu_);
+  const auto k = theta_.cols();
+  const auto target = ro.tail(m_);
+  const auto xit = ro.head(k);
+  eps_ = target;
+  eps_.noalias() -= theta_ * xit;
+  last_eps_ = eps_.norm();
+  if (!learning_enabled_) return;
+  ++updates_;
+  gain_.errorModelStep(theta_, eps_, target, xit, Ts);
+}
+
+LawOutput LinearFelLaw::output(const LawInput& in) const {
+  LawOutput o;
+  o.fb_reference = in.w;
+  if (in.w_derivs.rows() > 1) o.fb_reference_dot = in.w_derivs.row(1).transpose();
+  o.u_ff.noalias() = theta_ * regressorBuffer(in);
+  return o;
+}
+
+LawStatus LinearFelLaw::status() const {
+  LawStatus s = LearningLaw::status();
+  s.gain_type = gainTypeName(gain_.type());
+  s.epsilon_norm = last_eps_;
+  return s;
+}
+
+std::map<std::string, Mat> LinearFelLaw::parameters() const {
+  std::map<std::string, Mat> p{{"theta", theta_}};
+  if (gain_.hasInformation()) {
+    p["A"] = gain_.information();
+    p["B"] = gain_.informationTarget();
+  }
+  return p;
+}
+
+void LinearFelLaw::setParameters(const std::map<std::string, Mat>& p) {
+  const int k = static_cast<int>(theta_.cols());
+  for (const auto& kv : p) {
+    const Mat& v = kv.second;
+    if (kv.first == "theta") {
+      require(v.rows() == m_ && v.cols() == k, "law '" + id() + "': block 'theta' must be " +
+                                                   std::to_string(m_) + "x" + std::to_string(k));
+    } else if ((kv.first == "A" || kv.first == "B") && gain_.hasInformation()) {
+      const int rows = kv.first == "A" ? k : m_;
+      require(v.rows() == rows && v.cols() == k, "law '" + id() + "': block '" + kv.first +
+                                                     "' must be " + std::to_string(rows) + "x" +
+                                                     std::to_string(k));
+    } else {
+      throw Error("law '" + id() + "' has no parameter block '" + kv.first + "' (blocks: theta" +
+                  (gain_.hasInformation() ? ", A, B" : "") + ")");
+    }
+    require(v.allFinite(), "law '" + id() + "': block '" + kv.first + "' is not finite");
+  }
+  const bool hasA = p.count("A") > 0, hasB = p.count("B") > 0;
+  require(hasA == hasB, "law '" + id() + "': blocks 'A' and 'B' must be given together");
+  if (hasA) {
+    const Mat& A = p.at("A");
+    Eigen::LLT<Mat> llt(A);
+    require(llt.info() == Eigen::Success && (A - A.transpose()).norm() <= 1e-9 * (1.0 + A.norm()),
+            "law '" + id() + "': block 'A' must be symmetric positive definite");
+  }
+  if (hasA) gain_.setInformation(p.at("A"), p.at("B"), theta_);
+  if (p.count("theta")) {
+    theta_ = p.at("theta");
+    gain_.followTheta(theta_);  // keep Theta = B A^{-1}
+  }
+}
+
+std::vector<cd> LinearFelLaw::samplePoints() {
+  return {cd(0.0, 0.3), cd(0.0, 0.8), cd(0.0, 1.7), cd(0.0, 3.1), cd(0.0, 6.0),
+          cd(0.0, 11.0), cd(0.4, 0.5), cd(1.0, 1.0), cd(2.0, -3.0), cd(0.7, 0.0),
+          cd(3.0, 7.0), cd(0.2, 2.4), cd(5.0, 0.0), cd(1.5, 4.5)};
+}
+
+CMat LinearFelLaw::prefilterAt(cd s) const {
+  CMat W = CMat::Zero(m_, m_);
+  for (int j = 0; j < m_; ++j) W(j, j) = 1.0 / pre_.L[static_cast<size_t>(j)](s);
+  return W;
+}
+
+CMat LinearFelLaw::vAt(cd s) const {
+  CMat V = CMat::Zero(m_ * nu_, m_);
+  const cd fs = p_.f(s);
+  for (int j = 0; j < m_; ++j)
+    for (int k = 0; k < nu_; ++k) V(j * nu_ + k, j) = std::pow(s, k) / fs;
+  return V;
+}
+
+CMat LinearFelLaw::xwAt(cd s) const {
+  CMat X = CMat::Zero(rho_, m_);
+  int o = 0;
+  for (int j = 0; j < m_; ++j) {
+    const Polynomial lm = pre_.L[static_cast<size_t>(j)].degree() > 0
+                              ? pre_.L[static_cast<size_t>(j)].monic()
+                              : Polynomial::constant(1.0);
+    for (int k = 0; k < rho_j_[static_cast<size_t>(j)]; ++k) X(o + k, j) = std::pow(s, k) / lm(s);
+    o += rho_j_[static_cast<size_t>(j)];
+  }
+  return X;
+}
+
+TrueValues LinearFelLaw::solveIdentity(int m, int kappa, const std::function<CMat(cd)>& basis,
+                                       const std::function<CMat(cd)>& target) {
+  const auto pts = LinearFelLaw::samplePoints();
+  const int cols_per = 2 * m;
+  Mat X(kappa, static_cast<int>(pts.size()) * cols_per);
+  Mat T(m, X.cols());
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const CMat b = basis(pts[i]);
+    const CMat t = target(pts[i]);
+    require(b.rows() == kappa && b.cols() == m && t.rows() == m && t.cols() == m,
+            "true values: inconsistent basis size");
+    // Weight each sample so that large |target| does not dominate.
+    const double w = 1.0 / std::max(1.0, t.cwiseAbs().maxCoeff());
+    const int c0 = static_cast<int>(i) * cols_per;
+    X.block(0, c0, kappa, m) = w * b.real();
+    X.block(0, c0 + m, kappa, m) = w * b.imag();
+    T.block(0, c0, m, m) = w * t.real();
+    T.block(0, c0 + m, m, m) = w * t.imag();
+  }
+  TrueValues tv;
+  if (kappa == 0) {
+    tv.theta = Mat::Zero(m, 0);
+    tv.residual = T.cwiseAbs().maxCoeff();
+    return tv;
+  }
+  Vec scale(kappa);
+  for (int r = 0; r < kappa; ++r) scale(r) = std::max(X.row(r).norm(), 1e-300);
+  const Mat Xs = scale.cwiseInverse().asDiagonal() * X;
+  Eigen::JacobiSVD<Mat> svd(Xs.transpose(), Eigen::ComputeThinU | Eigen::ComputeThinV);
+  svd.setThreshold(1e-9);
+  const Mat thetaS = svd.solve(T.transpose()).transpose();  // m x kappa (scaled coordinates)
+  tv.theta = thetaS * scale.cwiseInverse().asDiagonal();
+  tv.nullity = kappa - static_cast<int>(svd.rank());
+  const Mat res = tv.theta * X - T;
+  tv.residual = res.cwiseAbs().maxCoeff() / std::max(1.0, T.cwiseAbs().maxCoeff());
+  // Tidy exact zeros / integers printed from round-off.
+  for (int i = 0; i < tv.theta.size(); ++i)
+    if (std::abs(tv.theta(i)) < 1e-11) tv.theta(i) = 0.0;
+  return tv;
+}
+
+TrueValues LinearFelLaw::trueValues(const InverseModel&) const {
+  throw Error("law '" + id() + "': no true-value structure");
+}
+
+double LinearFelLaw::identityError(const Mat& theta, const InverseModel& inv) const {
+  double err = 0.0;
+  for (const cd s : samplePoints()) {
+    const CMat target = inv.inverse(s) * prefilterAt(s);
+    const CMat q = feedforwardAt(theta, s);
+    err = std::max(err, (q - target).cwiseAbs().maxCoeff() / std::max(1.0, target.cwiseAbs().maxCoeff()));
+  }
+  return err;
+}
+
+}  // namespace fel

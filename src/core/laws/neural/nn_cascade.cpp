@@ -1,0 +1,131 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "feedback_error_learning/core/laws/neural/nn_cascade.hpp"
+
+#include <cmath>
+
+namespace fel {
+
+namespace {
+Mat column(const Vec& v) { return Mat(v); }
+}  // namespace
+
+void NnCascadeLaw::Params::validate() const {
+  require(nn1.mode == NnFelLaw::Mode::kIntegrated, "nn1: the lower network uses the integrated method");
+  nn1.validate();
+  net2.validate();
+  require(net2.inputs == 3, "nn2.inputs: the upper network takes e, e', e'' (3 inputs)");
+  require(net2.outputs == 1, "nn2.outputs: must be 1");
+  learn2.validate();
+  checkInputScale(error_scale, 3, "error_scale");
+  require(std::isfinite(plant_sign) && std::isfinite(error_gain), "plant_sign / error_gain: must be finite");
+  require(error_delay >= 0 && error_delay <= 100, "error_delay: must be in [0, 100] samples");
+}
+
+NnCascadeLaw::NnCascadeLaw(Params p) : p_(std::move(p)), nn1_((p_.validate(), p_.nn1)) {
+  net2_ = BipolarNetwork(p_.net2);
+  net2_initial_ = net2_;
+  reset();
+}
+
+Vec NnCascadeLaw::upperInput() const { return scaledInput(xe_, p_.error_scale); }
+
+LawOutput NnCascadeLaw::output(const LawInput& in) const {
+  LawOutput o = nn1_.output(in);
+  const double us = net2_.output(upperInput())(0);
+  o.u_ff(0) += p_.plant_sign * us;
+  return o;
+}
+
+void NnCascadeLaw::update(const LawInput& in, const LawOutput& out, const LawFeedback& fb,
+                          double Ts) {
+  // The outputs that formed u_ff_k (same weights, same inputs as in output()).
+  const Vec x2 = upperInput();
+  last_un_ = nn1_.network().output(nn1_.networkInput(in))(0);
+  last_us_ = net2_.output(x2)(0);
+  const double us_delayed =
+      p_.error_delay == 0 ? last_us_ : us_hist_[static_cast<size_t>(p_.error_delay - 1)];
+  if (learning_enabled_) {
+    // NN2 (online): E_s = 1/2 u_e^2, u_e = u_f + u_n + error_gain u_s(k - d)   (7.1), (7.10)
+    Vec ue(1);
+    ue(0) = fb.u_fb(0) + last_un_ + p_.error_gain * us_delayed;
+    net2_.step(x2, ue, p_.learn2.eta, p_.learn2.alpha);
+    ++updates_;
+  }
+  nn1_.setLearningEnabled(learning_enabled_);
+  nn1_.update(in, out, fb, Ts);
+  // Shift the u_s history and form the next NN2 input from e_k.
+  if (!us_hist_.empty()) {
+    for (size_t i = us_hist_.size() - 1; i > 0; --i) us_hist_[i] = us_hist_[i - 1];
+    us_hist_[0] = last_us_;
+  }
+  const double e = fb.e(0);
+  const double edot = have_prev_ ? (e - e_prev_) / Ts : 0.0;
+  const double eddot = have_prev_ ? (edot - edot_prev_) / Ts : 0.0;
+  have_prev_ = true;
+  xe_ << e, edot, eddot;
+  e_prev_ = e;
+  edot_prev_ = edot;
+}
+
+void NnCascadeLaw::reset() {
+  nn1_.reset();
+  net2_ = net2_initial_;
+  e_prev_ = 0.0;
+  edot_prev_ = 0.0;
+  xe_ = Vec::Zero(3);
+  us_hist_.assign(static_cast<size_t>(p_.error_delay), 0.0);
+  last_un_ = last_us_ = 0.0;
+  have_prev_ = false;
+  updates_ = 0;
+}
+
+LawStatus NnCascadeLaw::status() const {
+  LawStatus s = LearningLaw::status();
+  s.theta = Mat(2, p_.net2.hidden + (p_.net2.output_bias ? 1 : 0));
+  s.theta.setZero();
+  const Mat v1 = nn1_.network().V(), v2 = net2_.V();
+  if (v1.cols() == s.theta.cols()) s.theta.row(0) = v1.row(0);
+  s.theta.row(1) = v2.row(0);
+  return s;
+}
+
+std::map<std::string, Mat> NnCascadeLaw::parameters() const {
+  std::map<std::string, Mat> b;
+  for (const auto& kv : nn1_.parameters()) b["nn1." + kv.first] = kv.second;
+  for (const auto& kv : net2_.blocks("nn2.")) b[kv.first] = kv.second;
+  b["nn2.error_scale"] = column(p_.error_scale.size() ? p_.error_scale : Vec(Vec::Ones(3)));
+  return b;
+}
+
+void NnCascadeLaw::setParameters(const std::map<std::string, Mat>& p) {
+  std::map<std::string, Mat> b1, b2;
+  Vec escale = p_.error_scale;
+  for (const auto& kv : p) {
+    if (kv.first.rfind("nn1.", 0) == 0) {
+      b1[kv.first.substr(4)] = kv.second;
+    } else if (kv.first == "nn2.error_scale") {
+      require(kv.second.size() == 3, "parameter block 'nn2.error_scale' must have 3 entries");
+      escale = Eigen::Map<const Vec>(kv.second.data(), 3);
+      checkInputScale(escale, 3, "parameter block 'nn2.error_scale'");
+    } else if (kv.first == "nn2.W" || kv.first == "nn2.V" || kv.first == "nn2.dW" || kv.first == "nn2.dV") {
+      b2[kv.first] = kv.second;
+    } else {
+      throw Error("law 'nn_cascade' has no parameter block '" + kv.first +
+                  "' (blocks: nn1.W, nn1.V, nn1.dW, nn1.dV, nn1.input_scale, nn2.W, nn2.V, nn2.dW, "
+                  "nn2.dV, nn2.error_scale)");
+    }
+  }
+  NnFelLaw n1 = nn1_;
+  n1.setParameters(b1);
+  BipolarNetwork n2 = net2_;
+  n2.setBlocks(b2, "nn2.");
+  nn1_ = n1;
+  net2_ = n2;
+  p_.error_scale = escale;
+}
+
+void NnCascadeLaw::loadTrained(const std::map<std::string, Mat>& p) {
+  nn1_.loadTrained(p);
+}
+
+}  // namespace fel

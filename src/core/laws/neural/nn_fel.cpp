@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "feedback_error_learning/core/laws/neural/nn_fel.hpp"
+
+#include <cmath>
+
+namespace fel {
+
+namespace {
+Mat column(const Vec& v) { return Mat(v); }
+}  // namespace
+
+void NnLearningParams::validate() const {
+  require(eta >= 0.0 && std::isfinite(eta), "eta: must be >= 0 (learning rate)");
+  require(alpha >= 0.0 && alpha < 1.0, "alpha: must be in [0, 1) (momentum)");
+  require(std::isfinite(epsilon), "epsilon: must be finite (< 0 means: always learn)");
+  require(n_epsilon >= 1, "n_epsilon: must be >= 1");
+}
+
+void NnFelLaw::Params::validate() const {
+  net.validate();
+  require(net.inputs == 3, "inputs: the compensator network takes r, r', r'' (3 inputs)");
+  require(net.outputs == 1, "outputs: the servo has one input");
+  learn.validate();
+  checkInputScale(input_scale, 3, "input_scale");
+}
+
+NnFelLaw::NnFelLaw(Params p) : p_(std::move(p)) {
+  p_.validate();
+  net_ = BipolarNetwork(p_.net);
+  initial_ = net_;
+}
+
+std::string NnFelLaw::id() const {
+  switch (p_.mode) {
+    case Mode::kOnline: return "nn_online";
+    case Mode::kOffline: return "nn_offline";
+    case Mode::kIntegrated: return "nn_integrated";
+  }
+  return "nn";
+}
+
+Vec NnFelLaw::networkInput(const LawInput& in) const {
+  require(in.r.size() == 1 && in.r_dot.size() == 1 && in.r_ddot.size() == 1,
+          id() + ": needs one reference channel with r, r', r''");
+  Vec x(3);
+  x << in.r(0), in.r_dot(0), in.r_ddot(0);
+  return scaledInput(x, p_.input_scale);
+}
+
+LawOutput NnFelLaw::output(const LawInput& in) const {
+  LawOutput o;
+  o.fb_reference = in.r;
+  o.fb_reference_dot = in.r_dot;
+  o.u_ff = net_.output(networkInput(in));
+  return o;
+}
+
+void NnFelLaw::update(const LawInput& in, const LawOutput&, const LawFeedback& fb, double) {
+  last_updates_ = 0;
+  if (!learning_enabled_ || p_.mode == Mode::kOffline) return;
+  int n = 1;
+  if (p_.mode == Mode::kIntegrated) {
+    // Offline mode while |e| <= epsilon; N_eps repeated updates on the same sample otherwise.
+    if (!(std::abs(fb.e(0)) > p_.learn.epsilon)) return;
+    n = p_.learn.n_epsilon;
+  }
+  const Vec x = networkInput(in);
+  // u_f(k) is fixed within the sample (the plant does not advance), so the N_eps iterations
+  // are N_eps gradient steps on the same data point; each re-runs the forward pass.
+  for (int i = 0; i < n; ++i) net_.step(x, fb.u_fb, p_.learn.eta, p_.learn.alpha);
+  last_updates_ = n;
+  updates_ += static_cast<unsigned long long>(n);
+}
+
+void NnFelLaw::reset() {
+  net_ = initial_;
+  last_updates_ = 0;
+  updates_ = 0;
+}
+
+LawStatus NnFelLaw::status() const {
+  LawStatus s = LearningLaw::status();
+  s.theta = net_.V();
+  return s;
+}
+
+std::map<std::string, Mat> NnFelLaw::parameters() const {
+  auto b = net_.blocks();
+  b["input_scale"] = column(p_.input_scale.size() ? p_.input_scale : Vec(Vec::Ones(3)));
+  return b;
+}
+
+void NnFelLaw::setParameters(const std::map<std::string, Mat>& p) {
+  for (const auto& kv : p)
+    if (kv.first != "W" && kv.first != "V" && kv.first != "dW" && kv.first != "dV" &&
+        kv.first != "input_scale")
+      throw Error("law '" + id() + "' has no parameter block '" + kv.first +
+                  "' (blocks: W, V, dW, dV, input_scale)");
+  Vec scale = p_.input_scale;
+  auto it = p.find("input_scale");
+  if (it != p.end()) {
+    require(it->second.size() == 3, "parameter block 'input_scale' must have 3 entries");
+    scale = Eigen::Map<const Vec>(it->second.data(), 3);
+    checkInputScale(scale, 3, "parameter block 'input_scale'");
+  }
+  BipolarNetwork n = net_;
+  n.setBlocks(p);  // checks every size before changing anything
+  net_ = n;
+  p_.input_scale = scale;
+}
+
+void NnFelLaw::loadTrained(const std::map<std::string, Mat>& p) {
+  setParameters(p);
+  if (p_.mode == Mode::kIntegrated && p_.reset_v_on_load) {
+    // Spec §5.3 step 1: the trained w, dw, dv are loaded, v starts at 0 (u_n(0) = 0).
+    net_.zeroV();
+  }
+  initial_ = net_;
+}
+
+}  // namespace fel

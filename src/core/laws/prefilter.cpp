@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "feedback_error_learning/core/laws/prefilter.hpp"
+
+#include <algorithm>
+
+namespace fel {
+
+void Prefilter::Params::validate() const {
+  require(!L.empty(), "compensator.prefilter: needs one polynomial per channel");
+  for (size_t i = 0; i < L.size(); ++i) {
+    require(!L[i].isZero(), "compensator.prefilter.L[" + std::to_string(i) + "]: is zero");
+    require(L[i].degree() == 0 || L[i].isHurwitz(),
+            "compensator.prefilter.L[" + std::to_string(i) + "]: must be Hurwitz");
+  }
+}
+
+Prefilter::Prefilter(Params p, double Ts) : p_(std::move(p)) {
+  p_.validate();
+  for (const auto& l : p_.L) {
+    lead_.push_back(l.leading());
+    monic_.push_back(l.monic().ascending(l.degree()));
+    if (l.degree() == 0) {
+      ch_.emplace_back();
+      continue;
+    }
+    StateSpace ss = TransferFunction(Polynomial::constant(1.0), l.monic()).realize();
+    ss.C = Mat::Identity(ss.numStates(), ss.numStates());
+    ss.D = Mat::Zero(ss.numStates(), 1);
+    ch_.emplace_back(ss, Ts);
+  }
+}
+
+int Prefilter::numStates() const {
+  int n = 0;
+  for (const auto& l : p_.L) n += l.degree();
+  return n;
+}
+
+Vec Prefilter::output(const Vec& r) const {
+  Vec w;
+  outputInto(r, w);
+  return w;
+}
+
+void Prefilter::outputInto(const Vec& r, Vec& w) const {
+  if (r.size() != size())
+    throw Error("prefilter: reference has size " + std::to_string(r.size()) + ", expected " +
+                std::to_string(size()));
+  w.resize(size());
+  for (int i = 0; i < size(); ++i) {
+    const auto ui = static_cast<size_t>(i);
+    w(i) = p_.L[ui].degree() == 0 ? r(i) / lead_[ui] : ch_[ui].state()(0) / lead_[ui];
+  }
+}
+
+Mat Prefilter::derivatives(const Vec& r, int max_order) const {
+  Mat d;
+  derivativesInto(r, max_order, d);
+  return d;
+}
+
+void Prefilter::derivativesInto(const Vec& r, int max_order, Mat& d) const {
+  if (r.size() != size()) throw Error("prefilter: reference has wrong size");
+  d.setZero(max_order + 1, size());
+  for (int i = 0; i < size(); ++i) {
+    const auto ui = static_cast<size_t>(i);
+    const int rho = p_.L[ui].degree();
+    const double c = lead_[ui];
+    if (rho == 0) {
+      d(0, i) = r(i) / c;
+      continue;
+    }
+    const Vec& x = ch_[ui].state();
+    const std::vector<double>& lm = monic_[ui];
+    for (int j = 0; j <= std::min(max_order, rho); ++j) {
+      if (j < rho) {
+        d(j, i) = x(j) / c;
+      } else {
+        double s = r(i);
+        for (int k = 0; k < rho; ++k) s -= lm[static_cast<size_t>(k)] * x(k);
+        d(j, i) = s / c;
+      }
+    }
+  }
+}
+
+Vec Prefilter::state() const {
+  Vec xi;
+  stateInto(xi);
+  return xi;
+}
+
+void Prefilter::stateInto(Vec& xi) const {
+  xi.resize(numStates());
+  int o = 0;
+  for (const auto& b : ch_) {
+    if (b.numStates() == 0) continue;
+    xi.segment(o, b.numStates()) = b.state();
+    o += b.numStates();
+  }
+}
+
+void Prefilter::step(const Vec& r) {
+  if (r.size() != size()) throw Error("prefilter: reference has wrong size");
+  for (int i = 0; i < size(); ++i) {
+    auto& b = ch_[static_cast<size_t>(i)];
+    if (b.numStates()) b.stepScalar(r(i));
+  }
+}
+
+void Prefilter::reset() {
+  for (auto& b : ch_) b.reset();
+}
+
+}  // namespace fel

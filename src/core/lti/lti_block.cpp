@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "feedback_error_learning/core/lti/lti_block.hpp"
+
+namespace fel {
+
+LtiBlock::LtiBlock(const StateSpace& ss, double Ts) : ss_(ss), d_(discretizeZoh(ss, Ts)) {
+  x_ = Vec::Zero(ss.numStates());
+  tmp_ = Vec::Zero(ss.numStates());
+}
+
+LtiBlock::LtiBlock(const StateSpace& ss, double Ts, Hold hold) : ss_(ss), hold_(hold) {
+  if (hold == Hold::kFoh) {
+    FohDiscretization f = discretizeFoh(ss, Ts);
+    d_ = std::move(f.d);
+    g2_ = std::move(f.G2);
+  } else {
+    d_ = discretizeZoh(ss, Ts);
+  }
+  x_ = Vec::Zero(ss.numStates());
+  tmp_ = Vec::Zero(ss.numStates());
+}
+
+namespace {
+// The size checks run every step: build the message only when one fails (a require() with a
+// concatenated message allocates on every call).
+[[noreturn]] void badInputSize(Eigen::Index got, int expected) {
+  throw Error("LTI block: input has size " + std::to_string(got) + ", expected " +
+              std::to_string(expected));
+}
+}  // namespace
+
+Vec LtiBlock::output(const Vec& u) const {
+  if (u.size() != numInputs()) badInputSize(u.size(), numInputs());
+  // FOH before the first step: xi_0 = -G2 u_0, so that the continuous state starts at x = 0.
+  if (hold_ == Hold::kFoh && fresh_) return d_.C * Vec(-g2_ * u) + d_.D * u;
+  return d_.C * x_ + d_.D * u;
+}
+
+void LtiBlock::step(const Vec& u) {
+  if (u.size() != numInputs()) badInputSize(u.size(), numInputs());
+  if (hold_ == Hold::kFoh && fresh_) x_ = -g2_ * u;
+  fresh_ = false;
+  tmp_.noalias() = d_.Ad * x_;
+  tmp_.noalias() += d_.Bd * u;
+  x_.swap(tmp_);
+}
+
+void LtiBlock::stepScalar(double u) {
+  require(numInputs() == 1, "LTI block: stepScalar needs a single-input block");
+  if (hold_ == Hold::kFoh && fresh_) x_ = -g2_.col(0) * u;
+  fresh_ = false;
+  tmp_.noalias() = d_.Ad * x_;
+  tmp_ += d_.Bd.col(0) * u;
+  x_.swap(tmp_);
+}
+
+void LtiBlock::setState(const Vec& x) {
+  require(x.size() == numStates(), "LTI block: state has size " + std::to_string(x.size()) +
+                                       ", expected " + std::to_string(numStates()));
+  x_ = x;
+  fresh_ = false;
+}
+
+}  // namespace fel

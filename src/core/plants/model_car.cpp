@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "feedback_error_learning/core/plants/model_car.hpp"
+
+#include <cmath>
+
+#include "feedback_error_learning/core/plants/plant_checks.hpp"
+
+namespace fel {
+
+using namespace plant_checks;
+
+void ModelCarPlant::Params::validate() const {
+  requireFinite(v, "v");
+  require(v != 0.0, "plant.v: must be != 0 [m/s]");
+  requirePositive(l, "l", "m");
+  requireState(x0, 3);
+  require(substeps >= 1, "plant.substeps: must be >= 1");
+}
+
+ModelCarPlant::ModelCarPlant(Params p) : OdePlant(initial(p.x0, 3), p.substeps), p_(std::move(p)) {
+  p_.validate();
+}
+
+Vec ModelCarPlant::outputRate() const {
+  Vec r(1);
+  r(0) = p_.linear ? p_.v * x_(0) : p_.v * std::sin(x_(0));
+  return r;
+}
+
+Vec ModelCarPlant::derivative(double t, const Vec& x, const Vec& u_in) const {
+  const double u = plus(u_in, disturbance(t))(0);
+  Vec dx(3);
+  if (p_.linear) {
+    dx << (p_.v / p_.l) * u, p_.v * x(0), p_.v;
+  } else {
+    dx << (p_.v / p_.l) * std::tan(u), p_.v * std::sin(x(0)), p_.v * std::cos(x(0));
+  }
+  return dx;
+}
+
+void ModelCarPlant::setParameter(const std::string& name, double value) {
+  Params q = p_;
+  if (name == "v") q.v = value;
+  else if (name == "l") q.l = value;
+  else unknownParameter(type(), name, parameterNames());
+  q.validate();
+  p_ = q;
+}
+
+double ModelCarPlant::parameter(const std::string& name) const {
+  if (name == "v") return p_.v;
+  if (name == "l") return p_.l;
+  unknownParameter(type(), name, parameterNames());
+}
+
+}  // namespace fel

@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "feedback_error_learning/core/references/reference.hpp"
+
+#include <cmath>
+
+namespace fel {
+
+void ReferenceChannel::peaks(double& r, double& r_dot, double& r_ddot) const {
+  r = r_dot = r_ddot = 0.0;
+}
+
+Reference::Reference(std::vector<std::unique_ptr<ReferenceChannel>> channels)
+    : channels_(std::move(channels)) {
+  for (const auto& c : channels_) require(c != nullptr, "reference: null channel");
+}
+
+Reference::Reference(const Reference& o) {
+  for (const auto& c : o.channels_) channels_.push_back(c->clone());
+}
+
+Reference& Reference::operator=(const Reference& o) {
+  if (this != &o) {
+    channels_.clear();
+    for (const auto& c : o.channels_) channels_.push_back(c->clone());
+  }
+  return *this;
+}
+
+ReferenceSample Reference::sample(double t) const {
+  ReferenceSample s;
+  sampleInto(t, s);
+  return s;
+}
+
+void Reference::sampleInto(double t, ReferenceSample& s) const {
+  const int m = size();
+  s.r.resize(m);
+  s.r_dot.resize(m);
+  s.r_ddot.resize(m);
+  for (int i = 0; i < m; ++i) channels_[static_cast<size_t>(i)]->sample(t, s.r(i), s.r_dot(i), s.r_ddot(i));
+}
+
+}  // namespace fel

@@ -1,0 +1,180 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "feedback_error_learning/core/sim/engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fel {
+
+namespace {
+const char* const kSignals[] = {"r", "w", "fb_reference", "u_ff", "e", "u_fb", "u", "y"};
+enum SignalIndex { kR, kW, kFbRef, kUff, kE, kUfb, kU, kY };
+}
+
+void SimulationParams::validate() const {
+  require(Ts > 0.0 && std::isfinite(Ts), "simulation.Ts: must be > 0 [s]");
+  require(horizon > 0.0 && std::isfinite(horizon), "simulation.horizon: must be > 0 [s]");
+  require(horizon >= Ts, "simulation.horizon: must be at least one period Ts");
+  require(divergence_bound > 0.0, "simulation.divergence_bound: must be > 0");
+  require(record_history || metrics.empty(),
+          "simulation.metrics: need simulation.record_history (the metrics are evaluated on the "
+          "recorded histories)");
+  for (size_t i = 0; i < events.size(); ++i)
+    require(events[i].t >= 0.0 && std::isfinite(events[i].t),
+            "simulation.events[" + std::to_string(i) + "].t: must be >= 0 [s]");
+  for (const auto& m : metrics) {
+    m.validate();
+    bool known = false;
+    for (const char* s : kSignals) known = known || m.signal == s;
+    require(known, "simulation.metrics." + m.name + ".signal: unknown signal '" + m.signal +
+                       "' (expected r, w, fb_reference, u_ff, e, u_fb, u, y)");
+  }
+}
+
+unsigned long long SimulationParams::numSteps() const {
+  return static_cast<unsigned long long>(std::llround(horizon / Ts));
+}
+
+Simulation::Simulation(SimulationParams p, std::unique_ptr<Plant> plant, Reference reference,
+                       std::unique_ptr<FeedbackController> controller, Compensator compensator)
+    : p_(std::move(p)), plant_(std::move(plant)), reference_(std::move(reference)),
+      controller_(std::move(controller)), compensator_(std::move(compensator)) {
+  p_.validate();
+  require(plant_ && controller_, "simulation: plant and controller are required");
+  const int m = reference_.size();
+  require(m == compensator_.numChannels(),
+          "reference: has " + std::to_string(m) + " channels, the prefilter has " +
+              std::to_string(compensator_.numChannels()));
+  require(plant_->numOutputs() == m, "reference: has " + std::to_string(m) +
+                                         " channels, the plant has " +
+                                         std::to_string(plant_->numOutputs()) + " outputs");
+  require(controller_->numInputs() == m,
+          "feedback_controller: takes " + std::to_string(controller_->numInputs()) +
+              " error channels, the plant has " + std::to_string(m) + " outputs");
+  require(controller_->numOutputs() == plant_->numInputs(),
+          "feedback_controller: has " + std::to_string(controller_->numOutputs()) +
+              " outputs, the plant has " + std::to_string(plant_->numInputs()) + " inputs");
+  require(compensator_.numInputs() == plant_->numInputs(),
+          "compensator: sized for " + std::to_string(compensator_.numInputs()) +
+              " plant inputs, the plant has " + std::to_string(plant_->numInputs()));
+  std::stable_sort(p_.events.begin(), p_.events.end(),
+                   [](const ScheduledEvent& a, const ScheduledEvent& b) { return a.t < b.t; });
+  const size_t n = static_cast<size_t>(p_.numSteps());
+  for (const char* s : kSignals) {
+    const std::string name(s);
+    const int width = (name == "u_ff" || name == "u_fb" || name == "u") ? plant_->numInputs() : m;
+    hist_.emplace_back(width, p_.Ts, p_.record_history ? n : 0);
+  }
+}
+
+bool SimulationParams::diverged(const Vec& e, const Vec& u, const Vec& y) const {
+  const double bound = divergence_bound;
+  auto bad = [bound](const Vec& v) { return !v.allFinite() || (v.size() && v.cwiseAbs().maxCoeff() > bound); };
+  return bad(e) || bad(u) || bad(y);
+}
+
+void Simulation::applyEvent(const ScheduledEvent& ev) {
+  switch (ev.kind) {
+    case ScheduledEvent::Kind::kPlantParameter: plant_->setParameter(ev.name, ev.value); break;
+    case ScheduledEvent::Kind::kSwitchLaw: compensator_.requestLaw(ev.name, ev.reset); break;
+    case ScheduledEvent::Kind::kLearningEnabled: compensator_.setLearningEnabled(ev.value != 0.0); break;
+    case ScheduledEvent::Kind::kResetLaw: compensator_.law(ev.name).reset(); break;
+  }
+}
+
+bool Simulation::stepOnce() {
+  if (diverged_) return false;
+  const double t = static_cast<double>(k_) * p_.Ts;
+  while (next_event_ < p_.events.size() &&
+         std::llround(p_.events[next_event_].t / p_.Ts) <= static_cast<long long>(k_))
+    applyEvent(p_.events[next_event_++]);
+
+  StepSignals& s = last_;
+  s.k = k_;
+  s.t = t;
+  s.y = plant_->output();
+  reference_.sampleInto(t, s.ref);
+  compensator_.inputInto(t, s.ref, in_);
+  const LawInput& in = in_;
+  const LawOutput out = compensator_.output(in);
+  s.w = in.w;
+  s.fb_reference = out.fb_reference;
+  s.u_ff = out.u_ff;
+  ControllerInput& ci = ci_;
+  ci.e = out.fb_reference - s.y;
+  // y' only where derivative feedback uses it; e_dot keeps its storage from step to step.
+  bool has_e_dot = false;
+  if (out.fb_reference_dot.size() == ci.e.size()) {
+    const Vec y_dot = plant_->outputRate();
+    if (y_dot.size() == ci.e.size()) {
+      ci.e_dot = out.fb_reference_dot - y_dot;
+      has_e_dot = true;
+    }
+  }
+  if (!has_e_dot) ci.e_dot.resize(0);
+  ci.y = s.y;
+  ci.u_ff = s.u_ff;
+  s.e = ci.e;
+  s.u_fb = controller_->output(ci);
+  s.u = s.u_fb + s.u_ff;
+  s.x = plant_->state();
+
+  if (p_.record_history) {
+    hist_[kR].push(s.ref.r);
+    hist_[kW].push(s.w);
+    hist_[kFbRef].push(s.fb_reference);
+    hist_[kUff].push(s.u_ff);
+    hist_[kE].push(s.e);
+    hist_[kUfb].push(s.u_fb);
+    hist_[kU].push(s.u);
+    hist_[kY].push(s.y);
+  }
+
+  if (p_.diverged(s.e, s.u, s.y)) {
+    diverged_ = true;
+    diverged_at_ = t;
+    ++k_;
+    return false;
+  }
+  fb_.e = s.e;  // same sizes every step: no allocation
+  fb_.u_fb = s.u_fb;
+  fb_.u = s.u;
+  fb_.y = s.y;
+  compensator_.update(in, out, fb_, p_.Ts);
+  controller_->step(ci);
+  plant_->step(s.u, p_.Ts);
+  ++k_;
+  return true;
+}
+
+SimulationResult Simulation::run(const std::function<void(const StepSignals&)>& observer) {
+  const unsigned long long n = p_.numSteps();
+  while (k_ < n) {
+    const bool ok = stepOnce();
+    if (observer) observer(last_);
+    if (!ok) break;
+  }
+  return result();
+}
+
+SimulationResult Simulation::result() const {
+  SimulationResult r;
+  r.diverged = diverged_;
+  r.diverged_at = diverged_at_;
+  r.steps = k_;
+  for (const auto& m : p_.metrics) {
+    double v = history(m.signal).evaluate(m, p_.horizon);
+    if (diverged_) v = std::numeric_limits<double>::infinity();
+    r.metrics.emplace_back(m.name, v);
+  }
+  r.final_status = compensator_.active().status();
+  return r;
+}
+
+const SignalHistory& Simulation::history(const std::string& signal) const {
+  for (size_t i = 0; i < hist_.size(); ++i)
+    if (signal == kSignals[i]) return hist_[i];
+  throw Error("simulation: no history for signal '" + signal + "'");
+}
+
+}  // namespace fel

@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "feedback_error_learning/core/sim/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fel {
+
+void MetricSpec::validate() const {
+  require(!name.empty(), "simulation.metrics: every metric needs a name");
+  require(from >= 0.0, "simulation.metrics." + name + ".from: must be >= 0");
+  require(to < 0.0 || to > from, "simulation.metrics." + name + ".to: must be > from");
+  require(channel >= -1, "simulation.metrics." + name + ".channel: must be >= 0 (or -1 for the norm)");
+  require(std::isfinite(scale), "simulation.metrics." + name + ".scale: must be finite");
+  require((kind != Kind::kSettlingTime && kind != Kind::kSteadyStateMaxAbs) || band > 0.0,
+          "simulation.metrics." + name + ".band: a settling-time metric needs band > 0");
+}
+
+MetricSpec::Kind MetricSpec::parseKind(const std::string& s) {
+  if (s == "l2") return Kind::kL2;
+  if (s == "rms") return Kind::kRms;
+  if (s == "max_abs") return Kind::kMaxAbs;
+  if (s == "settling_time") return Kind::kSettlingTime;
+  if (s == "final_value") return Kind::kFinalValue;
+  if (s == "steady_state_max_abs") return Kind::kSteadyStateMaxAbs;
+  if (s == "peak") return Kind::kPeak;
+  throw Error("unknown metric kind '" + s +
+              "' (expected l2, rms, max_abs, settling_time, final_value, steady_state_max_abs, peak)");
+}
+
+std::string MetricSpec::kindName(Kind k) {
+  switch (k) {
+    case Kind::kL2: return "l2";
+    case Kind::kRms: return "rms";
+    case Kind::kMaxAbs: return "max_abs";
+    case Kind::kSettlingTime: return "settling_time";
+    case Kind::kFinalValue: return "final_value";
+    case Kind::kSteadyStateMaxAbs: return "steady_state_max_abs";
+    case Kind::kPeak: return "peak";
+  }
+  return "?";
+}
+
+SignalHistory::SignalHistory(int channels, double Ts, size_t reserve) : m_(channels), Ts_(Ts) {
+  data_.reserve(reserve * static_cast<size_t>(channels));
+}
+
+void SignalHistory::push(const Vec& v) {
+  for (int i = 0; i < m_; ++i) data_.push_back(i < v.size() ? v(i) : 0.0);
+  ++n_;
+}
+
+double SignalHistory::magnitude(size_t k, int channel) const {
+  if (channel >= 0) return std::abs(at(k, channel));
+  double s = 0.0;
+  for (int i = 0; i < m_; ++i) s += at(k, i) * at(k, i);
+  return std::sqrt(s);
+}
+
+void SignalHistory::window(double from, double to, size_t& k0, size_t& k1) const {
+  // Sample k covers [k Ts, (k+1) Ts); a small epsilon makes window edges exact multiples of Ts.
+  k0 = static_cast<size_t>(std::max(0.0, std::ceil(from / Ts_ - 1e-9)));
+  k1 = to < 0 ? n_ : std::min(n_, static_cast<size_t>(std::max(0.0, std::ceil(to / Ts_ - 1e-9))));
+  if (k0 > k1) k0 = k1;
+}
+
+double SignalHistory::l2(double from, double to, int channel) const {
+  size_t k0, k1;
+  window(from, to, k0, k1);
+  double s = 0.0;
+  for (size_t k = k0; k < k1; ++k) {
+    const double v = magnitude(k, channel);
+    s += v * v;
+  }
+  return std::sqrt(s * Ts_);
+}
+
+double SignalHistory::rms(double from, double to, int channel) const {
+  size_t k0, k1;
+  window(from, to, k0, k1);
+  if (k1 == k0) return 0.0;
+  const double l = l2(from, to, channel);
+  return l / std::sqrt(static_cast<double>(k1 - k0) * Ts_);
+}
+
+double SignalHistory::maxAbs(double from, double to, int channel) const {
+  size_t k0, k1;
+  window(from, to, k0, k1);
+  double m = 0.0;
+  for (size_t k = k0; k < k1; ++k) {
+    const double v = magnitude(k, channel);
+    if (!(v <= m)) m = v;  // NaN propagates
+  }
+  return m;
+}
+
+double SignalHistory::settlingTime(double from, double to, double band, int channel) const {
+  size_t k0, k1;
+  window(from, to, k0, k1);
+  if (k1 == k0) return 0.0;
+  for (size_t k = k1; k-- > k0;) {
+    if (!(magnitude(k, channel) <= band)) {
+      if (k + 1 == k1) return static_cast<double>(k1 - k0) * Ts_;  // not settled in the window
+      return static_cast<double>(k + 1 - k0) * Ts_;
+    }
+  }
+  return 0.0;
+}
+
+double SignalHistory::steadyStateMaxAbs(double from, double to, double band, int channel) const {
+  size_t k0, k1;
+  window(from, to, k0, k1);
+  if (k1 == k0) return 0.0;
+  const double ts = settlingTime(from, to, band, channel);
+  const double len = static_cast<double>(k1 - k0) * Ts_;
+  // Settled: the max after the last exit from the band; never settled: the second half.
+  const double start = ts < len ? from + ts : from + 0.5 * len;
+  return maxAbs(start, to, channel);
+}
+
+double SignalHistory::peak(double from, double to, int channel) const {
+  size_t k0, k1;
+  window(from, to, k0, k1);
+  double best = 0.0, val = 0.0;
+  for (size_t k = k0; k < k1; ++k) {
+    const double v = magnitude(k, channel);
+    if (!(v <= best)) {
+      best = v;
+      val = channel >= 0 ? at(k, channel) : v;
+    }
+  }
+  return val;
+}
+
+double SignalHistory::evaluate(const MetricSpec& s, double horizon) const {
+  const double to = s.to < 0 ? horizon : s.to;
+  switch (s.kind) {
+    case MetricSpec::Kind::kL2: return s.scale * l2(s.from, to, s.channel);
+    case MetricSpec::Kind::kRms: return s.scale * rms(s.from, to, s.channel);
+    case MetricSpec::Kind::kMaxAbs: return s.scale * maxAbs(s.from, to, s.channel);
+    case MetricSpec::Kind::kSettlingTime: return settlingTime(s.from, to, s.band, s.channel);
+    case MetricSpec::Kind::kFinalValue: {
+      size_t k0, k1;
+      window(s.from, to, k0, k1);
+      if (k1 == 0) return 0.0;
+      return s.scale * (s.channel >= 0 ? at(k1 - 1, s.channel) : magnitude(k1 - 1, -1));
+    }
+    case MetricSpec::Kind::kSteadyStateMaxAbs:
+      return s.scale * steadyStateMaxAbs(s.from, to, s.band, s.channel);
+    case MetricSpec::Kind::kPeak: return s.scale * peak(s.from, to, s.channel);
+  }
+  return 0.0;
+}
+
+}  // namespace fel

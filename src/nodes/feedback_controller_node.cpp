@@ -1,7 +1,0 @@
-// SPDX-License-Identifier: BSD-3-Clause
-// The feedback_controller node (see include/feedback_error_learning/ros/controller_node.hpp).
-#include "feedback_error_learning/ros/controller_node.hpp"
-
-int main(int argc, char** argv) {
-  return fel::graph::runNode<fel::graph::ControllerNode>(argc, argv, "feedback_controller");
-}

@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "feedback_error_learning/ros/graph_options.hpp"
+
+#include <algorithm>
+
+namespace fel {
+namespace graph {
+
+bool GraphOptions::has(const std::string& node) const {
+  return std::find(nodes.begin(), nodes.end(), node) != nodes.end();
+}
+
+GraphOptions GraphOptions::parse(const config::ConfigNode& sim, const ros::NodeHandle& nh) {
+  GraphOptions o;
+  o.mode = sim.has("mode") ? sim["mode"].asEnum({"lockstep", "realtime"}) : "lockstep";
+  const config::ConfigNode ls = sim.optional("lockstep");
+  if (ls.defined()) {
+    ls.allowKeys({"reference_window", "startup_timeout", "stall_warning"});
+    o.reference_window = ls.get("reference_window", o.reference_window);
+    if (o.reference_window < 1 || o.reference_window > 10000)
+      ls["reference_window"].fail("must be in [1, 10000] steps");
+    o.startup_timeout = ls.get("startup_timeout", o.startup_timeout);
+    if (!(o.startup_timeout > 0)) ls["startup_timeout"].fail("must be > 0 [s]");
+    o.stall_warning = ls.get("stall_warning", o.stall_warning);
+    if (!(o.stall_warning > 0)) ls["stall_warning"].fail("must be > 0 [s]");
+  }
+  const config::ConfigNode rt = sim.optional("realtime");
+  if (rt.defined()) {
+    rt.allowKeys({"compensator_timeout", "reference_window"});
+    o.compensator_timeout = rt.get("compensator_timeout", o.compensator_timeout);
+    if (o.compensator_timeout < 1) rt["compensator_timeout"].fail("must be >= 1 [steps]");
+    if (o.mode == "realtime") {
+      o.reference_window = rt.get("reference_window", o.reference_window);
+      if (o.reference_window < 1 || o.reference_window > 10000)
+        rt["reference_window"].fail("must be in [1, 10000] steps");
+    }
+  }
+  if (!nh.getParam("graph/nodes", o.nodes))
+    o.nodes = {"plant", "reference", "feedback_controller", "compensator", "recorder"};
+  return o;
+}
+
+}  // namespace graph
+}  // namespace fel
