@@ -6,6 +6,9 @@ set -uo pipefail
 source "$(dirname "$0")/env.sh"
 "${FEL_ROOT}/scripts/build.sh" || { echo "0 passed, 1 failed"; exit 1; }
 results="${FEL_BUILD}/test_results"
+# Scratch files of the rostests live in the build, so that two checkouts can test at once.
+export FEL_TEST_TMP="${FEL_TEST_TMP:-${FEL_BUILD}/test_tmp}"
+mkdir -p "${FEL_TEST_TMP}"
 rm -rf "${results}"
 # catkin's run_tests runs every registered test and writes JUnit XML per test binary.
 # -k: one broken test target must not keep the others from running. catkin's run_tests.py exits

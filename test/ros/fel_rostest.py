@@ -22,6 +22,12 @@ def source_dir():
     return os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
+def scratch_dir(*parts):
+    """The test run's scratch directory ($FEL_TEST_TMP, which scripts/run_tests.sh sets to
+    <build>/test_tmp so that two builds can run their tests at once; else /tmp/fel_rostest)."""
+    return os.path.join(os.environ.get("FEL_TEST_TMP", "/tmp/fel_rostest"), *parts)
+
+
 def find_exe(name):
     hits = roslib.packages.find_node(PKG, name)
     if not hits:

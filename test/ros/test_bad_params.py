@@ -42,7 +42,7 @@ def experiment_with(key, value):
 
 
 def fel_sim_error(key, value):
-    r = subprocess.run([ft.find_exe("fel_sim"), "run", EXP, "--out", "/tmp/fel_rostest/bad_offline", "--quiet",
+    r = subprocess.run([ft.find_exe("fel_sim"), "run", EXP, "--out", ft.scratch_dir("bad_offline"), "--quiet",
                         "--set", "%s=%s" % (key, value)], capture_output=True, text=True, timeout=120)
     assert r.returncode != 0, "fel_sim accepted %s=%s" % (key, value)
     return r.stderr.strip().split("error: ", 1)[1]

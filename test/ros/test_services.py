@@ -93,7 +93,7 @@ class InvalidRequests(Services):
             r = self.save("fb_only.json")
             self.assertFalse(r.success)
         # Parameter files that do not fit: another format, and a block of the wrong size.
-        pdir = "/tmp/fel_rostest/parameters"
+        pdir = ft.scratch_dir("parameters")
         os.makedirs(pdir, exist_ok=True)
         with open(os.path.join(pdir, "not_ours.json"), "w") as f:
             json.dump({"format": "something/else", "version": 1}, f)

@@ -21,9 +21,10 @@ TIMEOUT = 600.0
 
 class Sigint(unittest.TestCase):
     def test_sigint_leaves_a_valid_bag(self):
-        out = "/tmp/fel_rostest/sigint"
+        out = ft.scratch_dir("sigint")
         shutil.rmtree(out, ignore_errors=True)
-        log = open(os.path.join("/tmp", "fel_rostest_sigint_launch.log"), "w")
+        os.makedirs(ft.scratch_dir(), exist_ok=True)
+        log = open(ft.scratch_dir("sigint_launch.log"), "w")
         p = subprocess.Popen(["roslaunch", "feedback_error_learning", "experiment.launch", "ns:=sig", "record:=true",
                               "horizon:=10000", "out:=" + out, "bag_name:=sigint.bag", "output:=log"],
                              stdout=log, stderr=subprocess.STDOUT)
