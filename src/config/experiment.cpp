@@ -43,7 +43,7 @@ std::unique_ptr<FeedbackController> makeController(const ConfigNode& n, double T
     p.nominal.push_back(nominal(i, i));
   }
   p.cutoff = dn["cutoff"].asDouble();
-  p.order = dn.get("order", 0);
+  p.order = dn.get("order", p.order);
   return dn.wrap([&] { return std::unique_ptr<FeedbackController>(new DisturbanceObserver(p, std::move(c), Ts)); });
 }
 
@@ -137,10 +137,10 @@ SimulationParams makeSimulationParams(const ConfigNode& n) {
   n.allowKeys({"Ts", "horizon", "mode", "decimation", "divergence_bound", "events", "metrics",
                "realtime", "lockstep", "description", "thesis", "save_parameters", "record_history"});
   SimulationParams p;
-  p.Ts = n.get("Ts", 1e-3);
+  p.Ts = n.get("Ts", p.Ts);
   p.horizon = n["horizon"].asDouble();
-  p.divergence_bound = n.get("divergence_bound", 1e8);
-  p.record_history = n.get("record_history", true);
+  p.divergence_bound = n.get("divergence_bound", p.divergence_bound);
+  p.record_history = n.get("record_history", p.record_history);
   const ConfigNode ev = n.optional("events");
   if (ev.defined()) {
     if (!ev.isSequence()) ev.fail("expected a list of events");
@@ -158,7 +158,7 @@ SimulationParams makeSimulationParams(const ConfigNode& n) {
       } else if (e.has("law")) {
         s.kind = ScheduledEvent::Kind::kSwitchLaw;
         s.name = e["law"].asString();
-        s.reset = e.get("reset", false);
+        s.reset = e.get("reset", s.reset);
       } else if (e.has("learning_enabled")) {
         s.kind = ScheduledEvent::Kind::kLearningEnabled;
         s.value = e["learning_enabled"].asBool() ? 1.0 : 0.0;
@@ -178,12 +178,12 @@ SimulationParams makeSimulationParams(const ConfigNode& n) {
       MetricSpec s;
       s.name = m["name"].asString();
       s.kind = m["kind"].wrap([&] { return MetricSpec::parseKind(m["kind"].asString()); });
-      s.signal = m.get("signal", "e");
-      s.channel = m.get("channel", -1);
-      s.from = m.get("from", 0.0);
-      s.to = m.get("to", -1.0);
-      s.band = m.get("band", 0.0);
-      s.scale = m.get("scale", 1.0);
+      s.signal = m.get("signal", s.signal.c_str());
+      s.channel = m.get("channel", s.channel);
+      s.from = m.get("from", s.from);
+      s.to = m.get("to", s.to);
+      s.band = m.get("band", s.band);
+      s.scale = m.get("scale", s.scale);
       p.metrics.push_back(s);
     }
   } else if (p.record_history) {

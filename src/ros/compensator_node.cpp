@@ -38,7 +38,7 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
   comp_ = std::move(ex.compensator);
   const config::ConfigNode c = r.has("compensator") ? r["compensator"] : config::ConfigNode(YAML::Node(YAML::NodeType::Map), "compensator");
   parameter_dir_ = config::expandHome(c.get("parameter_dir", "~/.ros/fel_parameters"));
-  status_decimation_ = c.get("status_decimation", 100);
+  status_decimation_ = c.get("status_decimation", status_decimation_);
   if (status_decimation_ < 1) c["status_decimation"].fail("must be >= 1 [steps]");
   std::stable_sort(sim_.events.begin(), sim_.events.end(),
                    [](const ScheduledEvent& a, const ScheduledEvent& b) { return a.t < b.t; });

@@ -66,8 +66,8 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
   } else {
     for (const char* t : kDefaultTopics) topics_.emplace_back(t);
   }
-  trace_ = rc.get("trace", true);
-  exit_when_done_ = rc.get("exit_when_done", true);
+  trace_ = rc.get("trace", trace_);
+  exit_when_done_ = rc.get("exit_when_done", exit_when_done_);
   const bool bag = rc.get("bag", false);
 
   const size_t n = static_cast<size_t>(sim_.numSteps());

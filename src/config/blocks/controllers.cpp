@@ -116,8 +116,8 @@ std::unique_ptr<FeedbackController> makePid(const ConfigNode& n, double Ts, int 
   if (m != 1) n.fail("pid is single-channel, the plant has " + std::to_string(m) + " outputs");
   PidController::Params p = pidOptions(n);
   p.gains.Kp = n["Kp"].asDouble();
-  p.gains.Ki = n.get("Ki", 0.0);
-  p.gains.Kd = n.get("Kd", 0.0);
+  p.gains.Ki = n.get("Ki", p.gains.Ki);
+  p.gains.Kd = n.get("Kd", p.gains.Kd);
   return n.wrap([&] { return std::unique_ptr<FeedbackController>(new PidController(p, Ts)); });
 }
 
