@@ -51,7 +51,7 @@ compensator:
       # NN2 inputs e [rad], e' [rad/s], e''/1000 [rad/s^2] (backward differences; our choice --
       # the thesis gives no scaling). With raw e'' (noisy, ~1-10 rad/s^2) NN2 saturates and both
       # cascades destroy the tracking; scaled down, NN2 stays small (|u_s| ~ 1e-3 of u_n) as in
-      # Tables 7.1/7.2. See README "Morita reproduction".
+      # Tables 7.1/7.2. See doc/reproduction/morita.md.
       error_scaling: [1.0, 1.0, 1000.0]
       nn1: {hidden: 10, eta: 0.004, alpha: 0.001, n_epsilon: 1, epsilon_deg: 1.0e-4, input_scaling: normalised}
       nn2: {hidden: 10, eta: 0.004, alpha: 0.001, seed: 2, init_dw_scale: 700.0}

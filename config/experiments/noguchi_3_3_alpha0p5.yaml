@@ -1,7 +1,8 @@
 # Noguchi 2011, Sec. 3.3, Figs. 8-12: PIT-FEL (proposed, 3 parameters) vs Miyamura/Alali
 # gradient FEL (conventional, 5 parameters), alpha = 0.5.
-# P = 1/(s^2+7s+12), K_fb = 20, W = 1/(s+2)^2 (monic, Ch. 3). The reference of Figs. 8-14 is
-# not stated (spec §10.2 item 5): we use r = sin(2 pi t / 5) as the FB-only file does.
+# P = 1/(s^2+7s+12), K_fb = 20, W = 1/(s+2)^2 (monic, Ch. 3). The thesis does not state the
+# reference of Figs. 8-14 (our choice, doc/reproduction/noguchi.md): we use r = sin(2 pi t / 5)
+# as the FB-only file does.
 # Active law: pit_fel; switch with --set compensator.law=fel_gradient (or fb_only).
 description: "Noguchi Sec. 3.3 Figs. 9-12: pit_fel vs fel_gradient, alpha = 0.5"
 thesis: "Noguchi 2011 Sec. 3.3, Figs. 8-12; spec §13 claims 1-2"

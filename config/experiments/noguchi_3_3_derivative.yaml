@@ -1,8 +1,9 @@
 # Noguchi 2011, Sec. 3.3, Figs. 17-18: PIT-FEL with derivative feedback K_d = 4 added:
-# u_fb = 20 (w - y) + 4 (w' - y'), w' from the prefilter state (Fig. 17 wiring is not given,
-# spec §10.2 item 6: we feed back w' - y' and teach with the whole u_fb). Settings otherwise as
-# Figs. 15-16 (multisine, alpha = 3). Claim (spec §13 claim 5): the error is smaller than
-# without derivative feedback (compare noguchi_3_3_multisine.yaml).
+# u_fb = 20 (w - y) + 4 (w' - y'), w' from the prefilter state (the text does not give the
+# wiring of Fig. 17, nor whether the teaching signal includes the K_d term; our choice,
+# doc/reproduction/noguchi.md: we feed back w' - y' and teach with the whole u_fb). Settings
+# otherwise as Figs. 15-16 (multisine, alpha = 3). Claim (Sec. 3.3, Fig. 18): the error is
+# smaller than without derivative feedback (compare noguchi_3_3_multisine.yaml).
 description: "Noguchi Sec. 3.3 Figs. 17-18: pit_fel with derivative feedback K_d = 4"
 thesis: "Noguchi 2011 Sec. 3.3, Figs. 17-18; spec §13 claim 5"
 simulation:

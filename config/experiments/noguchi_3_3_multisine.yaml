@@ -1,7 +1,7 @@
 # Noguchi 2011, Sec. 3.3, Figs. 15-16: PE reference r = sin(2 pi t/3) + sin(2 pi t/4) +
-# sin(2 pi t/5), alpha = 3, K_fb = 20. Claim (spec §13 claim 4): the PIT-FEL parameters
+# sin(2 pi t/5), alpha = 3, K_fb = 20. Claim (Sec. 3.3, Fig. 16): the PIT-FEL parameters
 # converge to the true values H_0 = 1, J_0 = (8, 3) (eq. 37). The figures plot 0-80 s; reaching
-# 1 % takes much longer (see README), hence the long horizon.
+# 1 % takes much longer (see doc/reproduction/noguchi.md), hence the long horizon.
 # Active law: pit_fel; --set compensator.law=fel_gradient for the conventional law.
 description: "Noguchi Sec. 3.3 Figs. 15-16: multisine (PE) run, pit_fel alpha = 3"
 thesis: "Noguchi 2011 Sec. 3.3, Figs. 15-16, eq. (37); spec §13 claim 4"

@@ -1,6 +1,6 @@
 # Noguchi 2011, Sec. 3.4.2, Figs. 20-31: model car, PIT-FEL (proposed, 3 parameters) vs
 # Alali/Miyamura (conventional, 5 parameters, f = (s+5)^2), alpha = 50, W = 25/(s+5)^2.
-# Claims (spec §13 claim 6): FB only fails to track; both FEL laws track with converging
+# Claims (Sec. 3.4.2): FB only fails to track; both FEL laws track with converging
 # parameters at similar speed; |x0| and |u| stay below pi/6.
 # Active law: pit_fel; --set compensator.law=fel_gradient | fb_only.
 description: "Noguchi Sec. 3.4.2: model car, pit_fel vs fel_gradient, alpha = 50"
@@ -27,7 +27,7 @@ feedback_controller:
   Kp: 0.1
   Kd: 0.1
   tau: 0.01
-  discretization: foh      # e linear between samples (see README: the PD's fast filter)
+  discretization: foh      # e linear between samples (see doc/methods.md: the PD's fast filter)
 compensator:
   prefilter: [0.04, 0.4, 1]   # L = s^2/25 + 2 s/5 + 1
   law: pit_fel

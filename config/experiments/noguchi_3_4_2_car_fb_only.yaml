@@ -5,7 +5,7 @@
 description: "Noguchi Sec. 3.4.2 Fig. 20 -- model car, FB only: P = 9/s^2, PD 0.1 + 0.1 s/(0.01 s + 1), W = 25/(s+5)^2"
 simulation:
   Ts: 0.001
-  horizon: 50.0          # the thesis does not state it (spec §10.2); 10 reference periods
+  horizon: 50.0          # the thesis does not state it (our choice); 10 reference periods
   decimation: 10
   metrics:
     - {name: l2_e, kind: l2, signal: e}

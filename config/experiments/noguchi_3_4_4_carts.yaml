@@ -1,6 +1,6 @@
 # Noguchi 2011, Sec. 3.4.4, Figs. 33-37: coupled carts, PIT-FEL (12 parameters) vs Alali
 # (20 parameters, f = (s+5)^2 per channel), alpha = 100.
-# Claims (spec §13 claim 7): FB only fails; both track; the proposed converges slightly faster.
+# Claims (Sec. 3.4.4): FB only fails; both track; the proposed converges slightly faster.
 # Active: pit_fel; --set compensator.law=fel_gradient | fb_only.
 description: "Noguchi Sec. 3.4.4: coupled carts, pit_fel vs fel_gradient, alpha = 100"
 thesis: "Noguchi 2011 Sec. 3.4.4, Figs. 33-37; spec §13 claim 7"
@@ -26,7 +26,7 @@ feedback_controller:
   Kp: 2.0
   Kd: 2.25
   tau: 0.01
-  discretization: foh      # e linear between samples (see README: the PD's fast filter)
+  discretization: foh      # e linear between samples (see doc/methods.md: the PD's fast filter)
 compensator:
   prefilter: [[0.0625, 0.5, 1], [0.04938271604938271, 0.4444444444444444, 1]]   # (s+4)^2/16, (s+4.5)^2/20.25
   law: pit_fel

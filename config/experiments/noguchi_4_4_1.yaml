@@ -1,6 +1,6 @@
 # Noguchi 2011, Sec. 4.4.1, Figs. 40-47: the non-SPR example. P = 1/(s^2+7s+12),
 # K_fb = 1/(s^2+2s+2), L = s^2/4 + s + 1, r = sin(2 pi t/4).
-# Claims (spec §13 claim 10): the Ch. 3 law (pit_fel, alpha = 0.2) diverges; Muramatsu
+# Claims (Sec. 4.4.1): the Ch. 3 law (pit_fel, alpha = 0.2) diverges; Muramatsu
 # (alpha = 50, f = (s+5)^2) converges; the proposed fixed gain (alpha = 50) slightly faster;
 # the variable gain (sigma = 5e4) remarkably faster; Theta settles away from F_0 = [32 12],
 # H_0 = 4 (non-PE) while y -> w.

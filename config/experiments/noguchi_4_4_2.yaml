@@ -1,6 +1,6 @@
 # Noguchi 2011, Sec. 4.4.2, Figs. 48-52: MIMO plant 1 (stable), P = [[s+1, s],[1, s+2]]^-1,
 # K_fb = diag(1/(s^2+3s+3)), L = diag(s/4 + 1, s/4.5 + 1), two sinusoids (non-PE).
-# Claims (spec §13 claim 11): Alali (alpha = 0.3, f = s + 3) diverges; the proposed fixed
+# Claims (Sec. 4.4.2): Alali (alpha = 0.3, f = s + 3) diverges; the proposed fixed
 # (alpha = 100) and variable (sigma = 5e4) gains give y -> w; Theta settles, not at the true
 # values. Active: pit_fel_improved variable; --set compensator.laws.pit_fel_improved.gain=fixed;
 # --set compensator.law=fel_gradient | fb_only.

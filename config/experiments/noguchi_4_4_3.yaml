@@ -1,6 +1,6 @@
 # Noguchi 2011, Sec. 4.4.3, Figs. 53-54: MIMO plant 2 (unstable, poles 0, 0, -5, 1),
 # K_fb = 10 I, prefilter as the carts, two sinusoids, variable gain sigma = 5e4 only.
-# Claims (spec §13 claim 12): tracking succeeds; Theta settles, not at the true values.
+# Claims (Sec. 4.4.3): tracking succeeds; Theta settles, not at the true values.
 description: "Noguchi Sec. 4.4.3: MIMO unstable plant, pit_fel_improved variable"
 thesis: "Noguchi 2011 Sec. 4.4.3, Figs. 53-54; spec §13 claim 12"
 simulation:

@@ -1,6 +1,6 @@
 # Noguchi 2011, Sec. 4.5.1, Figs. 55-71: model car, improved PIT-FEL (proposed, fixed alpha =
 # 50 or variable sigma = 1e4) vs Muramatsu (alpha = 50, f = (s+5)^2).
-# Claims (spec §13 claim 13): Muramatsu and the proposed fixed gain converge at similar speed,
+# Claims (Sec. 4.5.1): Muramatsu and the proposed fixed gain converge at similar speed,
 # the variable gain is faster; |x0|, |u| < pi/6.
 # Active: pit_fel_improved with gain variable; --set compensator.laws.pit_fel_improved.gain=fixed
 # for the fixed gain, --set compensator.law=fel_muramatsu | fb_only.
@@ -28,7 +28,7 @@ feedback_controller:
   Kp: 0.1
   Kd: 0.1
   tau: 0.01
-  discretization: foh      # e linear between samples (see README: the PD's fast filter)
+  discretization: foh      # e linear between samples (see doc/methods.md: the PD's fast filter)
 compensator:
   prefilter: [0.04, 0.4, 1]
   law: pit_fel_improved

@@ -1,5 +1,5 @@
 # Noguchi 2011, Sec. 4.5.2, Figs. 72-77: coupled carts, improved PIT-FEL, fixed alpha = 100
-# or variable sigma = 5e4. Claims (spec §13 claim 14): both track well, the variable gain is
+# or variable sigma = 5e4. Claims (Sec. 4.5.2): both track well, the variable gain is
 # particularly fast. Active: variable; --set compensator.laws.pit_fel_improved.gain=fixed.
 description: "Noguchi Sec. 4.5.2: coupled carts, pit_fel_improved (fixed / variable)"
 thesis: "Noguchi 2011 Sec. 4.5.2, Figs. 72-77; spec §13 claim 14"
@@ -25,7 +25,7 @@ feedback_controller:
   Kp: 2.0
   Kd: 2.25
   tau: 0.01
-  discretization: foh      # e linear between samples (see README: the PD's fast filter)
+  discretization: foh      # e linear between samples (see doc/methods.md: the PD's fast filter)
 compensator:
   prefilter: [[0.0625, 0.5, 1], [0.04938271604938271, 0.4444444444444444, 1]]   # (s+4)^2/16, (s+4.5)^2/20.25
   law: pit_fel_improved

@@ -1,6 +1,6 @@
 # Noguchi 2011, Sec. 5.5.1, Figs. 81-84: SISO plant with a finite zero,
 # P = (s+1)/(s^3+3s^2+3s+2), PI K_fb = 1 + 1/s, L = s^2/25 + 2s/5 + 1, square wave (+-1, 5 s).
-# Claims (spec §13 claim 17): the Ch. 4 law (pit_fel_improved, fixed alpha = 0.1, f = s + 1.5)
+# Claims (Sec. 5.5.1): the Ch. 4 law (pit_fel_improved, fixed alpha = 0.1, f = s + 1.5)
 # diverges and so does the Block B test loop (Fig. 82, block_b: true, status value
 # block_b_y2_abs); VFEL (fixed alpha = 2, f = (s+1.5)^2) converges, very slowly.
 # Active: vfel; --set compensator.law=pit_fel_improved | fb_only.

@@ -1,6 +1,6 @@
 # Noguchi 2011, Sec. 5.5.2, Figs. 85-88: MIMO plant with a finite zero (det P zero at -5),
 # K_fb = 0.5 I, L = diag(s/6 + 1, s/7 + 1), square waves (1 / 5 s, 0.8 / 4 s).
-# Claims (spec §13 claim 18): the Ch. 4 law (variable sigma = 200, f = s + 3) diverges, and so
+# Claims (Sec. 5.5.2): the Ch. 4 law (variable sigma = 200, f = s + 3) diverges, and so
 # does Block B; VFEL (variable sigma = 5e4, f = s + 3, 16 parameters) tracks well and Theta
 # converges in a short time. Active: vfel; --set compensator.law=pit_fel_improved | fb_only.
 description: "Noguchi Sec. 5.5.2: MIMO finite zero, pit_fel_improved (+ Block B) vs vfel"

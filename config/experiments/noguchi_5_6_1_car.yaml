@@ -1,6 +1,6 @@
 # Noguchi 2011, Sec. 5.6.1, Figs. 89-100: model car with VFEL, fixed alpha = 50 or variable
 # sigma = 1e4, f = s + 5, P~ = (0.909 s + 0.9)/(0.01 s^3 + s^2 + 0.909 s + 0.9), kappa = 5.
-# Claims (spec §13 claim 19): good tracking, converging parameters, |x0|, |u| < pi/6.
+# Claims (Sec. 5.6.1): good tracking, converging parameters, |x0|, |u| < pi/6.
 # Active: vfel variable; --set compensator.laws.vfel.gain=fixed; --set compensator.law=fb_only.
 description: "Noguchi Sec. 5.6.1: model car, vfel (fixed / variable)"
 thesis: "Noguchi 2011 Sec. 5.6.1, Figs. 89-100; spec §13 claim 19"
@@ -26,7 +26,7 @@ feedback_controller:
   Kp: 0.1
   Kd: 0.1
   tau: 0.01
-  discretization: foh      # e linear between samples (see README: the PD's fast filter)
+  discretization: foh      # e linear between samples (see doc/methods.md: the PD's fast filter)
 compensator:
   prefilter: [0.04, 0.4, 1]
   law: vfel

@@ -1,7 +1,7 @@
 # Noguchi 2011, Sec. 5.6.2, Figs. 101-106: coupled carts with VFEL (28 parameters), fixed
 # alpha = 100 or variable sigma = 5e4, f = (s+5)^2 per channel.
-# Claims (spec §13 claim 20): tracks well; the variable gain is the fastest of all methods on
-# the carts. Active: variable; --set compensator.laws.vfel.gain=fixed.
+# Claims (Sec. 5.6.2; the ranking is Ch. 6's): tracks well; the variable gain is the fastest of
+# all methods on the carts. Active: variable; --set compensator.laws.vfel.gain=fixed.
 description: "Noguchi Sec. 5.6.2: coupled carts, vfel (fixed / variable)"
 thesis: "Noguchi 2011 Sec. 5.6.2, Figs. 101-106; spec §13 claim 20"
 simulation:
@@ -26,7 +26,7 @@ feedback_controller:
   Kp: 2.0
   Kd: 2.25
   tau: 0.01
-  discretization: foh      # e linear between samples (see README: the PD's fast filter)
+  discretization: foh      # e linear between samples (see doc/methods.md: the PD's fast filter)
 compensator:
   prefilter: [[0.0625, 0.5, 1], [0.04938271604938271, 0.4444444444444444, 1]]   # (s+4)^2/16, (s+4.5)^2/20.25
   law: vfel

@@ -1,7 +1,8 @@
-# Textbook spec §4.6 / §5.4 (book (5.63)-(5.67), (6.45)-(6.46)): a disturbance observer on the
-# rigid body 1/(J s^2) (spec §1.1) rejects a step input disturbance. The book gives no numbers:
-# J = 2 kg, d = 0.5 N from t = 1 s, PD K_p = 20, K_d = 8 (closed-loop poles -2 +/- 2.45i), and a
-# DOB with a 20 % inertia error (J_n = 1.6 kg) and Q = (40/(s+40))^2 are project choices.
+# Control textbook Sec. 5.2 / Sec. 6.3 (book (5.63)-(5.67), (6.45)-(6.46)): a disturbance
+# observer on the rigid body 1/(J s^2) (book Sec. 2.2.1) rejects a step input disturbance. The
+# book gives no numbers: J = 2 kg, d = 0.5 N from t = 1 s, PD K_p = 20, K_d = 8 (closed-loop
+# poles -2 +/- 2.45i), and a DOB with a 20 % inertia error (J_n = 1.6 kg) and
+# Q = (40/(s+40))^2 are project choices.
 # Claim: without the DOB the PD keeps the steady-state error d/K_p = 0.025 m; with it the error
 # vanishes (the loop C/(1-Q) has an integrator). Remove feedback_controller.disturbance_observer
 # to see the PD alone.

@@ -1,9 +1,9 @@
-# Textbook spec §1.6 / §5.5 (book Sec. 6.4 and rule 10): on the 2-link parallel manipulator the
-# interference H(q) q'' and the Coriolis/centrifugal terms c(q, q') act as disturbances on each
-# joint; a per-joint disturbance observer with the diagonal nominal inertia J_n = J_m +
-# (m1 + m2) l^2 = 0.07 kg m^2 cancels them "to some extent". The book gives no numbers: the plant
-# uses the two_link defaults, PD K_p = 28, K_d = 1.96 per joint (omega_n = 20 rad/s, zeta = 0.7
-# for J_n) and Q = (100/(s+100))^2 are project choices.
+# Control textbook Sec. 6.4.1 / Sec. 6.4 (multi-DOF acceleration control): on the 2-link
+# parallel manipulator the interference H(q) q'' and the Coriolis/centrifugal terms c(q, q')
+# act as disturbances on each joint; a per-joint disturbance observer with the diagonal nominal
+# inertia J_n = J_m + (m1 + m2) l^2 = 0.07 kg m^2 cancels them "to some extent". The book gives
+# no numbers: the plant uses the two_link defaults, PD K_p = 28, K_d = 1.96 per joint
+# (omega_n = 20 rad/s, zeta = 0.7 for J_n) and Q = (100/(s+100))^2 are project choices.
 # Claim: with the DOB each joint behaves like its decoupled nominal model J_n s^2 under the same
 # PD (the tracking error left is the one of that nominal loop, which has no feedforward); with
 # the PD alone the coupling shows. Remove feedback_controller.disturbance_observer to see the

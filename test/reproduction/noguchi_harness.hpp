@@ -3,7 +3,7 @@
 // style overrides) in parallel threads and measures the tracking error e~ = w - y (the
 // thesis's error in Ch. 3/4, and the virtual error of Ch. 5).
 //
-// Metrics (README "Metrics of the Noguchi reproduction"):
+// Metrics (doc/reproduction/noguchi.md; the thesis reads its results from plots):
 //  - e~^2 (Euclidean over channels) is averaged over 10 ms blocks (a multiple of every Ts
 //    used), so the metrics do not depend on the sampling beyond discretization error;
 //  - rms(t, T): RMS of e~ over the window [t - T, t) (T = one reference period);

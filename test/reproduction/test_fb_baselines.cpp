@@ -47,10 +47,11 @@ YAML::Node withTs(YAML::Node y, double Ts) {
 
 }  // namespace
 
-// Noguchi §3.3 Fig. 8 (spec §7.1): with K = 20 only, y does not reach w's amplitude.
-// Tested (a) at DC, the spec's derived ratio: a constant r gives y/w -> 20/32 = 0.625; and (b)
-// for the figure's sine of period 5 s (the reference of Figs. 8-14 is not stated; the
-// experiment file uses period 5 s), the steady-state amplitude ratio equals
+// Noguchi §3.3 Fig. 8: with K = 20 only, y does not reach w's amplitude.
+// Tested (a) at DC (a ratio the thesis does not print; it follows from its P and K): a
+// constant r gives y/w -> 20/32 = 0.625; and (b) for the figure's sine of period 5 s (the
+// reference of Figs. 8-14 is not stated; the experiment file uses period 5 s), the
+// steady-state amplitude ratio equals
 // |T(j w)| = |20/((j w)^2 + 7 j w + 32)| = 0.6316 at w = 2 pi/5.
 TEST(Noguchi_3_3_Fig8, FbOnlyAmplitudeRatio) {
   YAML::Node dc = experiment("noguchi_3_3_fb_only");
@@ -121,7 +122,7 @@ TEST(StepSizeRefinement, TenfoldSmallerTsChangesL2ByLessThanOnePercent) {
   }
 }
 
-// Textbook spec §4.6 / §5.4 (book (6.45)-(6.46)): the DOB rejects a step input disturbance on
+// Textbook Sec. 5.2 / Sec. 6.3 (book (6.45)-(6.46)): the DOB rejects a step input disturbance on
 // the rigid body without steady-state error, despite a 20 % nominal-inertia error; the PD alone
 // keeps e = -d/K_p.
 TEST(Textbook_5_4_Dob, RejectsStepInputDisturbanceOnRigidBody) {
@@ -139,10 +140,11 @@ TEST(Textbook_5_4_Dob, RejectsStepInputDisturbanceOnRigidBody) {
               e_pd, e_dob, with_dob.metric("settling_time_after_disturbance"));
 }
 
-// Textbook spec §1.6 / §5.5 (book Sec. 6.4, rule 10): on the 2-link arm the interference
-// H(q) q'' and the Coriolis terms are disturbances a per-joint DOB cancels: with the DOB the
-// joint errors follow those of the decoupled nominal loop (J_n s^2 per joint, same PD), with the
-// PD alone they deviate. Measured as the RMS over the last 5 s of e(t) - e_nominal(t).
+// Textbook Sec. 6.4.1 / Sec. 6.4 (multi-DOF acceleration control): on the 2-link arm the
+// interference H(q) q'' and the Coriolis terms are disturbances a per-joint DOB cancels: with
+// the DOB the joint errors follow those of the decoupled nominal loop (J_n s^2 per joint, same
+// PD), with the PD alone they deviate. Measured as the RMS over the last 5 s of
+// e(t) - e_nominal(t).
 TEST(Textbook_5_5_TwoLinkDob, DobMakesJointsBehaveLikeTheNominalModel) {
   const YAML::Node y = experiment("textbook_5_5_two_link_dob");
   YAML::Node pd = YAML::Clone(y);

@@ -14,7 +14,7 @@
 using namespace morita;
 
 // ---------------------------------------------------------------------------------------------
-// Mode equivalences (spec §5; issue #5 tests)
+// Mode equivalences (Morita Sec. 5.2, Figs. 5.1-5.3; issue #5 tests)
 // ---------------------------------------------------------------------------------------------
 
 // Integrated with epsilon = infinity never learns; with v reset to 0 it outputs f(0) = 0, so the
@@ -114,10 +114,10 @@ TEST(MoritaCh5, Sec5_4_4_LoadStepOrderingsOverSeeds) {
                 s + 1, ts(r.on, "max_e_last1s_before_deg"), ts(r.off, "max_e_last1s_before_deg"),
                 ts(r.in, "max_e_last1s_before_deg"), ts(r.on, "max_e_last1s_after_deg"),
                 ts(r.off, "max_e_last1s_after_deg"), ts(r.in, "max_e_last1s_after_deg"));
-    // Claim 5 (before): online settles far slower than integrated, which is slower than offline.
+    // Sec. 5.4.4 (before): online settles far slower than integrated, itself slower than offline.
     EXPECT_GT(ts(r.on, "settling_time_before"), 4.0 * ts(r.in, "settling_time_before"));
     EXPECT_GT(ts(r.in, "settling_time_before"), ts(r.off, "settling_time_before"));
-    // Claim 6 (after): offline never settles (sustained error), integrated settles fastest,
+    // Sec. 5.4.4 (after): offline never settles (sustained error), integrated settles fastest,
     // about 4x faster than online (thesis 4.2x; we measure 3.5-8x).
     EXPECT_EQ(ts(r.off, "settling_time_after"), 15.0);
     EXPECT_LT(3.0 * ts(r.in, "settling_time_after"), ts(r.on, "settling_time_after"));
@@ -130,7 +130,7 @@ TEST(MoritaCh5, Sec5_4_4_LoadStepOrderingsOverSeeds) {
     // we measure integrated ~ offline (within 20 %, either way round) < online.
     EXPECT_LT(ts(r.in, "max_e_last1s_before_deg"), 1.25 * ts(r.off, "max_e_last1s_before_deg"));
     EXPECT_LT(ts(r.in, "max_e_last1s_before_deg"), ts(r.on, "max_e_last1s_before_deg"));
-    // Claim 7: during 15.0-15.6 s the integrated NN output exceeds both others'.
+    // Sec. 5.4.4 (B): during 15.0-15.6 s the integrated NN output exceeds both others'.
     EXPECT_GT(ts(r.in, "max_abs_u_ff_15_15p6"), ts(r.off, "max_abs_u_ff_15_15p6"));
     EXPECT_GT(ts(r.in, "max_abs_u_ff_15_15p6"), ts(r.on, "max_abs_u_ff_15_15p6"));
     // ... and its u_f is smaller than both after the change.

@@ -56,7 +56,7 @@ SweepTable table(const char* name) {
 }
 }  // namespace
 
-// Spec §11 claim 12: the row-minimum least-squares refit reproduces the published surfaces
+// Sec. 6.4.1-6.4.2: the row-minimum least-squares refit reproduces the published surfaces
 // (6.13), (6.14), (6.27), (6.28) -- T_sb and T_sa to the printed digits (d2 of T_sa printed
 // -0.3 for -0.25), E_mb close, E_ma roughly (ties and rounding in Table 6.2).
 TEST(MoritaCh6, Sec6_4_RowMinimumRefitOfTheTables) {
@@ -89,7 +89,7 @@ TEST(MoritaCh6, Sec6_4_RowMinimumRefitOfTheTables) {
   EXPECT_NEAR(Ema.e, 2.4e-3, 0.2e-3);
 }
 
-// Spec §11 claim 13 (Ch. 6.5.1): E_mr = 0.002 deg, T_sr = 1.5 s give (0.022, 2) before the
+// Sec. 6.5.1: E_mr = 0.002 deg, T_sr = 1.5 s give (0.022, 2) before the
 // change; after it the refit gives eta = 0.000375, N = 20.9 (thesis 0.00029, 20). With the
 // printed d2 = -0.3 the small root leaves (0, 1) and only eta = 0.0353 (N = 18.4) remains.
 TEST(MoritaCh6, Sec6_5_UpdateRuleFromTheRefitAndThePrintedCoefficients) {
@@ -133,7 +133,7 @@ TEST(MoritaCh6, Sec6_5_UpdateRuleFromTheRefitAndThePrintedCoefficients) {
   EXPECT_EQ(pa2.n_rounded, 20);
 }
 
-// Spec §11 claims 10-11 on our own plant, a few sweep points (the full 19 x 7 sweep is
+// Sec. 6.3 (Tables 6.1-6.4) on our own plant, a few sweep points (the full 19 x 7 sweep is
 // `scripts/morita_ch6_sweep.sh`): at eta = 0.004 the settling time falls with N_eps (Table 6.3:
 // 2.177 s at 3, 1.198 s at 15; Table 6.4: 1.660 -> 0.740 s). The thesis's divergence at large
 // eta * N_eps does not reproduce (asserted below as measured).
@@ -196,7 +196,7 @@ Ch7Run runCh7(double ratio, const std::string& law, const std::string& form, con
 }
 }  // namespace
 
-// Claims 15-16 (Tables 7.1, 7.2): the single NN1's peak error right after the load change grows
+// Tables 7.1, 7.2 (Sec. 7.4): the single NN1's peak error right after the load change grows
 // about linearly with the load (thesis -6.696 ... -34.17 e-3 deg for 10 ... 50 J_M); the positive
 // cascade worsens it (thesis by 1.0-9.5 %), the negative cascade improves it (thesis by
 // 0.47-2.58 %). Measured: the positive cascade worsens every case by orders of magnitude (NN2
@@ -238,7 +238,7 @@ TEST(MoritaCh7, Sec7_4_1_PeakErrorAndCascadeSigns) {
   EXPECT_LT(std::abs(neg[0].peak_e_deg), std::abs(single[0].peak_e_deg));
 }
 
-// Claims 17-18 (Sec. 7.4.2-7.4.4), negative cascade: the winding heating to 30 degC (from 25 degC
+// Secs. 7.4.2-7.4.4, negative cascade: the winding heating to 30 degC (from 25 degC
 // at t = 0, tau_h = 1.69 s) makes the upper NN's output ~3x larger around the load change
 // (thesis); and the 24 Hz disturbance D(t) = 0.01 sin(150.8 t) leaves a bounded oscillation of
 // about +/-0.012 deg after the change (thesis), without divergence.

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Noguchi 2011 Chapter 3 (PIT-FEL [51] vs Miyamura/Alali [7,9]): spec §13 claims 1–7.
-// Metrics: see noguchi_harness.hpp and README "Metrics of the Noguchi reproduction".
+// Noguchi 2011 Chapter 3 (PIT-FEL [51] vs Miyamura/Alali [7,9]): Secs. 3.3 and 3.4, Figs. 8–37.
+// Metrics: see noguchi_harness.hpp and doc/reproduction/noguchi.md.
 #include <complex>
 
 #include "noguchi_harness.hpp"
@@ -15,7 +15,7 @@ RunSpec law(const char* file, const std::string& id, double horizon = -1.0) {
 }
 }  // namespace
 
-// Sec. 3.3, Fig. 8 (claim 1): with FB only the output amplitude does not match w: the
+// Sec. 3.3, Fig. 8: with FB only the output amplitude does not match w: the
 // steady-state amplitude ratio |y|/|w| equals |T(j 2 pi/5)| of T = PK/(1+PK) (0.6315), far from 1.
 TEST(NoguchiCh3, Sec3_3_Fig8_FbOnlyAmplitudeMismatch) {
   const auto ex = load(law(k33, "fb_only"));
@@ -35,7 +35,7 @@ TEST(NoguchiCh3, Sec3_3_Fig8_FbOnlyAmplitudeMismatch) {
   EXPECT_LT(ymax / wmax, 0.7);
 }
 
-// Sec. 3.3, Figs. 9–14 (claims 2–3): both FEL laws improve on FB only; the proposed (3
+// Sec. 3.3, Figs. 9–14: both FEL laws improve on FB only; the proposed (3
 // parameters) settles below half the FB-only error earlier than the conventional (5), with
 // alpha = 0.5 and with alpha = 3; alpha = 3 is faster than 0.5 for both, and its proposed
 // residual error is closer to 0.
@@ -71,7 +71,7 @@ TEST(NoguchiCh3, Sec3_3_Figs9to14_ProposedFasterAndCloserToZero) {
   EXPECT_LT(r[4].finalRms(5.0), r[2].finalRms(5.0));
 }
 
-// Sec. 3.3, Figs. 15–16 (claim 4): with the PE multisine and alpha = 3, PIT-FEL's (H, J)
+// Sec. 3.3, Figs. 15–16: with the PE multisine and alpha = 3, PIT-FEL's (H, J)
 // converge to the true values (1, 8, 3) of eq. (37). The figures show 0–80 s; within 1 % takes
 // far longer — we report the time after which every parameter stays within 1 %.
 TEST(NoguchiCh3, Sec3_3_Figs15to16_PeRunReachesTrueValues) {
@@ -93,12 +93,12 @@ TEST(NoguchiCh3, Sec3_3_Figs15to16_PeRunReachesTrueValues) {
   EXPECT_FALSE(o.diverged);
   ASSERT_GT(t_in, 0.0) << "never stayed within 1 % of (1, 8, 3)";
   EXPECT_LT(t_in, o.horizon);
-  EXPECT_GT(t_in, 80.0);  // not within the plotted 80 s (spec §13 note)
+  EXPECT_GT(t_in, 80.0);  // not within the 80 s the Sec. 3.3 figures plot
   // At 80 s the parameters are still far (> 10 %) from the true values.
   EXPECT_GT(((o.thetaAt(80.0) - th0).array() / th0.array()).abs().maxCoeff(), 0.1);
 }
 
-// Sec. 3.3, Figs. 17–18 (claim 5): derivative feedback K_d = 4 improves the error accuracy of
+// Sec. 3.3, Figs. 17–18: derivative feedback K_d = 4 improves the error accuracy of
 // PIT-FEL (same multisine, alpha = 3, 80 s).
 TEST(NoguchiCh3, Sec3_3_Fig18_DerivativeFeedbackImproves) {
   const auto r = runAll({RunSpec{"noguchi_3_3_derivative.yaml", {}},
@@ -109,7 +109,7 @@ TEST(NoguchiCh3, Sec3_3_Fig18_DerivativeFeedbackImproves) {
   EXPECT_LT(r[0].finalRms(5.0), r[1].finalRms(5.0));
 }
 
-// Sec. 3.4.2, Figs. 20–31 (claim 6): model car. FB only does not track; conventional (5
+// Sec. 3.4.2, Figs. 20–31: model car. FB only does not track; conventional (5
 // parameters) and proposed (3) both track with converging parameters at similar speed, and
 // |x0|, |u| stay below pi/6.
 TEST(NoguchiCh3, Sec3_4_2_CarBothTrackSimilarSpeedWithinLinearRange) {
@@ -137,11 +137,12 @@ TEST(NoguchiCh3, Sec3_4_2_CarBothTrackSimilarSpeedWithinLinearRange) {
   }
 }
 
-// Sec. 3.4.4, Figs. 33–37 (claim 7): coupled carts, alpha = 100. Conventional (20 parameters)
+// Sec. 3.4.4, Figs. 33–37: coupled carts, alpha = 100. Conventional (20 parameters)
 // converges. DOES NOT HOLD for the proposed (12 parameters): with alpha = 100 its gradient law
 // diverges here (at Ts = 1 ms and 0.5 ms alike); with alpha = 30 it converges. The gradient law
-// has no convergence guarantee without the PR condition (spec §3), and the high-frequency gain
-// of the PD (227) drives the u_fb teaching signal hard.
+// has no convergence guarantee without the PR condition (Ch. 2, eq. (6); Ch. 3 keeps that law
+// and gives no convergence analysis), and the high-frequency gain of the PD (227) drives the
+// u_fb teaching signal hard.
 TEST(NoguchiCh3, Sec3_4_4_CartsConventionalConvergesProposedDivergesAtAlpha100) {
   const char* f = "noguchi_3_4_4_carts.yaml";
   const auto r = runAll({law(f, "fb_only"), law(f, "fel_gradient"), law(f, "pit_fel"),

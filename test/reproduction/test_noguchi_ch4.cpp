@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Noguchi 2011 Chapter 4 (improved PIT-FEL [52]): spec §13 claims 10–14.
-// Metrics: see noguchi_harness.hpp and README "Metrics of the Noguchi reproduction".
+// Noguchi 2011 Chapter 4 (improved PIT-FEL [52]): Secs. 4.4 and 4.5, Figs. 40–77.
+// Metrics: see noguchi_harness.hpp and doc/reproduction/noguchi.md.
 #include "noguchi_harness.hpp"
 
 using namespace noguchi;
@@ -18,7 +18,7 @@ Mat trueTheta(const char* file, const std::string& id) {
 }
 }  // namespace
 
-// Sec. 4.4.1, Figs. 41–47 (claim 10): the non-SPR example. The Ch. 3 law [51] (alpha = 0.2)
+// Sec. 4.4.1, Figs. 41–47: the non-SPR example. The Ch. 3 law [51] (alpha = 0.2)
 // diverges; Muramatsu (alpha = 50) converges; the proposed fixed gain (alpha = 50) converges
 // faster than Muramatsu; the variable gain (sigma = 5e4) far faster. Non-PE: Theta settles
 // while y -> w. Thesis horizons are not given; with the stated gains the fixed-gain laws need
@@ -58,7 +58,7 @@ TEST(NoguchiCh4, Sec4_4_1_NonSprExample) {
   EXPECT_GT(relDistance(r[3].finalTheta(), th0), 0.1);
 }
 
-// Sec. 4.4.2, Figs. 48–52 (claim 11): MIMO plant 1. Alali [9] (alpha = 0.3) does not converge
+// Sec. 4.4.2, Figs. 48–52: MIMO plant 1. Alali [9] (alpha = 0.3) does not converge
 // (its error grows erratically beyond the FB-only level over 3000 s); the proposed fixed
 // (alpha = 100, slowly: ~900 s) and variable (sigma = 5e4) gains give y -> w.
 TEST(NoguchiCh4, Sec4_4_2_MimoStable) {
@@ -84,7 +84,7 @@ TEST(NoguchiCh4, Sec4_4_2_MimoStable) {
   EXPECT_LT(r[3].settleTime(0.1 * fb, T), r[2].settleTime(0.1 * fb, T));
 }
 
-// Sec. 4.4.3, Figs. 53–54 (claim 12): unstable MIMO plant, variable gain: tracking succeeds
+// Sec. 4.4.3, Figs. 53–54: unstable MIMO plant, variable gain: tracking succeeds
 // and Theta settles.
 TEST(NoguchiCh4, Sec4_4_3_MimoUnstable) {
   const char* f = "noguchi_4_4_3.yaml";
@@ -100,7 +100,7 @@ TEST(NoguchiCh4, Sec4_4_3_MimoUnstable) {
   EXPECT_LT(r[1].finalRms(T), 0.01 * fb);
 }
 
-// Sec. 4.5.1, Figs. 55–71 (claim 13): model car. Muramatsu and the proposed fixed gain
+// Sec. 4.5.1, Figs. 55–71: model car. Muramatsu and the proposed fixed gain
 // converge at similar speed (slowly: ~1600 s to 10 % of FB), the variable gain (sigma = 1e4)
 // faster; |x0|, |u| < pi/6 (x0 near the limit for the variable gain); sigma = 1e6 leaves it.
 TEST(NoguchiCh4, Sec4_5_1_CarVariableFasterWithinLinearRange) {
@@ -130,7 +130,7 @@ TEST(NoguchiCh4, Sec4_5_1_CarVariableFasterWithinLinearRange) {
   EXPECT_GT(std::max(r[4].max_abs_x0, r[4].max_abs_u), M_PI / 6);
 }
 
-// Sec. 4.5.2, Figs. 72–77 (claim 14): coupled carts, fixed (alpha = 100) and variable
+// Sec. 4.5.2, Figs. 72–77: coupled carts, fixed (alpha = 100) and variable
 // (sigma = 5e4) both track; the variable gain is particularly fast.
 TEST(NoguchiCh4, Sec4_5_2_CartsVariableParticularlyFast) {
   const char* f = "noguchi_4_5_2_carts.yaml";

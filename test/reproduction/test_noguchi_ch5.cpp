@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Noguchi 2011 Chapter 5 (Virtual FEL) and its comparison with [52]: spec §13 claims 17–20.
-// The error is the virtual error e~ = w - y. Metrics: noguchi_harness.hpp, README.
+// Noguchi 2011 Chapter 5 (Virtual FEL) and its comparison with [52]: Secs. 5.5 and 5.6,
+// Figs. 81–106. The error is the virtual error e~ = w - y. Metrics: noguchi_harness.hpp,
+// doc/reproduction/noguchi.md.
 #include "noguchi_harness.hpp"
 
 using namespace noguchi;
@@ -16,7 +17,7 @@ double peakWindowRms(const RunOut& o, double T) {
 }
 }  // namespace
 
-// Sec. 5.5.1, Figs. 81–84 (claim 17): the Ch. 4 law (fixed alpha = 0.1) diverges, and so does
+// Sec. 5.5.1, Figs. 81–84: the Ch. 4 law (fixed alpha = 0.1) diverges, and so does
 // the Block B test loop (Fig. 82) that contains only the loop G(t); VFEL (fixed alpha = 2)
 // converges, very slowly.
 TEST(NoguchiCh5, Sec5_5_1_Ch4DivergesWithBlockBVfelConvergesSlowly) {
@@ -41,9 +42,10 @@ TEST(NoguchiCh5, Sec5_5_1_Ch4DivergesWithBlockBVfelConvergesSlowly) {
   EXPECT_GT(v.settleTime(0.1 * fb, T), 500.0);  // "extremely slow"
 }
 
-// Sec. 5.5.2, Figs. 85–88 (claim 18): MIMO plant with a finite zero. The thesis: [52] with
+// Sec. 5.5.2, Figs. 85–88: MIMO plant with a finite zero. The thesis: [52] with
 // variable sigma = 200 diverges and so does Block B. DOES NOT HOLD here: with G(t) learned as a
-// full 2 x 2 block (spec §10.2 item 11) the Ch. 4 loop stays stable and converges, and Block B
+// full 2 x 2 block (our choice: Ch. 4 does not say how its laws keep G(t) = I_m (x) G^(t);
+// doc/reproduction/noguchi.md) the Ch. 4 loop stays stable and converges, and Block B
 // stays bounded. VFEL (sigma = 5e4, 16 parameters) tracks well and Theta settles quickly.
 TEST(NoguchiCh5, Sec5_5_2_VfelFastCh4DoesNotDivergeHere) {
   const char* f = "noguchi_5_5_2.yaml";
@@ -63,7 +65,7 @@ TEST(NoguchiCh5, Sec5_5_2_VfelFastCh4DoesNotDivergeHere) {
   EXPECT_LT(r[2].thetaDrift(30.0), 0.05 * r[2].finalTheta().cwiseAbs().maxCoeff());
 }
 
-// Sec. 5.6.1, Figs. 89–100 (claim 19): model car with VFEL, fixed (alpha = 50) and variable
+// Sec. 5.6.1, Figs. 89–100: model car with VFEL, fixed (alpha = 50) and variable
 // (sigma = 1e4) both track with converging parameters inside |x0|, |u| < pi/6.
 TEST(NoguchiCh5, Sec5_6_1_VfelCarWithinLinearRange) {
   const char* f = "noguchi_5_6_1_car.yaml";
@@ -84,7 +86,7 @@ TEST(NoguchiCh5, Sec5_6_1_VfelCarWithinLinearRange) {
   EXPECT_LT(r[2].settleTime(0.1 * fb, T), r[1].settleTime(0.1 * fb, T));
 }
 
-// Sec. 5.6.2, Figs. 101–106 (claim 20): coupled carts with VFEL (28 parameters), fixed
+// Sec. 5.6.2, Figs. 101–106: coupled carts with VFEL (28 parameters), fixed
 // (alpha = 100) and variable (sigma = 5e4) both track; the variable gain is the fastest method
 // on the carts (vs Ch. 4 variable, Ch. 4 fixed, Ch. 3 conventional) with no abrupt overshoot
 // (peak 5 s-window RMS below the FB-only level, whereas Ch. 4's variable gain overshoots).

@@ -6,7 +6,7 @@
 // cores, the first time a test needs them, and every test reads the shared results.
 //
 // Where our reproduction differs from the printed marks, the test asserts what we find and
-// README "Random-plant search" explains why.
+// doc/reproduction/random_search.md explains why.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -50,7 +50,7 @@ const AllRuns& allRuns() {
     for (int ch : {3, 4, 5}) {
       const auto plants =
           config::readPlantCsv(kData + "/random_search_ch" + std::to_string(ch) + "_plants.csv");
-      config::SearchOptions o;  // the thesis setting (spec §8.0) and our documented defaults
+      config::SearchOptions o;  // the thesis setting and our documented defaults
       o.method = methodOf(ch);
       for (size_t i = 0; i < plants.size(); ++i) {
         jobs.push_back({static_cast<int>(i + 1), plants[i], o});
@@ -145,9 +145,10 @@ TEST(NoguchiRandomSearch, Sec3_5_PitFel_FailuresExactlyThePrintedOnes_L2Within5P
 
 // Sec. 4.6, Tables 8-9: at least 40 of the 44 printed successes succeed with L2 within 5 %;
 // the printed failures No. 5, 19, 23, 29 fail; No. 34 and 46 are reported.
-// What we find (README): the failure set is the printed one. No. 5 and 19 diverge; No. 23 and
-// 29 recover after a blow-up (max |e| 1.2e3 and 1.0e2 against a unit reference), which the
-// rule's peak bound (10) calls a failure; without that bound No. 23 would count as a success.
+// What we find (doc/reproduction/random_search.md): the failure set is the printed one. No. 5
+// and 19 diverge; No. 23 and 29 recover after a blow-up (max |e| 1.2e3 and 1.0e2 against a unit
+// reference), which the rule's peak bound (10) calls a failure; without that bound No. 23 would
+// count as a success.
 TEST(NoguchiRandomSearch, Sec4_6_PitFelImproved_PrintedSuccessesAndFailures) {
   REQUIRE_LAWS();
   const auto a = report(4);
@@ -264,11 +265,11 @@ TEST(NoguchiRandomSearch, Table5_RetunedCh3FailuresConvergeOver5000s) {
 }
 
 // Sec. 4.6: re-tuning only K_fb to (s^2 + s + 1)/(s^2 + 3s + 3) gives e -> 0 within 5000 s
-// for all six failures. What we find (README): none diverges (not even No. 46, whose plain
-// loop P K_fb is unstable); No. 19, 23, 34, 46 pass our rule; No. 5 and 29 settle at a
-// residual RMS of about 1e-3 and 3.4e-3 that stops decreasing: the sampled-data floor of the
-// Ch. 4 law, above our 1e-3 floor, so they count as failures at Ts = 1 ms. The next test
-// shows that it is a floor of the discretization.
+// for all six failures. What we find (doc/reproduction/random_search.md): none diverges (not
+// even No. 46, whose plain loop P K_fb is unstable); No. 19, 23, 34, 46 pass our rule; No. 5
+// and 29 settle at a residual RMS of about 1e-3 and 3.4e-3 that stops decreasing: the
+// sampled-data floor of the Ch. 4 law, above our 1e-3 floor, so they count as failures at
+// Ts = 1 ms. The next test shows that it is a floor of the discretization.
 TEST(NoguchiRandomSearch, Sec4_6_RetunedKfbCh4FailuresConvergeOver5000s) {
   REQUIRE_LAWS();
   const auto& r = allRuns().retuned.at(4);

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Noguchi 2011 true parameter values (spec §9, thesis eqs. (37), (92), (94)) and the
-// transfer-function identity check, computed from the experiment files themselves; parameter
-// counts (spec §13 claim 23).
+// Noguchi 2011 true parameter values (printed in eqs. (37), (92), (94); the others follow from
+// the parameterisations of Ch. 3-5) and the transfer-function identity check, computed from the
+// experiment files themselves; parameter counts (Secs. 3.3, 3.4.2, 3.4.4, 5.5, 5.6).
 #include <gtest/gtest.h>
 
 #include "feedback_error_learning/config/true_values.hpp"
@@ -66,7 +66,7 @@ TEST(NoguchiTrueValues, Sec4_4_2_Eq94) {
   EXPECT_LT(g.identity_error, 1e-9);
 }
 
-// Sec. 4.4.3 (spec §9 [derived]).
+// Sec. 4.4.3 (not printed in the thesis; our values from the Ch. 4 parameterisation).
 TEST(NoguchiTrueValues, Sec4_4_3) {
   const auto p = report("noguchi_4_4_3.yaml", "pit_fel_improved");
   expectRow(p.values.theta, 0, {-76.8, -14.4, 41.00625, 20.25, 4.8, -2.025});
@@ -86,7 +86,8 @@ TEST(NoguchiTrueValues, ModelCar) {
   expectRow(i.values.theta, 0, {-625.0 / 9, -250.0 / 9, 25.0 / 9});
 }
 
-// Coupled carts (Secs. 3.4.4, 4.5.2): 20 -> 12 parameters, spec §9 values.
+// Coupled carts (Secs. 3.4.4, 4.5.2): 20 -> 12 parameters; values not printed in the thesis,
+// ours from the Ch. 3/4 parameterisation.
 TEST(NoguchiTrueValues, CoupledCarts) {
   const auto p = report("noguchi_3_4_4_carts.yaml", "pit_fel");
   EXPECT_EQ(p.num_parameters, 12);
@@ -118,8 +119,9 @@ TEST(NoguchiTrueValues, Sec5_6_1_VfelCar) {
   expectRow(v.values.theta, 0, {20105.0 / 909, 405.0 / 101, -3841.0 / 909, 950.0 / 909, 10.0 / 909});
 }
 
-// Secs. 5.5.2 and 5.6.2: non-unique true values (spec §9 "Non-uniqueness"): the identity
-// holds on a solution family; 16 and 28 parameters (claim 23).
+// Secs. 5.5.2 and 5.6.2: non-unique true values (the thesis does not discuss it: with MIMO and
+// nu > 0 the identity does not fix every parameter of Lemma 5.1): the identity holds on a
+// solution family; 16 and 28 parameters (Sec. 5.6.2 calls the 28 "very many").
 TEST(NoguchiTrueValues, Sec5_5_2_And5_6_2_NonUnique) {
   const auto a = report("noguchi_5_5_2.yaml", "vfel");
   EXPECT_EQ(a.num_parameters, 16);

@@ -3,8 +3,8 @@
 
 For each case, fel_sim runs an FB-only experiment (trace at every step); the same sampled-data
 loop is rebuilt here from scipy.signal: the plant, the controller and the prefilter are
-realised with tf2ss / the state-space matrices of the spec and discretised with
-cont2discrete(method='zoh'), then iterated in the per-step order of DESIGN §3
+realised with tf2ss / the thesis's state-space matrices (Noguchi (43)-(44), (49)-(50)) and
+discretised with cont2discrete(method='zoh'), then iterated in the per-step order of DESIGN §3
 (y_k = C x_k, w_k = W r_k, e_k = w_k - y_k, u_k = K e_k, then every block steps with its
 step-k input). The controller is discretized with the experiment's `discretization` (zoh, or
 foh: scipy's triangle hold). The outputs y and inputs u must agree to 1e-8.
@@ -119,7 +119,7 @@ def case_fig8(fel_sim, source, outdir):
 def case_car(fel_sim, source, outdir):
     Ts = 1e-3
     data, cols = run_fel_sim(fel_sim, source, "noguchi_3_4_2_car_fb_only", outdir)
-    # Spec §6.1 (43)-(44): A = [[0, 0], [v, 0]], B = [v/l; 0], C = [0 1].
+    # Noguchi Sec. 3.4.1, (43)-(44): A = [[0, 0], [v, 0]], B = [v/l; 0], C = [0 1].
     v, l = 1.5, 0.25
     plant = zoh(np.array([[0.0, 0.0], [v, 0.0]]), np.array([[v / l], [0.0]]),
                 np.array([[0.0, 1.0]]), np.zeros((1, 1)), Ts)

@@ -63,7 +63,8 @@ SimulationResult run(const YAML::Node& y) {
 }
 
 int runFelSim(const std::string& args, std::string* output = nullptr) {
-  // From the repository root: experiment files name data files relative to it (README).
+  // From the repository root: experiment files name data files relative to it
+  // (doc/configuration.md).
   const std::string cmd = "cd '" + std::string(FEL_SOURCE_DIR) + "' && '" + std::string(FEL_BINARY_DIR) +
                           "/fel_sim' " + args + " 2>&1";
   FILE* p = ::popen(cmd.c_str(), "r");
@@ -179,8 +180,8 @@ TEST(ConfigErrors, DuplicateRegistrationFailsLoudly) {
   expectConfigError(y, "plant.type", "registered by two different blocks");
 }
 
-// Textbook spec §1.1 (2.35) through the config layer: an LTI rigid body 1/(m s^2), no feedback
-// (K = 0), plant.disturbance a constant force F: y(t) = F t^2/(2m) exactly (ZOH).
+// Textbook Sec. 2.2.1, eq. (2.35), through the config layer: an LTI rigid body 1/(m s^2), no
+// feedback (K = 0), plant.disturbance a constant force F: y(t) = F t^2/(2m) exactly (ZOH).
 TEST(ConfigPlantDisturbance, ConstantForceThroughConfig) {
   YAML::Node y = base();
   y["plant"] = YAML::Load("{type: lti, tf: {num: [1], den: [2.0, 0, 0]}, disturbance: {type: constant, value: 0.6}}");
@@ -207,9 +208,10 @@ TEST(ConfigPlantDisturbance, ConstantForceThroughConfig) {
   EXPECT_NEAR(h2.at(last, 0), 0.0, 1e-15);
 }
 
-// Textbook spec §1.3 through the config layer: the two_inertia plant (load side) driven by a
-// constant force equals the lti plant of the corrected x2/F = (d s + k)/(s^2 [m1 m2 s^2 +
-// (m1+m2) d s + (m1+m2) k]) with the same input, at every sample.
+// The two-inertia system of textbook Sec. 2.2.1 through the config layer: the two_inertia plant
+// (load side) driven by a constant force equals the lti plant of
+// x2/F = (d s + k)/(s^2 [m1 m2 s^2 + (m1+m2) d s + (m1+m2) k]) (our correction of the garbled
+// (2.53)-(2.54)) with the same input, at every sample.
 TEST(ConfigPlants, TwoInertiaEqualsItsTransferFunction) {
   YAML::Node y = base();
   y["simulation"]["horizon"] = 2.0;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Unit tests of the linear FEL laws (Noguchi 2011 §2–§5): structure, preconditions, parameter
+// Unit tests of the linear FEL laws (Noguchi 2011 Ch. 2–5): structure, preconditions, parameter
 // blocks, clone / reset / start, the variable-gain information form, the YAML layer.
 #include <gtest/gtest.h>
 

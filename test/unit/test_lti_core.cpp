@@ -128,7 +128,8 @@ TEST(TfMatrix, CompactRealizationOfNoguchi443IsMinimal) {
 }
 
 TEST(Zoh, DoubleIntegratorIsExact) {
-  // Textbook spec §1.1: Ad = [[1, Ts], [0, 1]], Bd = [Ts^2/(2m); Ts/m].
+  // Rigid body 1/(m s^2) of textbook Sec. 2.2.1 with the exact ZOH (5.13) of Sec. 5.1.1:
+  // Ad = [[1, Ts], [0, 1]], Bd = [Ts^2/(2m); Ts/m].
   const double m = 2.0, Ts = 0.01;
   StateSpace ss{(Mat(2, 2) << 0, 1, 0, 0).finished(), (Mat(2, 1) << 0, 1 / m).finished(),
                 (Mat(1, 2) << 1, 0).finished(), Mat::Zero(1, 1)};

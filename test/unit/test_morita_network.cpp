@@ -88,7 +88,7 @@ TEST(MoritaNetwork, Ch5MomentumUpdateAndInitialisation) {
   p.hidden = 4;
   p.seed = 3;
   BipolarNetwork n(p);
-  // Spec §4.4: W = V = dV = 0, dW = 700 U[0, 1), seeded.
+  // Morita Sec. 5.2, text of Fig. 5.1: W = V = dV = 0, dW random (our 700 U[0, 1), seeded).
   EXPECT_EQ(n.W().cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(n.V().cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(n.dV().cwiseAbs().maxCoeff(), 0.0);
@@ -98,7 +98,7 @@ TEST(MoritaNetwork, Ch5MomentumUpdateAndInitialisation) {
   EXPECT_EQ(BipolarNetwork(p).dW(), n.dW());
   p.seed = 4;
   EXPECT_NE(BipolarNetwork(p).dW(), n.dW());
-  // First update: V = 0 so dE/dW = 0 and W = alpha dW(0) (spec §4.4).
+  // First update: V = 0 so dE/dW = 0 and W = alpha dW(0) (follows from (5.1)-(5.4)).
   const Mat dW0 = n.dW();
   Vec x(3);
   x << 0.5, 0.2, -0.1;
@@ -175,7 +175,7 @@ TEST(MoritaLaws, Ch5ModesUpdateAsSpecified) {
   EXPECT_EQ(online.parameters().at("V"), on0.at("V"));
 }
 
-// The integrated method loads trained w but starts with v = 0 (spec §5.3 step 1); reset()
+// The integrated method loads trained w but starts with v = 0 (Sec. 5.2, Fig. 5.3); reset()
 // returns to the loaded weights; setParameters is an exact round trip (also through a file).
 TEST(MoritaLaws, Ch5TrainedWeightsLoadSaveAndReset) {
   NnFelLaw online(lawParams(NnFelLaw::Mode::kOnline));

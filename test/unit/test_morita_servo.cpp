@@ -34,8 +34,9 @@ Vec vec1(double v) {
 // Plant
 // ---------------------------------------------------------------------------------------------
 
-// Spec §11 claim 1 (Morita Ch. 4, eq. (4.3), Table 4.1): theta/V = 55.249/(s(0.017032 s + 1)) at
-// J_L = J_M and 55.249/(s(0.093677 s + 1)) at J_L = 10 J_M.
+// Morita Ch. 4, eq. (4.3) with the constants of Table 4.1 (the numbers are our arithmetic; the
+// thesis prints none): theta/V = 55.249/(s(0.017032 s + 1)) at J_L = J_M and
+// 55.249/(s(0.093677 s + 1)) at J_L = 10 J_M.
 TEST(MoritaDcServo, Ch4TransferFunctionCoefficients) {
   DcServoPlant::Params p;
   DcServoPlant plant(p);
@@ -46,7 +47,7 @@ TEST(MoritaDcServo, Ch4TransferFunctionCoefficients) {
   plant.setParameter("J_L", 10 * kJM);
   plant.transferFunction(25.0, A, B);
   EXPECT_NEAR(A, 55.249, 5e-4);
-  // Exactly 2.475e-6 * 12.4 / 0.0181^2 = 0.0936785; the spec prints 0.093677 (5 digits).
+  // Exactly 2.475e-6 * 12.4 / 0.0181^2 = 0.0936785; the 5-digit 0.093677 above is 1.5e-6 low.
   EXPECT_NEAR(B, 0.093677, 2e-6);
   EXPECT_NEAR(B, 2.475e-6 * 12.4 / (0.0181 * 0.0181), 1e-15);
 }
@@ -71,7 +72,7 @@ TEST(MoritaDcServo, Ch4Rk4StepResponseMatchesTransferFunction) {
   }
 }
 
-// Spec §11 claim 3 (Ch. 7.4.2): R(30 degC) = 12.642 Ohm, R(60 degC) = 14.093 Ohm; the winding
+// Morita Sec. 7.4.2, (7.1'): R(30 degC) = 12.642 Ohm, R(60 degC) = 14.093 Ohm; the winding
 // reaches 63.2 % of T_e - T_b at t = tau_h = 1.69 s (heating (7.2')) and decays by (7.3').
 TEST(MoritaDcServo, Ch7WindingResistanceAndThermalTimeConstant) {
   DcServoPlant::Params p;
@@ -96,7 +97,7 @@ TEST(MoritaDcServo, Ch7WindingResistanceAndThermalTimeConstant) {
   EXPECT_NEAR(B30 / B25, 12.642 / 12.4, 1e-4);
 }
 
-// Spec §11 claim 4 (Ch. 7.4.3): D(t) = 0.01 sin(150.8 t) is a 24.0 Hz input disturbance: the
+// Morita Sec. 7.4.3: D(t) = 0.01 sin(150.8 t) is a 24.0 Hz input disturbance: the
 // open-loop speed response to it has the amplitude |A/(j w B + 1)| 0.01 of the plant's TF.
 TEST(MoritaDcServo, Ch7DisturbanceIs24HzAtThePlantInput) {
   EXPECT_NEAR(150.8 / (2 * kPi), 24.0, 0.001);

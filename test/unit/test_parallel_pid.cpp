@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Unit tests of the parallel PID (limits, anti-windup) and the disturbance observer (textbook
-// spec §4.6, §5.2-5.4).
+// Unit tests of the parallel PID (limits, anti-windup) and the disturbance observer (control
+// textbook Sec. 5.2 and Secs. 6.1-6.3).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -133,7 +133,7 @@ TEST(ParallelPid, Preconditions) {
   EXPECT_THROW(ok.output(ControllerInput{Vec::Zero(2), Vec()}), Error);
 }
 
-// Textbook spec §4.6 / §5.4: a 0th-order-in-disturbance DOB (Q = (g/(s+g))^2 for the rigid
+// Textbook Sec. 5.2 / Sec. 6.3: a 0th-order-in-disturbance DOB (Q = (g/(s+g))^2 for the rigid
 // body 1/(J s^2)) around a PD rejects a step input disturbance without steady-state error, even
 // with a 30 % nominal-inertia error; the PD alone keeps the error d/K_p.
 TEST(DisturbanceObserver_Textbook_4_6, RejectsStepInputDisturbanceOnRigidBody) {

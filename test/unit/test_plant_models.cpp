@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Unit tests of the physical plants: model car (Noguchi §3.4.1 / spec §6.1), coupled carts
-// (Noguchi §3.4.3 / spec §6.2), two-inertia system (textbook spec §1.3), 2-link manipulator
-// (textbook spec §1.6).
+// Unit tests of the physical plants: model car (Noguchi §3.4.1, eqs. (38)-(45)), coupled carts
+// (Noguchi §3.4.3, eqs. (47)-(51)), two-inertia system (control textbook Sec. 2.2.1), 2-link
+// manipulator (control textbook Sec. 6.4.1).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -29,8 +29,8 @@ Vec scalar(double v) { return Vec::Constant(1, v); }
 
 }  // namespace
 
-// Spec §6.1 (45): the linearised car is 9/s^2 -- a constant steering u = c gives
-// x1(t) = 9 c t^2 / 2 (the rigid-body oracle x = t^2 F/(2m) of textbook spec §1.1), x2 = v t.
+// Noguchi §3.4.1, eq. (45): the linearised car is 9/s^2 -- a constant steering u = c gives
+// x1(t) = 9 c t^2 / 2 (the rigid-body oracle x = t^2 F/(2m) of textbook eq. (2.35)), x2 = v t.
 TEST(ModelCar_Noguchi_3_4_1, LinearIsNineOverSSquared) {
   ModelCarPlant::Params p;
   p.linear = true;
@@ -45,8 +45,8 @@ TEST(ModelCar_Noguchi_3_4_1, LinearIsNineOverSSquared) {
   }
 }
 
-// Spec §6.1: (38)-(40) and (41)-(42) agree for small angles; the difference is third order in
-// the angle amplitude, so it also shows up (and the test can fail) for large angles.
+// Noguchi §3.4.1: (38)-(40) and (41)-(42) agree for small angles; the difference is third order
+// in the angle amplitude, so it also shows up (and the test can fail) for large angles.
 TEST(ModelCar_Noguchi_3_4_1, LinearAndNonlinearAgreeForSmallAngles) {
   auto run = [](double eps, bool linear) {
     ModelCarPlant::Params p;
@@ -100,9 +100,9 @@ TEST(ModelCar_Noguchi_3_4_1, RunTimeParametersAndPreconditions) {
   EXPECT_THROW(car.step(scalar(0.0), 0.0), Error);
 }
 
-// Spec §6.2 (51): the realization (49)-(50) with m1 = 0.5, m2 = 0.3, k = 0.5, d = 0.1 has the
-// transfer matrix 10/(s^2 (15 s^2 + 8 s + 40)) [[3s^2+s+5, s+5], [s+5, 5s^2+s+5]] (exact form)
-// and, to the printed precision, the coefficients of (51).
+// Noguchi §3.4.3, eq. (51): the realization (49)-(50) with m1 = 0.5, m2 = 0.3, k = 0.5, d = 0.1
+// has the transfer matrix 10/(s^2 (15 s^2 + 8 s + 40)) [[3s^2+s+5, s+5], [s+5, 5s^2+s+5]] (the
+// exact form, our arithmetic) and, to the printed precision, the coefficients of (51).
 TEST(CoupledCarts_Noguchi_3_4_3, TransferMatrixEqualsSpec51) {
   const StateSpace ss = CoupledCartsPlant::modelOf(CoupledCartsPlant::Params{});
   for (cd s : {cd(0.3, 1.0), cd(2.0, -0.5), cd(-1.0, 2.0), cd(0.05, 0.0)}) {
@@ -158,8 +158,9 @@ TEST(CoupledCarts_Noguchi_3_4_3, ZohAndRk4AgreeAndParametersChange) {
   EXPECT_DOUBLE_EQ(zoh.parameter("d"), 0.1);
 }
 
-// Textbook spec §1.3 [corrected]: x1/F = (m2 s^2 + d s + k)/(s^2 [m1 m2 s^2 + (m1+m2) d s +
-// (m1+m2) k]) and x2/F = (d s + k)/(same).
+// Textbook Sec. 2.2.1, (2.53)-(2.54) as we corrected them (the printed numerators are garbled):
+// x1/F = (m2 s^2 + d s + k)/(s^2 [m1 m2 s^2 + (m1+m2) d s + (m1+m2) k]) and
+// x2/F = (d s + k)/(same).
 TEST(TwoInertia_Textbook_1_3, TransferFunctionsMatchCorrectedForm) {
   TwoInertiaPlant::Params p;
   p.m1 = 1.3;
@@ -188,7 +189,7 @@ TEST(TwoInertia_Textbook_1_3, TransferFunctionsMatchCorrectedForm) {
   EXPECT_DOUBLE_EQ(plant.parameter("m2"), 2.0);
 }
 
-// Textbook spec §1.6: with tau = 0 the kinetic energy (1/2) q'^T M(q) q' is conserved (no
+// Textbook Sec. 6.4.1: with tau = 0 the kinetic energy (1/2) q'^T M(q) q' is conserved (no
 // potential in the horizontal plane); with a torque, dU/dt = q'^T tau.
 TEST(TwoLink_Textbook_1_6, EnergyIsConservedAndWorkBalances) {
   TwoLinkPlant::Params p;
@@ -215,7 +216,7 @@ TEST(TwoLink_Textbook_1_6, EnergyIsConservedAndWorkBalances) {
   EXPECT_NEAR(pushed.kineticEnergy(pushed.state()) - U0, work, 1e-6 * std::abs(work) + 1e-9);
 }
 
-// Textbook spec §1.6: M q'' + c(q, q') = tau, checked at q2 - q1 = pi/2 (cos = 0: M diagonal)
+// Textbook Sec. 6.4.1: M q'' + c(q, q') = tau, checked at q2 - q1 = pi/2 (cos = 0: M diagonal)
 // and against a finite difference of the simulated velocity at a generic state.
 TEST(TwoLink_Textbook_1_6, EquationsOfMotion) {
   TwoLinkPlant::Params p;
@@ -259,7 +260,7 @@ TEST(TwoLink_Textbook_1_6, Preconditions) {
 
 // An additive input disturbance acts like an input: the rigid body 1/(m s^2) (here the
 // two-inertia system with a stiff coupling is not needed: the carts with k = d = 0 and u = 0)
-// with a constant force F on cart 1 gives y1 = F t^2/(2 m1) (textbook spec §1.1 (2.35)).
+// with a constant force F on cart 1 gives y1 = F t^2/(2 m1) (textbook Sec. 2.2.1, (2.35)).
 TEST(PlantDisturbance, ConstantForceOnRigidBody) {
   CoupledCartsPlant::Params p;
   p.k = 0.0;
@@ -301,8 +302,8 @@ TEST(PlantClock, TimeIsExactlyKTs) {
   }
 }
 
-// Run-time parameters m1, m2, k, d of the coupled carts (Noguchi §6.2) and the two-inertia
-// system (textbook §1.3): set, read back, change the model, reject bad names and values
+// Run-time parameters m1, m2, k, d of the coupled carts (Noguchi §3.4.3) and the two-inertia
+// system (textbook Sec. 2.2.1): set, read back, change the model, reject bad names and values
 // without changing anything.
 TEST(PlantParameters, MassSpringPairParametersOfCartsAndTwoInertia) {
   CoupledCartsPlant carts(CoupledCartsPlant::Params{});

@@ -49,8 +49,8 @@ TEST(RandomSearch, RouthHurwitzAgreesWithRoots) {
   EXPECT_EQ(agree, n);
 }
 
-// Spec §8.0 / §8.4: all 150 printed plants satisfy the thesis's selection rule with
-// K_fb = 0.5 + 0.5 s/(0.01 s + 1).
+// Noguchi Secs. 3.5, 4.6, 5.7 (Tables 1-2, 6-7, 10-11): all 150 printed plants satisfy the
+// thesis's selection rule with K_fb = 0.5 + 0.5 s/(0.01 s + 1).
 TEST(RandomSearch, ThesisTablesSatisfyTheSelectionRule_Noguchi_Sec3_5_4_6_5_7) {
   for (int ch : {3, 4, 5}) {
     const auto plants =
@@ -59,7 +59,7 @@ TEST(RandomSearch, ThesisTablesSatisfyTheSelectionRule_Noguchi_Sec3_5_4_6_5_7) {
     for (size_t i = 0; i < plants.size(); ++i)
       EXPECT_TRUE(satisfiesSelection(plants[i])) << "Ch. " << ch << " No. " << i + 1;
   }
-  // Spec §8.0 [derived]: Table 10 No. 6-50 are Table 1 No. 1-45.
+  // Not stated in the thesis, but visible in its tables: Table 10 No. 6-50 are Table 1 No. 1-45.
   const auto t1 = config::readPlantCsv(dataDir() + "/random_search_ch3_plants.csv");
   const auto t10 = config::readPlantCsv(dataDir() + "/random_search_ch5_plants.csv");
   for (size_t i = 0; i < 45; ++i) EXPECT_EQ(t10[i + 5], t1[i]) << i;
@@ -269,7 +269,7 @@ TEST(RandomSearch, TemplateIsAnExperimentAndFbOnlyRunMatchesEngineMetric) {
   ASSERT_EQ(runs.size(), 2u);
   EXPECT_NEAR(runs[0].metrics.l2, r.metrics.at(0).second, 1e-9 * r.metrics.at(0).second);
   EXPECT_EQ(runs[0].metrics.l2, runs[1].metrics.l2);  // threads do not change results
-  EXPECT_FALSE(runs[0].success);  // FB only does not track (spec §8: FB alone is poor)
+  EXPECT_FALSE(runs[0].success);  // FB only does not track (Noguchi Ch. 2: K_fb alone is poor)
   EXPECT_GT(runs[0].metrics.final_rms, 0.1);
   EXPECT_NEAR(runs[0].metrics.mid_rms, runs[0].metrics.final_rms, 0.05 * runs[0].metrics.final_rms);
   // A bad option is reported before anything runs, naming the plant.

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Unit tests of the reference channels: sine, step, sum of sines, square, M-sequence
-// (textbook spec §6.2, book Sec. 7.2.3).
+// (control textbook Sec. 7.2.3).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -123,15 +123,16 @@ TEST(References, SquareWaveDefinition) {
   EXPECT_THROW(SquareReference{p}, Error);
 }
 
-// Textbook spec §6.2, book (7.19): p = 3, q = 1, seed 1,0,0 gives 1001110 1001110 ...
+// Textbook Sec. 7.2.3, eq. (7.19): p = 3, q = 1, seed 1,0,0 gives 1001110 1001110 ...
 TEST(MSequence_Textbook_7_2_3, BookExampleP3Q1) {
   const auto b = MSequenceReference::generate(3, 1, 0b100, 14);
   const std::vector<std::uint8_t> expected{1, 0, 0, 1, 1, 1, 0, 1, 0, 0, 1, 1, 1, 0};
   EXPECT_EQ(b, expected);
 }
 
-// Textbook spec §6.2: every default (p, q) gives the full period 2^p - 1, 2^(p-1) ones (balance),
-// longest run p, and (p = 7) the two-valued periodic autocorrelation N / -1 of the +/-1 sequence.
+// Every default (p, q) (our tap table; the book has only p = 3) gives the full period 2^p - 1 of
+// textbook Sec. 7.2.3, 2^(p-1) ones (balance), longest run p, and (p = 7) the two-valued
+// periodic autocorrelation N / -1 of the +/-1 sequence.
 TEST(MSequence_Textbook_7_2_3, PeriodBalanceRunsAndAutocorrelation) {
   for (int p : {2, 3, 4, 5, 6, 7, 9, 10, 11, 15}) {
     MSequenceReference::Params mp;

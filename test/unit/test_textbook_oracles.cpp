@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Closed-form oracles of the textbook spec §2 and §3 (book Ch. 3-4) on the LTI plant and the
+// Closed-form oracles of the control textbook (Ch. 3-4) on the LTI plant and the
 // engine: second-order step responses (3.20), (3.23), the dominant-pole example (3.31)-(3.35)
 // and the P-control steady-state error k/(k + K_p) of the contact plant (4.7).
 #include <gtest/gtest.h>

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file true_values.hpp
-/// True parameters Theta_0 of the linear FEL laws of an experiment (Noguchi spec §3, §4 with
-/// Appendix D, §5, §9) and the transfer-function identity check: the learned FF at frozen
+/// True parameters Theta_0 of the linear FEL laws of an experiment (Noguchi 2011: Ch. 3,
+/// Lemma 3.1; Ch. 4, eqs. (53)-(60) and Appendix D; Ch. 5, Lemma 5.1; printed values only in
+/// eqs. (37), (92), (94)) and the transfer-function identity check: the learned FF at frozen
 /// Theta equals P^{-1} W (FEL laws) or P~^{-1} W (VFEL, P~ = (I + P K)^{-1} P K).
 #pragma once
 

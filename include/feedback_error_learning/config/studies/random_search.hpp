@@ -49,8 +49,9 @@ struct RetunedRun {
 };
 std::vector<RetunedRun> readRetuned(const std::string& file);
 
-/// The setting of one search run. Defaults are the thesis's (spec §8.0) where it gives them
-/// and our documented choices where it does not (spec §10.2).
+/// The setting of one search run. Defaults are the thesis's (Noguchi Secs. 3.5, 4.6, 5.7) where
+/// it gives them and our documented choices where it is silent
+/// (doc/reproduction/random_search.md, 'Choices where the thesis is silent').
 struct SearchOptions {
   /// Law id: pit_fel (Ch. 3), pit_fel_improved (Ch. 4), vfel (Ch. 5), or fb_only (baseline).
   std::string method = "pit_fel";
@@ -72,14 +73,14 @@ struct SearchOptions {
   std::string ell;
   /// ell = "poly": this polynomial (CLI: --ell '1 5' for s + 5).
   Polynomial ell_poly{std::vector<double>{}};
-  /// VFEL: highest w derivative fed forward (rho_bar); thesis unclear between 1 and 2
-  /// (spec §10.2 item 10); default 2 = deg L.
+  /// VFEL: highest w derivative fed forward (rho_bar); Sec. 5.7 does not say whether 1 (the
+  /// relative degree of P~) or 2 (deg L) was used, so this is our choice; default 2 = deg L.
   int rho_bar = 2;
   /// Theta(0): "zero" (all 0) or "H1" (H = 1, rest 0; VFEL needs it to start learning);
   /// empty = law default (pit_fel, pit_fel_improved: zero; vfel: H1).
   std::string theta0;
   /// pit_fel_improved / vfel regressor hold of y: "foh" | "zoh"; empty = the search default
-  /// (zoh; README "Random-plant search").
+  /// (zoh; doc/reproduction/random_search.md).
   std::string regressor_hold;
   /// Discretization of K_fb (the tf controller's 'discretization'): "foh" (default: the
   /// triangle hold, closest to the thesis's continuous-time K_fb) | "zoh".

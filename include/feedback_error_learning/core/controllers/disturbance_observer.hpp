@@ -14,9 +14,10 @@
 
 namespace fel {
 
-/// Disturbance observer around any feedback controller (textbook spec §4.6, §5.2-5.4), per
-/// channel i with the nominal plant P_n,i (strictly proper, minimum phase) and the low-pass
-/// Q(s) = (g/(s+g))^r, r >= the relative degree of P_n,i (so Q/P_n is proper):
+/// Disturbance observer around any feedback controller (control textbook Sec. 5.2, the DOB
+/// derivation (5.57)-(5.67), and Secs. 6.1-6.3), per channel i with the nominal plant P_n,i
+/// (strictly proper, minimum phase) and the low-pass Q(s) = (g/(s+g))^r, r >= the relative
+/// degree of P_n,i (so Q/P_n is proper):
 ///   d^_i = Q P_n,i^{-1} y_i - Q u_i,     u_fb = C(e) - d^.
 /// With a plant P = P_n and an input disturbance d (y = P (u + d)), d^ = Q d: inside the band
 /// of Q the disturbance is cancelled, and for r = relative degree and a constant d the loop

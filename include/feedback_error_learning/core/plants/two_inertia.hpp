@@ -14,8 +14,9 @@
 
 namespace fel {
 
-/// Two-inertia resonance system (textbook spec §1.3, corrected signs): force F on inertia 1,
-/// coupling stiffness k and viscosity d.
+/// Two-inertia resonance system (control textbook Sec. 2.2.1, eqs. (2.50)-(2.54), with the
+/// printed coupling signs of (2.50)-(2.51) corrected): force F on inertia 1, coupling
+/// stiffness k and viscosity d.
 ///   m1 x1'' = F + k (x2 - x1) + d (x2' - x1'),   m2 x2'' = -k (x2 - x1) - d (x2' - x1')
 /// State [x1, x1', x2, x2'], input F [N], output x1 (motor side, collocated, default) or x2
 /// (load side). The book gives no numbers: the defaults are a project choice (anti-resonance

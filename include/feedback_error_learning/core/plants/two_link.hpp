@@ -14,9 +14,10 @@
 
 namespace fel {
 
-/// 2-link parallel manipulator in a horizontal plane (textbook spec §1.6, (6.76)/(6.80) with
-/// motor inertias (6.81)-(6.84), H multiplying q''): q1, q2 absolute motor angles [rad], equal
-/// link lengths l, mass m1 at p1 and at p2, m2 at the end effector p3 = p1 + p2.
+/// 2-link parallel manipulator in a horizontal plane (control textbook Sec. 6.4.1,
+/// (6.76)/(6.80) with motor inertias (6.81)-(6.84), H multiplying q''): q1, q2 absolute motor
+/// angles [rad], equal link lengths l, mass m1 at p1 and at p2, m2 at the end effector
+/// p3 = p1 + p2.
 ///   M(q) q'' + c(q, q') = tau,
 ///   M = [[J_m1 + (m1+m2) l^2, m2 l^2 cos(q2-q1)], [m2 l^2 cos(q2-q1), J_m2 + (m1+m2) l^2]],
 ///   c = [-m2 l^2 sin(q2-q1) q2'^2;  m2 l^2 sin(q2-q1) q1'^2].

@@ -13,7 +13,7 @@
 
 namespace fel {
 
-/// M-sequence (maximal-length LFSR; textbook spec §6.2, book eq. (7.18)): bits
+/// M-sequence (maximal-length LFSR; control textbook Sec. 7.2.3, eq. (7.18)): bits
 /// x_n = x_{n-p} XOR x_{n-q} over GF(2) with the primitive polynomial x^p + x^q + 1 (p > q >= 1),
 /// seed x_1..x_p = the p-bit binary digits of `seed` (most significant first, not all 0).
 /// Bit x_{j+1} is held over [j hold, (j+1) hold) and mapped to offset + amplitude (1) or
@@ -43,8 +43,9 @@ class MSequenceReference : public ReferenceChannel {
   std::size_t period() const { return bits_.size(); }
   /// The bits of the first `n` steps of the recurrence (for tests; may exceed one period).
   static std::vector<std::uint8_t> generate(int p, int q, std::uint32_t seed, std::size_t n);
-  /// A tap q that gives a full period for p, from the table of textbook spec §6.2 (p in
-  /// {2,...,7, 9, 10, 11, 15, 17, 18, 20}). @throws Error for other p.
+  /// A tap q that gives a full period for p (p in {2,...,7, 9, 10, 11, 15, 17, 18, 20}), from
+  /// our table: the book gives only the example p = 3, q = 1; each pair was checked by running
+  /// the LFSR. @throws Error for other p.
   static int defaultTaps(int p);
 
  private:

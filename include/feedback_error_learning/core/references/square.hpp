@@ -11,8 +11,8 @@
 namespace fel {
 
 /// Square wave: offset + amplitude for the first `duty` fraction of each period, offset -
-/// amplitude for the rest (the thesis's "amplitude 1, period 5 s" read as ±1, 50 %, starting
-/// high at t = 0 — spec §10.2 item 8). Derivatives are 0 (discontinuous signal).
+/// amplitude for the rest (Noguchi Sec. 5.5 gives only "amplitude 1, period 5 s"; our reading:
+/// ±1, 50 %, starting high at t = 0). Derivatives are 0 (discontinuous signal).
 class SquareReference : public ReferenceChannel {
  public:
   struct Params {

@@ -3,7 +3,8 @@
 /// The random-plant search of Noguchi 2011 (Secs. 3.5, 4.6, 5.7; Tables 1-13), the ROS-free
 /// part: the plant class P(s) = (b1 s + b0)/(a2 s^2 + a1 s + a0), the selection rule, a
 /// portable generator that draws plants by the thesis protocol, and the success rule that
-/// judges one run (the thesis judged by eye and gives no threshold, spec §8.0).
+/// judges one run (the thesis judged by eye and gives no threshold: the rule is ours,
+/// doc/reproduction/random_search.md).
 #pragma once
 
 #include <cstdint>
@@ -56,7 +57,8 @@ class PortableUniform {
   std::mt19937_64 gen_;
 };
 
-/// Protocol of the draw (spec §8.0; distribution, rounding and rejection are our choices).
+/// Protocol of the draw (coefficients in [-100, 100], Noguchi Sec. 3.5; the thesis is silent on
+/// the distribution, rounding and rejection, which are our choices).
 struct GenerationParams {
   double lo = -100.0;  ///< each coefficient uniform in [lo, hi)
   double hi = 100.0;

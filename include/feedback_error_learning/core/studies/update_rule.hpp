@@ -35,7 +35,9 @@ struct SweepTable {
 /// How a tie between equal row entries is broken.
 enum class TieBreak { kFirst, kLast };
 
-/// One point per eta row: (eta, N at the row minimum, the minimum) (spec §7.3).
+/// One point per eta row: (eta, N at the row minimum, the minimum): our reading of the points
+/// Morita fits in Sec. 6.4.1-6.4.2 ("the combinations of eta and N_eps that give the minimum");
+/// it reproduces the published surfaces.
 std::vector<std::array<double, 3>> rowMinima(const SweepTable& t, TieBreak tie = TieBreak::kFirst);
 
 /// Least squares over points (eta, N, y): [a b c d e] = (sum phi phi^T)^{-1} sum phi y,
@@ -74,7 +76,8 @@ struct UpdateRuleResult {
 
 /// Inverts E(eta, N) = E_mr, T(eta, N) = T_sr.
 /// @param n_max candidates with N > n_max are "large" and discarded (the thesis rejects
-///        N = 37.7 and keeps 20; our default 30 sits between, see README)
+///        N = 37.7 and keeps 20; our default 30 sits between, see doc/methods.md, 'The
+///        update rule of Morita Ch. 6')
 /// @param eta_lo, eta_hi the swept eta range: among accepted candidates the one nearest to it
 ///        (0 inside) is chosen, ties to the smaller eta (the thesis gives no rule)
 UpdateRuleResult invertSurfaces(const QuadSurface& E, const QuadSurface& T, double E_mr, double T_sr,

@@ -15,7 +15,8 @@ PitFelImprovedLaw::PitFelImprovedLaw(LinearFelParams p, const Prefilter::Params&
                              std::to_string(inputs_) + " inputs)");
   Polynomial ell;
   if (p_.ell.isZero()) {
-    // spec §10.3: ell = the prefilter polynomial (of the largest degree), so (1/ell) L e = e (SISO).
+    // Our choice (Ch. 4 does not give the ell of its examples; doc/reproduction/noguchi.md):
+    // ell = the prefilter polynomial (of the largest degree), so (1/ell) L e = e (SISO).
     for (const auto& l : pre_.L)
       if (l.degree() == rho_max_) { ell = l; break; }
   } else {

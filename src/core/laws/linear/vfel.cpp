@@ -42,7 +42,9 @@ VfelLaw::VfelLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs, do
   }
   setRegressor(tf);
   Mat th0 = Mat::Zero(m_, k);
-  th0.middleCols(2 * a, m_).setIdentity();  // H(0) = I (spec §10.3): u~ = w at the start
+  // H(0) = I, our choice (Ch. 5 asks only for Theta(0) != 0, eqs. (116)-(119)): u~ = w at the
+  // start.
+  th0.middleCols(2 * a, m_).setIdentity();
   initTheta(th0);
   driveV1ThroughPrefilter();
 }

@@ -112,7 +112,7 @@ void NnFelLaw::setParameters(const std::map<std::string, Mat>& p) {
 void NnFelLaw::loadTrained(const std::map<std::string, Mat>& p) {
   setParameters(p);
   if (p_.mode == Mode::kIntegrated && p_.reset_v_on_load) {
-    // Spec §5.3 step 1: the trained w, dw, dv are loaded, v starts at 0 (u_n(0) = 0).
+    // Morita Sec. 5.2 (Fig. 5.3): the trained w, dw, dv are loaded, v starts at 0 (u_n(0) = 0).
     net_.zeroV();
   }
   initial_ = net_;

@@ -12,7 +12,8 @@ namespace fel {
 
 /// Improved PIT-FEL (Ch. 4), eqs. (61)–(74): xi = [xi_v (V w); xi_w; xi_g (V u); r],
 /// Theta = [F G H], error model with ell (default: the prefilter polynomial of the largest
-/// degree, so (1/ell) L e = e in SISO). Optional Block B test loop (Fig. 82, spec §7.3):
+/// degree, so (1/ell) L e = e in SISO). Optional Block B test loop (Sec. 5.5.1, Fig. 82; the
+/// text gives no wiring, so this one is our reading, doc/reproduction/noguchi.md, 'Choices'):
 /// u_2 = K_fb (w - y_2) + G(t) xi_g2, xi_g2' = A_f xi_g2 + B_f u_2, y_2 = P u_2, with the same
 /// G(t) as the law; its output is reported as status value "block_b_y2_abs".
 class PitFelImprovedLaw : public LinearFelLaw {

@@ -15,8 +15,9 @@
 /// uses V before this update (standard back-propagation; the thesis is silent).
 ///
 /// Initialisation (Ch. 5.2, Fig. 5.1 text): V, dV, W = 0 and dW random, from a seeded generator:
-/// dW = init_dw_scale * U[0, 1) (MATLAB rand scaled; scale is our choice, see README). The first
-/// update then gives W = alpha dW (since V = 0 the gradient of W vanishes), which breaks symmetry.
+/// dW = init_dw_scale * U[0, 1) (MATLAB rand scaled; scale is our choice, see
+/// doc/reproduction/morita.md, 'Choices where the thesis is silent'). The first update then
+/// gives W = alpha dW (since V = 0 the gradient of W vanishes), which breaks symmetry.
 #pragma once
 
 #include <cstdint>

@@ -13,7 +13,8 @@
 ///     nn_online:      one update (5.1)-(5.4)
 ///     nn_offline:     none, ever (the weights are frozen)
 ///     nn_integrated:  if |e_k| > epsilon: N_eps updates at the same x_k, u_f(k) (5.12)-(5.17);
-///                     else none; the adapted weights are kept (persistent, spec §5.3 step 5)
+///                     else none; the adapted weights are kept (persistent: they become
+///                     the new trained weights, Sec. 5.2, text of Fig. 5.3)
 /// so the new weights act from u_n(k+1) on. The thesis's Simulink block updates before its
 /// forward pass inside sample k; here that output is one sample later (1 ms), because u_ff_k is
 /// formed before u_fb_k in every law (no algebraic loop).
@@ -22,7 +23,8 @@
 /// Parameter blocks (parameters()/setParameters(), versioned files): "W", "V", "dW", "dV"
 /// (the network; the thesis's w, v, Delta w, Delta v), "input_scale" (inputs x 1). setParameters
 /// is exact (a save/load round trip restores the law); loadTrained() applies the thesis's
-/// loading rule of the integrated method (V = 0, spec §5.3 step 1) when reset_v_on_load is set.
+/// loading rule of the integrated method (V = 0; Sec. 5.2, text of Fig. 5.3) when
+/// reset_v_on_load is set.
 #pragma once
 
 #include <map>
@@ -72,7 +74,8 @@ class NnFelLaw : public LearningLaw {
   std::unique_ptr<LearningLaw> clone() const override { return std::make_unique<NnFelLaw>(*this); }
 
   /// Loads trained weights as the new initial weights (what reset() returns to); in the
-  /// integrated mode with reset_v_on_load, V (and dV) := 0 (spec §5.3: "v is initialised to 0").
+  /// integrated mode with reset_v_on_load, V (and dV) := 0 (Morita Sec. 5.2, text of Fig. 5.3:
+  /// of the loaded weights, v alone starts at 0).
   void loadTrained(const std::map<std::string, Mat>& p);
   /// Network input for a reference sample (scaled).
   Vec networkInput(const LawInput& in) const;
