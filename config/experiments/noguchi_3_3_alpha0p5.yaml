@@ -5,7 +5,7 @@
 # as the FB-only file does.
 # Active law: pit_fel; switch with --set compensator.law=fel_gradient (or fb_only).
 description: "Noguchi Sec. 3.3 Figs. 9-12: pit_fel vs fel_gradient, alpha = 0.5"
-thesis: "Noguchi 2011 Sec. 3.3, Figs. 8-12; spec §13 claims 1-2"
+thesis: "Noguchi 2011 Sec. 3.3, Figs. 8-12"
 simulation:
   Ts: 0.001
   horizon: 80.0

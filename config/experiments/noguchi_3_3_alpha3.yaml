@@ -5,7 +5,7 @@
 # as the FB-only file does.
 # Active law: pit_fel; switch with --set compensator.law=fel_gradient (or fb_only).
 description: "Noguchi Sec. 3.3 Figs. 13-14: pit_fel vs fel_gradient, alpha = 3.0"
-thesis: "Noguchi 2011 Sec. 3.3, Figs. 13-14; spec §13 claim 3"
+thesis: "Noguchi 2011 Sec. 3.3, Figs. 13-14"
 simulation:
   Ts: 0.001
   horizon: 80.0

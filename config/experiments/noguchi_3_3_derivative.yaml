@@ -5,7 +5,7 @@
 # otherwise as Figs. 15-16 (multisine, alpha = 3). Claim (Sec. 3.3, Fig. 18): the error is
 # smaller than without derivative feedback (compare noguchi_3_3_multisine.yaml).
 description: "Noguchi Sec. 3.3 Figs. 17-18: pit_fel with derivative feedback K_d = 4"
-thesis: "Noguchi 2011 Sec. 3.3, Figs. 17-18; spec §13 claim 5"
+thesis: "Noguchi 2011 Sec. 3.3, Figs. 17-18"
 simulation:
   Ts: 0.001
   horizon: 80.0

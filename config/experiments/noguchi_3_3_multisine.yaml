@@ -4,7 +4,7 @@
 # 1 % takes much longer (see doc/reproduction/noguchi.md), hence the long horizon.
 # Active law: pit_fel; --set compensator.law=fel_gradient for the conventional law.
 description: "Noguchi Sec. 3.3 Figs. 15-16: multisine (PE) run, pit_fel alpha = 3"
-thesis: "Noguchi 2011 Sec. 3.3, Figs. 15-16, eq. (37); spec §13 claim 4"
+thesis: "Noguchi 2011 Sec. 3.3, Figs. 15-16, eq. (37)"
 simulation:
   Ts: 0.001
   horizon: 3000.0

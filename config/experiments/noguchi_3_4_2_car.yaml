@@ -4,7 +4,7 @@
 # parameters at similar speed; |x0| and |u| stay below pi/6.
 # Active law: pit_fel; --set compensator.law=fel_gradient | fb_only.
 description: "Noguchi Sec. 3.4.2: model car, pit_fel vs fel_gradient, alpha = 50"
-thesis: "Noguchi 2011 Sec. 3.4.2, Figs. 20-31; spec §13 claim 6"
+thesis: "Noguchi 2011 Sec. 3.4.2, Figs. 20-31"
 simulation:
   Ts: 0.001
   horizon: 600.0

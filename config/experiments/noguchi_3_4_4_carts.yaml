@@ -3,7 +3,7 @@
 # Claims (Sec. 3.4.4): FB only fails; both track; the proposed converges slightly faster.
 # Active: pit_fel; --set compensator.law=fel_gradient | fb_only.
 description: "Noguchi Sec. 3.4.4: coupled carts, pit_fel vs fel_gradient, alpha = 100"
-thesis: "Noguchi 2011 Sec. 3.4.4, Figs. 33-37; spec §13 claim 7"
+thesis: "Noguchi 2011 Sec. 3.4.4, Figs. 33-37"
 simulation:
   Ts: 0.001
   horizon: 300.0

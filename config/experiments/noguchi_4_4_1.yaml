@@ -7,7 +7,7 @@
 # Active: pit_fel_improved variable; --set compensator.laws.pit_fel_improved.gain=fixed;
 # --set compensator.law=pit_fel | fel_muramatsu | fb_only.
 description: "Noguchi Sec. 4.4.1: non-SPR example, pit_fel / fel_muramatsu / pit_fel_improved"
-thesis: "Noguchi 2011 Sec. 4.4.1, Figs. 40-47; spec §13 claim 10"
+thesis: "Noguchi 2011 Sec. 4.4.1, Figs. 40-47"
 simulation:
   Ts: 0.001
   horizon: 2000.0

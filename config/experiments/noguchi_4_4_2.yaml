@@ -5,7 +5,7 @@
 # values. Active: pit_fel_improved variable; --set compensator.laws.pit_fel_improved.gain=fixed;
 # --set compensator.law=fel_gradient | fb_only.
 description: "Noguchi Sec. 4.4.2: MIMO stable plant, fel_gradient vs pit_fel_improved"
-thesis: "Noguchi 2011 Sec. 4.4.2, Figs. 48-52; spec §13 claim 11"
+thesis: "Noguchi 2011 Sec. 4.4.2, Figs. 48-52"
 simulation:
   Ts: 0.001
   horizon: 3000.0

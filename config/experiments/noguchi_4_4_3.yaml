@@ -2,7 +2,7 @@
 # K_fb = 10 I, prefilter as the carts, two sinusoids, variable gain sigma = 5e4 only.
 # Claims (Sec. 4.4.3): tracking succeeds; Theta settles, not at the true values.
 description: "Noguchi Sec. 4.4.3: MIMO unstable plant, pit_fel_improved variable"
-thesis: "Noguchi 2011 Sec. 4.4.3, Figs. 53-54; spec §13 claim 12"
+thesis: "Noguchi 2011 Sec. 4.4.3, Figs. 53-54"
 simulation:
   Ts: 0.001
   horizon: 100.0

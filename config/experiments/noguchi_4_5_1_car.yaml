@@ -5,7 +5,7 @@
 # Active: pit_fel_improved with gain variable; --set compensator.laws.pit_fel_improved.gain=fixed
 # for the fixed gain, --set compensator.law=fel_muramatsu | fb_only.
 description: "Noguchi Sec. 4.5.1: model car, pit_fel_improved (fixed / variable) vs fel_muramatsu"
-thesis: "Noguchi 2011 Sec. 4.5.1, Figs. 55-71; spec §13 claim 13"
+thesis: "Noguchi 2011 Sec. 4.5.1, Figs. 55-71"
 simulation:
   Ts: 0.001
   horizon: 2000.0

@@ -2,7 +2,7 @@
 # or variable sigma = 5e4. Claims (Sec. 4.5.2): both track well, the variable gain is
 # particularly fast. Active: variable; --set compensator.laws.pit_fel_improved.gain=fixed.
 description: "Noguchi Sec. 4.5.2: coupled carts, pit_fel_improved (fixed / variable)"
-thesis: "Noguchi 2011 Sec. 4.5.2, Figs. 72-77; spec §13 claim 14"
+thesis: "Noguchi 2011 Sec. 4.5.2, Figs. 72-77"
 simulation:
   Ts: 0.001
   horizon: 300.0

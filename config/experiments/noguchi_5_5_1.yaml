@@ -5,7 +5,7 @@
 # block_b_y2_abs); VFEL (fixed alpha = 2, f = (s+1.5)^2) converges, very slowly.
 # Active: vfel; --set compensator.law=pit_fel_improved | fb_only.
 description: "Noguchi Sec. 5.5.1: finite zero, pit_fel_improved (+ Block B) vs vfel"
-thesis: "Noguchi 2011 Sec. 5.5.1, Figs. 81-84; spec §13 claim 17"
+thesis: "Noguchi 2011 Sec. 5.5.1, Figs. 81-84"
 simulation:
   Ts: 0.001
   horizon: 3000.0

@@ -4,7 +4,7 @@
 # does Block B; VFEL (variable sigma = 5e4, f = s + 3, 16 parameters) tracks well and Theta
 # converges in a short time. Active: vfel; --set compensator.law=pit_fel_improved | fb_only.
 description: "Noguchi Sec. 5.5.2: MIMO finite zero, pit_fel_improved (+ Block B) vs vfel"
-thesis: "Noguchi 2011 Sec. 5.5.2, Figs. 85-88; spec §13 claim 18"
+thesis: "Noguchi 2011 Sec. 5.5.2, Figs. 85-88"
 simulation:
   Ts: 0.001
   horizon: 100.0

@@ -3,7 +3,7 @@
 # Claims (Sec. 5.6.1): good tracking, converging parameters, |x0|, |u| < pi/6.
 # Active: vfel variable; --set compensator.laws.vfel.gain=fixed; --set compensator.law=fb_only.
 description: "Noguchi Sec. 5.6.1: model car, vfel (fixed / variable)"
-thesis: "Noguchi 2011 Sec. 5.6.1, Figs. 89-100; spec §13 claim 19"
+thesis: "Noguchi 2011 Sec. 5.6.1, Figs. 89-100"
 simulation:
   Ts: 0.001
   horizon: 2000.0

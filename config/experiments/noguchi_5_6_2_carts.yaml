@@ -3,7 +3,7 @@
 # Claims (Sec. 5.6.2; the ranking is Ch. 6's): tracks well; the variable gain is the fastest of
 # all methods on the carts. Active: variable; --set compensator.laws.vfel.gain=fixed.
 description: "Noguchi Sec. 5.6.2: coupled carts, vfel (fixed / variable)"
-thesis: "Noguchi 2011 Sec. 5.6.2, Figs. 101-106; spec §13 claim 20"
+thesis: "Noguchi 2011 Sec. 5.6.2, Figs. 101-106"
 simulation:
   Ts: 0.001
   horizon: 300.0

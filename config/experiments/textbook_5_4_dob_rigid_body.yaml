@@ -6,7 +6,7 @@
 # Claim: without the DOB the PD keeps the steady-state error d/K_p = 0.025 m; with it the error
 # vanishes (the loop C/(1-Q) has an integrator). Remove feedback_controller.disturbance_observer
 # to see the PD alone.
-description: "Textbook §5.4 -- DOB (Q = (40/(s+40))^2, J_n = 0.8 J) + PD on 1/(2 s^2), step input disturbance 0.5 N at 1 s"
+description: "Control textbook Secs. 5.2, 6.3 -- DOB (Q = (40/(s+40))^2, J_n = 0.8 J) + PD on 1/(2 s^2), step input disturbance 0.5 N at 1 s"
 simulation:
   Ts: 0.001
   horizon: 6.0

@@ -8,7 +8,7 @@
 # PD (the tracking error left is the one of that nominal loop, which has no feedforward); with
 # the PD alone the coupling shows. Remove feedback_controller.disturbance_observer to see the
 # PD alone; set plant.m2 = 0, J_m1 = J_m2 = 0.05 (so that M = J_n I) for the nominal loop.
-description: "Textbook §5.5 -- 2-link manipulator, PD per joint + DOB (J_n = 0.07 kg m^2, Q = (100/(s+100))^2)"
+description: "Control textbook Sec. 6.4 -- 2-link manipulator, PD per joint + DOB (J_n = 0.07 kg m^2, Q = (100/(s+100))^2)"
 simulation:
   Ts: 0.001
   horizon: 10.0
