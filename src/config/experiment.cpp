@@ -19,7 +19,10 @@ std::unique_ptr<Plant> makePlant(const ConfigNode& n) {
     if (d.size() != plant->numInputs())
       dn.fail("has " + std::to_string(d.size()) + " channels, the plant has " +
               std::to_string(plant->numInputs()) + " inputs (use channels: [...])");
-    plant->setInputDisturbance([d](double t) { return d.sample(t).r; });
+    plant->setInputDisturbance([d, s = ReferenceSample()](double t, Vec& v) mutable {
+      d.sampleInto(t, s);
+      v = s.r;
+    });
   }
   return plant;
 }

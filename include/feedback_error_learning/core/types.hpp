@@ -33,8 +33,13 @@ class Error : public std::invalid_argument {
   std::string key_, detail_;
 };
 
-/// Throws fel::Error(message) unless `condition` holds.
+/// Throws fel::Error(message) unless `condition` holds. On a per-step path pass a string
+/// literal (the const char* overload builds no string unless it throws) or test the condition
+/// first: a concatenated message is built, and allocated, on every call.
 inline void require(bool condition, const std::string& message) {
+  if (!condition) throw Error(message);
+}
+inline void require(bool condition, const char* message) {
   if (!condition) throw Error(message);
 }
 /// Throws fel::Error(key, message) unless `condition` holds.

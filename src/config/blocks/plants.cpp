@@ -91,7 +91,7 @@ std::unique_ptr<Plant> makeTwoLink(const ConfigNode& n) {
 }
 
 // Morita's disturbance: D(t) = offset + amplitude sin(omega t + phase) for t >= start (0 before).
-InputDisturbance parseSineDisturbance(const ConfigNode& n) {
+InputDisturbanceInto parseSineDisturbance(const ConfigNode& n) {
   n.allowKeys({"type", "amplitude", "omega", "frequency", "phase", "offset", "start"});
   if (n.has("type") && n["type"].asEnum({"sine"}) != "sine") n["type"].fail("expected sine");
   const double a = n.get("amplitude", 0.0);
@@ -99,10 +99,9 @@ InputDisturbance parseSineDisturbance(const ConfigNode& n) {
   const double w = n.has("omega") ? n["omega"].asDouble() : 2.0 * kPi * n["frequency"].asDouble();
   const double ph = n.get("phase", 0.0), off = n.get("offset", 0.0), t0 = n.get("start", 0.0);
   if (!std::isfinite(a) || !std::isfinite(w)) n.fail("amplitude and omega must be finite");
-  return [a, w, ph, off, t0](double t) {
-    Vec d(1);
+  return [a, w, ph, off, t0](double t, Vec& d) {
+    d.resize(1);
     d(0) = t >= t0 ? off + a * std::sin(w * t + ph) : 0.0;
-    return d;
   };
 }
 

@@ -62,22 +62,33 @@ DisturbanceObserver::DisturbanceObserver(const DisturbanceObserver& o)
       q_over_pn_(o.q_over_pn_), q_(o.q_) {}
 
 Vec DisturbanceObserver::estimate(const ControllerInput& in) const {
+  Vec d;
+  estimateInto(in, d);
+  return d;
+}
+
+void DisturbanceObserver::estimateInto(const ControllerInput& in, Vec& d) const {
   const int m = numOutputs();
   require(in.y.size() == m && in.u_ff.size() == m,
           "feedback_controller.disturbance_observer: needs the plant output y and the feedforward "
           "u_ff from the loop (ControllerInput::y, ::u_ff)");
-  return q_over_pn_.output(in.y) - q_.stateOutput();
+  q_over_pn_.outputInto(in.y, d);
+  q_.stateOutputInto(qy_);
+  d -= qy_;
 }
 
-Vec DisturbanceObserver::output(const ControllerInput& in) const {
-  return inner_->output(in) - estimate(in);
+void DisturbanceObserver::outputInto(const ControllerInput& in, Vec& u) const {
+  inner_->outputInto(in, u);
+  estimateInto(in, est_);
+  u -= est_;
 }
 
 void DisturbanceObserver::step(const ControllerInput& in) {
-  const Vec u = output(in) + in.u_ff;
+  outputInto(in, u_);
+  u_ += in.u_ff;
   inner_->step(in);
   q_over_pn_.step(in.y);
-  q_.step(u);
+  q_.step(u_);
 }
 
 void DisturbanceObserver::reset() {

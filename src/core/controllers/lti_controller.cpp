@@ -15,15 +15,15 @@ LtiController::LtiController(Params p, double Ts) : p_(std::move(p)) {
   block_ = LtiBlock(p_.K.realize(), Ts, p_.hold);
 }
 
-Vec LtiController::output(const ControllerInput& in) const {
-  Vec u = block_.output(in.e);
+void LtiController::outputInto(const ControllerInput& in, Vec& u) const {
+  block_.outputInto(in.e, u);
   if (p_.rate_gain.size()) {
     require(in.e_dot.size() == in.e.size(),
             "feedback_controller.derivative_gain: needs the error rate (a plant whose output "
             "rate is known and a law that gives the reference rate)");
-    u += p_.rate_gain * in.e_dot;
+    rate_.noalias() = p_.rate_gain * in.e_dot;
+    u += rate_;
   }
-  return u;
 }
 
 }  // namespace fel

@@ -74,23 +74,37 @@ void ParallelPid::reset() {
 }
 
 Vec ParallelPid::unsaturated(const Vec& e) const {
-  require(e.size() == p_.Kp.size(), "pid: error has size " + std::to_string(e.size()) + ", expected " +
-                                        std::to_string(p_.Kp.size()));
-  // Continuous states at t_k: x = xi + G2 e (0 before the first step).
-  const Vec xI = fresh_ ? Vec(Vec::Zero(e.size())) : Vec(xi_ + g2i_.cwiseProduct(e));
-  const Vec xF = fresh_ ? Vec(Vec::Zero(e.size())) : Vec(xf_ + g2f_ * e);
-  Vec u = p_.Kp.cwiseProduct(e) + xI;
-  if (p_.tau > 0.0) u += (p_.Kd / p_.tau).cwiseProduct(e - xF);
+  Vec u;
+  unsaturatedInto(e, u);
   return u;
 }
 
-Vec ParallelPid::output(const ControllerInput& in) const {
-  return unsaturated(in.e).cwiseMax(p_.u_min).cwiseMin(p_.u_max);
+void ParallelPid::unsaturatedInto(const Vec& e, Vec& u) const {
+  if (e.size() != p_.Kp.size())  // checked every step: the message is built only on failure
+    throw Error("pid: error has size " + std::to_string(e.size()) + ", expected " +
+                std::to_string(p_.Kp.size()));
+  // Continuous states at t_k: x = xi + G2 e (0 before the first step).
+  if (fresh_) {
+    xI_.setZero(e.size());
+    xF_.setZero(e.size());
+  } else {
+    xI_ = xi_ + g2i_.cwiseProduct(e);
+    xF_ = xf_ + g2f_ * e;
+  }
+  u = p_.Kp.cwiseProduct(e) + xI_;
+  if (p_.tau > 0.0) u += (p_.Kd / p_.tau).cwiseProduct(e - xF_);
+}
+
+void ParallelPid::outputInto(const ControllerInput& in, Vec& u) const {
+  unsaturatedInto(in.e, u);
+  u = u.cwiseMax(p_.u_min).cwiseMin(p_.u_max);
 }
 
 void ParallelPid::step(const ControllerInput& in) {
-  const Vec u = unsaturated(in.e);
-  const Vec us = u.cwiseMax(p_.u_min).cwiseMin(p_.u_max);
+  unsaturatedInto(in.e, u_);
+  us_ = u_.cwiseMax(p_.u_min).cwiseMin(p_.u_max);
+  const Vec& u = u_;
+  const Vec& us = us_;
   if (fresh_) {  // xi_0 = -G2 e_0 (continuous states 0 at t = 0)
     xi_ = -g2i_.cwiseProduct(in.e);
     xf_ = -g2f_ * in.e;

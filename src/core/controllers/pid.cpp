@@ -57,12 +57,11 @@ double PidController::derivative(const ControllerInput& in) const {
   return 0.0;
 }
 
-Vec PidController::output(const ControllerInput& in) const {
+void PidController::outputInto(const ControllerInput& in, Vec& u) const {
   require(in.e.size() == 1, "pid: e must have one channel");
   const double e = in.e(0);
-  Vec u(1);
+  u.resize(1);
   u(0) = p_.gains.Kp * e + p_.gains.Ki * integral(e) + p_.gains.Kd * derivative(in);
-  return u;
 }
 
 void PidController::step(const ControllerInput& in) {

@@ -17,6 +17,7 @@ Compensator::Compensator(const Compensator& o)
       active_(o.active_), pending_(o.pending_), pending_reset_(o.pending_reset_),
       learning_enabled_(o.learning_enabled_) {
   for (const auto& kv : o.laws_) laws_[kv.first] = kv.second->clone();
+  if (!active_.empty()) active_law_ = laws_.at(active_).get();
 }
 
 Compensator& Compensator::operator=(const Compensator& o) {
@@ -39,6 +40,7 @@ void Compensator::addLaw(std::unique_ptr<LearningLaw> law) {
   const std::string id = law->id();
   laws_[id] = std::move(law);
   if (active_.empty()) active_ = id;
+  if (active_ == id) active_law_ = laws_.at(id).get();
 }
 
 std::vector<std::string> Compensator::lawIds() const {
@@ -51,7 +53,8 @@ void Compensator::activate(const std::string& id) {
   require(laws_.count(id) > 0, "compensator: unknown or unconfigured law '" + id + "'");
   if (!active_.empty() && active_ != id) laws_.at(active_)->stop();
   active_ = id;
-  laws_.at(id)->start();
+  active_law_ = laws_.at(id).get();
+  active_law_->start();
 }
 
 void Compensator::requestLaw(const std::string& id, bool reset) {
@@ -72,13 +75,13 @@ void Compensator::applyPending() {
 }
 
 LearningLaw& Compensator::active() {
-  require(!active_.empty(), "compensator: no law configured");
-  return *laws_.at(active_);
+  require(active_law_ != nullptr, "compensator: no law configured");
+  return *active_law_;
 }
 
 const LearningLaw& Compensator::active() const {
-  require(!active_.empty(), "compensator: no law configured");
-  return *laws_.at(active_);
+  require(active_law_ != nullptr, "compensator: no law configured");
+  return *active_law_;
 }
 
 LearningLaw& Compensator::law(const std::string& id) {
@@ -113,8 +116,14 @@ void Compensator::inputInto(double t, const ReferenceSample& ref, LawInput& in) 
 }
 
 LawOutput Compensator::output(const LawInput& in) {
+  LawOutput o;
+  outputInto(in, o);
+  return o;
+}
+
+void Compensator::outputInto(const LawInput& in, LawOutput& out) {
   applyPending();
-  return active().output(in);
+  active().outputInto(in, out);
 }
 
 void Compensator::update(const LawInput& in, const LawOutput& out, const LawFeedback& fb,

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/core/lti/lti_block.hpp"
+#include "feedback_error_learning/core/lti/gemv.hpp"
 
 namespace fel {
 
@@ -30,18 +31,28 @@ namespace {
 }  // namespace
 
 Vec LtiBlock::output(const Vec& u) const {
+  Vec y;
+  outputInto(u, y);
+  return y;
+}
+
+void LtiBlock::outputInto(const Vec& u, Vec& y) const {
   if (u.size() != numInputs()) badInputSize(u.size(), numInputs());
   // FOH before the first step: xi_0 = -G2 u_0, so that the continuous state starts at x = 0.
-  if (hold_ == Hold::kFoh && fresh_) return d_.C * Vec(-g2_ * u) + d_.D * u;
-  return d_.C * x_ + d_.D * u;
+  if (hold_ == Hold::kFoh && fresh_) {
+    y.noalias() = d_.C * Vec(-g2_ * u) + d_.D * u;
+    return;
+  }
+  gemv(d_.C, x_, y);  // = C x + D u, as Eigen's "product + product" assignment
+  gemvAdd(d_.D, u, y);
 }
 
 void LtiBlock::step(const Vec& u) {
   if (u.size() != numInputs()) badInputSize(u.size(), numInputs());
   if (hold_ == Hold::kFoh && fresh_) x_ = -g2_ * u;
   fresh_ = false;
-  tmp_.noalias() = d_.Ad * x_;
-  tmp_.noalias() += d_.Bd * u;
+  gemv(d_.Ad, x_, tmp_);
+  gemvAdd(d_.Bd, u, tmp_);
   x_.swap(tmp_);
 }
 
@@ -49,7 +60,7 @@ void LtiBlock::stepScalar(double u) {
   require(numInputs() == 1, "LTI block: stepScalar needs a single-input block");
   if (hold_ == Hold::kFoh && fresh_) x_ = -g2_.col(0) * u;
   fresh_ = false;
-  tmp_.noalias() = d_.Ad * x_;
+  gemv(d_.Ad, x_, tmp_);
   tmp_ += d_.Bd.col(0) * u;
   x_.swap(tmp_);
 }

@@ -36,10 +36,9 @@ CoupledCartsPlant::CoupledCartsPlant(Params p)
   setModel(modelOf(p_));
 }
 
-Vec CoupledCartsPlant::outputRate() const {
-  Vec r(2);
-  r << x_(1), x_(3);
-  return r;
+void CoupledCartsPlant::outputRateInto(Vec& y_dot) const {
+  y_dot.resize(2);
+  y_dot << x_(1), x_(3);
 }
 
 void CoupledCartsPlant::setParameter(const std::string& name, double value) {

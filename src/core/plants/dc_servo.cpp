@@ -54,17 +54,15 @@ void DcServoPlant::transferFunction(double temperature, double& A, double& B) co
   B = J * resistance(temperature) / (p_.K_t * p_.K_t);
 }
 
-Vec DcServoPlant::derivative(double t, const Vec& x, const Vec& u) const {
-  const Vec d = disturbance(t);
+void DcServoPlant::derivative(double t, const Vec& x, const Vec& u, Vec& dx) const {
+  const Vec& d = disturbance(t);
   double v = p_.amplifier_gain * (u(0) + (d.size() ? d(0) : 0.0));
   if (p_.voltage_limit > 0.0) v = std::clamp(v, -p_.voltage_limit, p_.voltage_limit);
   const double J = p_.J_M + p_.J_L;
   const double R = resistance(x(2));
-  Vec dx(3);
   dx(0) = x(1);
   dx(1) = p_.K_t / (J * R) * (v - p_.K_t * x(1));  // (4.3)
   dx(2) = (p_.target_temperature - x(2)) / p_.tau_h;  // generator of (7.2')/(7.3')
-  return dx;
 }
 
 std::vector<std::string> DcServoPlant::parameterNames() const {

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/core/plants/lti_plant.hpp"
+#include "feedback_error_learning/core/lti/gemv.hpp"
 
 namespace fel {
 
@@ -19,17 +20,20 @@ LtiPlant::LtiPlant(Params p)
   p_.validate();
   // dy/dt = C A x + C B u is known without u when C B = 0 (relative degree >= 2 in every row).
   rate_available_ = (p_.ss.C * p_.ss.B).cwiseAbs().maxCoeff() == 0.0;
+  if (rate_available_) CA_ = p_.ss.C * p_.ss.A;
 }
 
-Vec LtiPlant::outputRate() const {
-  if (!rate_available_) return Vec();
-  return p_.ss.C * p_.ss.A * x_;
+void LtiPlant::outputRateInto(Vec& y_dot) const {
+  if (!rate_available_) {
+    y_dot.resize(0);
+    return;
+  }
+  gemv(CA_, x_, y_dot);
 }
 
-Vec LtiPlant::derivative(double t, const Vec& x, const Vec& u) const {
-  const Vec d = disturbance(t);
-  if (d.size()) return p_.ss.A * x + p_.ss.B * (u + d);
-  return p_.ss.A * x + p_.ss.B * u;
+void LtiPlant::derivative(double t, const Vec& x, const Vec& u, Vec& dx) const {
+  gemv(p_.ss.A, x, dx);  // = A x + B (u + d), as Eigen's "product + product" assignment
+  gemvAdd(p_.ss.B, inputWithDisturbance(u, t), dx);
 }
 
 void LtiPlant::step(const Vec& u, double Ts) {
@@ -42,10 +46,8 @@ void LtiPlant::step(const Vec& u, double Ts) {
                 std::to_string(numInputs()));
   if (zoh_.Ts != Ts) zoh_ = discretizeZoh(p_.ss, Ts);
   // The disturbance is held at its value at the start of the period (ZOH), like u.
-  const Vec d = disturbance(t_);
-  tmp_.noalias() = zoh_.Ad * x_;
-  if (d.size()) tmp_.noalias() += zoh_.Bd * (u + d);
-  else tmp_.noalias() += zoh_.Bd * u;
+  gemv(zoh_.Ad, x_, tmp_);
+  gemvAdd(zoh_.Bd, inputWithDisturbance(u, t_), tmp_);
   x_.swap(tmp_);
   advanceTime(Ts);
 }

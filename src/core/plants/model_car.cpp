@@ -21,21 +21,18 @@ ModelCarPlant::ModelCarPlant(Params p) : OdePlant(initial(p.x0, 3), p.substeps),
   p_.validate();
 }
 
-Vec ModelCarPlant::outputRate() const {
-  Vec r(1);
-  r(0) = p_.linear ? p_.v * x_(0) : p_.v * std::sin(x_(0));
-  return r;
+void ModelCarPlant::outputRateInto(Vec& y_dot) const {
+  y_dot.resize(1);
+  y_dot(0) = p_.linear ? p_.v * x_(0) : p_.v * std::sin(x_(0));
 }
 
-Vec ModelCarPlant::derivative(double t, const Vec& x, const Vec& u_in) const {
-  const double u = plus(u_in, disturbance(t))(0);
-  Vec dx(3);
+void ModelCarPlant::derivative(double t, const Vec& x, const Vec& u_in, Vec& dx) const {
+  const double u = inputWithDisturbance(u_in, t)(0);
   if (p_.linear) {
     dx << (p_.v / p_.l) * u, p_.v * x(0), p_.v;
   } else {
     dx << (p_.v / p_.l) * std::tan(u), p_.v * std::sin(x(0)), p_.v * std::cos(x(0));
   }
-  return dx;
 }
 
 void ModelCarPlant::setParameter(const std::string& name, double value) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "feedback_error_learning/core/plants/plant_checks.hpp"
+#include "feedback_error_learning/core/lti/gemv.hpp"
 
 namespace fel {
 
@@ -19,8 +20,9 @@ void ParametricLtiPlant::setModel(StateSpace ss) {
   zoh_ = DiscreteStateSpace();  // recomputed at the next step
 }
 
-Vec ParametricLtiPlant::derivative(double t, const Vec& x, const Vec& u) const {
-  return ss_.A * x + ss_.B * plus(u, disturbance(t));
+void ParametricLtiPlant::derivative(double t, const Vec& x, const Vec& u, Vec& dx) const {
+  gemv(ss_.A, x, dx);  // = A x + B (u + d), as Eigen's "product + product" assignment
+  gemvAdd(ss_.B, inputWithDisturbance(u, t), dx);
 }
 
 void ParametricLtiPlant::step(const Vec& u, double Ts) {
@@ -28,12 +30,15 @@ void ParametricLtiPlant::step(const Vec& u, double Ts) {
     OdePlant::step(u, Ts);
     return;
   }
-  require(u.size() == numInputs(), "plant input has size " + std::to_string(u.size()) +
-                                       ", expected " + std::to_string(numInputs()));
+  if (u.size() != numInputs())  // checked every step: no message unless it fails
+    throw Error("plant input has size " + std::to_string(u.size()) + ", expected " +
+                std::to_string(numInputs()));
   require(Ts > 0.0, "plant step: Ts must be > 0");
   if (zoh_.Ts != Ts) zoh_ = discretizeZoh(ss_, Ts);
   // The disturbance is held at its value at the start of the period (ZOH), like u.
-  x_ = zoh_.Ad * x_ + zoh_.Bd * plus(u, disturbance(t_));
+  gemv(zoh_.Ad, x_, tmp_);  // = Ad x + Bd (u + d), as Eigen's "product + product" assignment
+  gemvAdd(zoh_.Bd, inputWithDisturbance(u, t_), tmp_);
+  x_.swap(tmp_);
   advanceTime(Ts);
 }
 

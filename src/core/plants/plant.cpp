@@ -32,11 +32,18 @@ void OdePlant::step(const Vec& u, double Ts) {
   const double t0 = t_;
   for (int i = 0; i < substeps_; ++i) {
     const double t = t0 + i * h;
-    const Vec k1 = derivative(t, x_, u);
-    const Vec k2 = derivative(t + 0.5 * h, x_ + 0.5 * h * k1, u);
-    const Vec k3 = derivative(t + 0.5 * h, x_ + 0.5 * h * k2, u);
-    const Vec k4 = derivative(t + h, x_ + h * k3, u);
-    x_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    k1_.resize(x_.size());
+    k2_.resize(x_.size());
+    k3_.resize(x_.size());
+    k4_.resize(x_.size());
+    derivative(t, x_, u, k1_);
+    xs_ = x_ + 0.5 * h * k1_;
+    derivative(t + 0.5 * h, xs_, u, k2_);
+    xs_ = x_ + 0.5 * h * k2_;
+    derivative(t + 0.5 * h, xs_, u, k3_);
+    xs_ = x_ + h * k3_;
+    derivative(t + h, xs_, u, k4_);
+    x_ += (h / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
   }
   advanceTime(Ts);
 }

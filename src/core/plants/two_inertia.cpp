@@ -34,10 +34,9 @@ TwoInertiaPlant::TwoInertiaPlant(Params p)
   setModel(modelOf(p_));
 }
 
-Vec TwoInertiaPlant::outputRate() const {
-  Vec r(1);
-  r(0) = x_(p_.load_side ? 3 : 1);
-  return r;
+void TwoInertiaPlant::outputRateInto(Vec& y_dot) const {
+  y_dot.resize(1);
+  y_dot(0) = x_(p_.load_side ? 3 : 1);
 }
 
 void TwoInertiaPlant::setParameter(const std::string& name, double value) {

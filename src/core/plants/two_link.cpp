@@ -25,18 +25,28 @@ void TwoLinkPlant::Params::validate() const {
 
 TwoLinkPlant::TwoLinkPlant(Params p) : OdePlant((p.validate(), initial(p.x0, 4)), p.substeps), p_(std::move(p)) {}
 
-Mat TwoLinkPlant::inertia(const Vec& q) const {
+void TwoLinkPlant::inertiaInto(const Vec& q, Mat& M) const {
   const double l2 = p_.l * p_.l, c = std::cos(q(1) - q(0));
-  Mat M(2, 2);
+  M.resize(2, 2);
   M << p_.J_m1 + (p_.m1 + p_.m2) * l2, p_.m2 * l2 * c,
       p_.m2 * l2 * c, p_.J_m2 + (p_.m1 + p_.m2) * l2;
+}
+
+Mat TwoLinkPlant::inertia(const Vec& q) const {
+  Mat M;
+  inertiaInto(q, M);
   return M;
 }
 
-Vec TwoLinkPlant::coriolis(const Vec& q, const Vec& qd) const {
+void TwoLinkPlant::coriolisInto(const Vec& q, const Vec& qd, Vec& c) const {
   const double k = p_.m2 * p_.l * p_.l * std::sin(q(1) - q(0));
-  Vec c(2);
+  c.resize(2);
   c << -k * qd(1) * qd(1), k * qd(0) * qd(0);
+}
+
+Vec TwoLinkPlant::coriolis(const Vec& q, const Vec& qd) const {
+  Vec c;
+  coriolisInto(q, qd, c);
   return c;
 }
 
@@ -45,14 +55,16 @@ double TwoLinkPlant::kineticEnergy(const Vec& x) const {
   return 0.5 * qd.dot(inertia(x.head(2)) * qd);
 }
 
-Vec TwoLinkPlant::derivative(double t, const Vec& x, const Vec& u) const {
-  const Vec tau = plus(u, disturbance(t));
-  const Vec q = x.head(2), qd = x.tail(2);
-  const Mat M = inertia(q);
-  const Vec qdd = M.ldlt().solve(tau - coriolis(q, qd));  // M is symmetric positive definite
-  Vec dx(4);
-  dx << qd, qdd;
-  return dx;
+void TwoLinkPlant::derivative(double t, const Vec& x, const Vec& u, Vec& dx) const {
+  const Vec& tau = inputWithDisturbance(u, t);
+  q_ = x.head(2);
+  qd_ = x.tail(2);
+  inertiaInto(q_, M_);
+  coriolisInto(q_, qd_, rhs_);
+  rhs_ = tau - rhs_;
+  ldlt_.compute(M_);  // M is symmetric positive definite
+  qdd_ = ldlt_.solve(rhs_);
+  dx << qd_, qdd_;
 }
 
 void TwoLinkPlant::setParameter(const std::string& name, double value) {

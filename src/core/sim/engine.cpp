@@ -92,11 +92,12 @@ bool Simulation::stepOnce() {
   StepSignals& s = last_;
   s.k = k_;
   s.t = t;
-  s.y = plant_->output();
+  plant_->outputInto(s.y);
   reference_.sampleInto(t, s.ref);
   compensator_.inputInto(t, s.ref, in_);
   const LawInput& in = in_;
-  const LawOutput out = compensator_.output(in);
+  compensator_.outputInto(in, out_);
+  const LawOutput& out = out_;
   s.w = in.w;
   s.fb_reference = out.fb_reference;
   s.u_ff = out.u_ff;
@@ -104,10 +105,10 @@ bool Simulation::stepOnce() {
   ci.e = out.fb_reference - s.y;
   // y' only where derivative feedback uses it; e_dot keeps its storage from step to step.
   bool has_e_dot = false;
-  if (out.fb_reference_dot.size() == ci.e.size()) {
-    const Vec y_dot = plant_->outputRate();
-    if (y_dot.size() == ci.e.size()) {
-      ci.e_dot = out.fb_reference_dot - y_dot;
+  if (controller_->usesErrorRate() && out.fb_reference_dot.size() == ci.e.size()) {
+    plant_->outputRateInto(y_dot_);
+    if (y_dot_.size() == ci.e.size()) {
+      ci.e_dot = out.fb_reference_dot - y_dot_;
       has_e_dot = true;
     }
   }
@@ -115,7 +116,7 @@ bool Simulation::stepOnce() {
   ci.y = s.y;
   ci.u_ff = s.u_ff;
   s.e = ci.e;
-  s.u_fb = controller_->output(ci);
+  controller_->outputInto(ci, s.u_fb);
   s.u = s.u_fb + s.u_ff;
   s.x = plant_->state();
 

@@ -30,7 +30,16 @@ class FeedbackController {
   virtual std::string type() const = 0;
   virtual int numInputs() const = 0;   ///< size of e
   virtual int numOutputs() const = 0;  ///< size of u_fb
-  virtual Vec output(const ControllerInput& in) const = 0;
+  /// u_fb_k into u (no allocation once u has its size: the per-step path).
+  virtual void outputInto(const ControllerInput& in, Vec& u) const = 0;
+  Vec output(const ControllerInput& in) const {
+    Vec u;
+    outputInto(in, u);
+    return u;
+  }
+  /// True when output() reads ControllerInput::e_dot (derivative feedback): the engine then
+  /// computes it, and only then.
+  virtual bool usesErrorRate() const { return false; }
   virtual void step(const ControllerInput& in) = 0;
   virtual void reset() = 0;
   virtual Vec state() const { return Vec(); }

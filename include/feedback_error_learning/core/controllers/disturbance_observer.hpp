@@ -40,7 +40,8 @@ class DisturbanceObserver : public FeedbackController {
   std::string type() const override { return inner_->type() + "+dob"; }
   int numInputs() const override { return inner_->numInputs(); }
   int numOutputs() const override { return inner_->numOutputs(); }
-  Vec output(const ControllerInput& in) const override;
+  void outputInto(const ControllerInput& in, Vec& u) const override;
+  bool usesErrorRate() const override { return inner_->usesErrorRate(); }
   void step(const ControllerInput& in) override;
   void reset() override;
   /// [inner state, Q/P_n state, Q state].
@@ -50,6 +51,7 @@ class DisturbanceObserver : public FeedbackController {
   }
   /// The disturbance estimate d^_k for the step-k input.
   Vec estimate(const ControllerInput& in) const;
+  void estimateInto(const ControllerInput& in, Vec& d) const;
   const FeedbackController& inner() const { return *inner_; }
   const Params& params() const { return p_; }
   int order() const { return r_; }
@@ -59,6 +61,7 @@ class DisturbanceObserver : public FeedbackController {
   int r_ = 0;
   std::unique_ptr<FeedbackController> inner_;
   LtiBlock q_over_pn_, q_;
+  mutable Vec est_, qy_, u_;  // per-step buffers
 };
 
 }  // namespace fel

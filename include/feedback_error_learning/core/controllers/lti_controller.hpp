@@ -31,7 +31,8 @@ class LtiController : public FeedbackController {
   std::string type() const override { return p_.name; }
   int numInputs() const override { return p_.K.cols(); }
   int numOutputs() const override { return p_.K.rows(); }
-  Vec output(const ControllerInput& in) const override;
+  void outputInto(const ControllerInput& in, Vec& u) const override;
+  bool usesErrorRate() const override { return p_.rate_gain.size() > 0; }
   void step(const ControllerInput& in) override { block_.step(in.e); }
   void reset() override { block_.reset(); }
   Vec state() const override { return block_.state(); }
@@ -43,6 +44,7 @@ class LtiController : public FeedbackController {
  private:
   Params p_;
   LtiBlock block_;
+  mutable Vec rate_;  // K_d e_dot (buffer)
 };
 
 }  // namespace fel

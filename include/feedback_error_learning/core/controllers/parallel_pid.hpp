@@ -47,7 +47,7 @@ class ParallelPid : public FeedbackController {
   std::string type() const override { return "parallel_pid"; }
   int numInputs() const override { return static_cast<int>(p_.Kp.size()); }
   int numOutputs() const override { return static_cast<int>(p_.Kp.size()); }
-  Vec output(const ControllerInput& in) const override;
+  void outputInto(const ControllerInput& in, Vec& u) const override;
   void step(const ControllerInput& in) override;
   void reset() override;
   /// [x_I (m entries), x_f (m entries)] (FOH: the shifted states xi = x - G2 e).
@@ -66,6 +66,8 @@ class ParallelPid : public FeedbackController {
   Vec kb_;          // effective back-calculation gains
   Vec xi_, xf_;
   bool fresh_ = true;  // FOH: before the first step the continuous states are 0
+  void unsaturatedInto(const Vec& e, Vec& u) const;
+  mutable Vec xI_, xF_, u_, us_;  // per-step buffers
 };
 
 }  // namespace fel

@@ -55,7 +55,8 @@ class PidController : public FeedbackController {
   int numInputs() const override { return 1; }
   int numOutputs() const override { return 1; }
   /// @throws Error when derivative = rate and the loop gives no e_dot.
-  Vec output(const ControllerInput& in) const override;
+  void outputInto(const ControllerInput& in, Vec& u) const override;
+  bool usesErrorRate() const override { return p_.derivative == Derivative::kRate; }
   void step(const ControllerInput& in) override;
   void reset() override;
   Vec state() const override;

@@ -59,6 +59,8 @@ class Compensator {
   /// In-place input() (no allocation once `in` is sized).
   void inputInto(double t, const ReferenceSample& ref, LawInput& in) const;
   LawOutput output(const LawInput& in);
+  /// output() into `out` (reused; no allocation once sized: the engine's per-step path).
+  void outputInto(const LawInput& in, LawOutput& out);
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts);
 
  private:
@@ -67,6 +69,7 @@ class Compensator {
   int max_order_ = 0;
   std::map<std::string, std::unique_ptr<LearningLaw>> laws_;
   std::string active_;
+  LearningLaw* active_law_ = nullptr;  ///< laws_.at(active_), cached (the per-step lookup)
   std::string pending_;
   bool pending_reset_ = false;
   bool learning_enabled_ = true;

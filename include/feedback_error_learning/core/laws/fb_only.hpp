@@ -18,7 +18,7 @@ class FbOnlyLaw : public LearningLaw {
   std::string id() const override { return "fb_only"; }
   int numChannels() const override { return m_; }
   int numInputs() const override { return n_; }
-  LawOutput output(const LawInput& in) const override;
+  void outputInto(const LawInput& in, LawOutput& out) const override;
   void update(const LawInput&, const LawOutput&, const LawFeedback&, double) override {}
   void reset() override {}
   std::unique_ptr<LearningLaw> clone() const override { return std::make_unique<FbOnlyLaw>(*this); }

@@ -64,7 +64,14 @@ class LearningLaw {
   virtual int numChannels() const = 0;
   virtual int numInputs() const = 0;
 
-  virtual LawOutput output(const LawInput& in) const = 0;
+  /// out_k into `out` (reused from step to step: write every field, allocate nothing once the
+  /// vectors have their sizes; an absent fb_reference_dot is left empty).
+  virtual void outputInto(const LawInput& in, LawOutput& out) const = 0;
+  LawOutput output(const LawInput& in) const {
+    LawOutput o;
+    outputInto(in, o);
+    return o;
+  }
   virtual void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb,
                       double Ts) = 0;
   /// Back to the initial parameters and zero filter states.

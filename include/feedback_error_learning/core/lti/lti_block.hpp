@@ -33,8 +33,11 @@ class LtiBlock {
 
   /// y_k = C x_k + D u_k. @pre u.size() == numInputs()
   Vec output(const Vec& u) const;
+  /// output() into y (no allocation once y has its size).
+  void outputInto(const Vec& u, Vec& y) const;
   /// y_k = C x_k (valid for strictly proper ZOH blocks, or when the input is unknown yet).
   Vec stateOutput() const { return d_.C * x_; }
+  void stateOutputInto(Vec& y) const { y.noalias() = d_.C * x_; }
   /// x_{k+1} = Ad x_k + Bd u_k.
   void step(const Vec& u);
   /// step() for a single-input block, without building a vector.

@@ -48,9 +48,9 @@ class DcServoPlant : public OdePlant {
   int numInputs() const override { return 1; }
   int numOutputs() const override { return 1; }
   /// y = theta [rad].
-  Vec output() const override { return x_.head(1); }
+  void outputInto(Vec& y) const override { y = x_.head(1); }
   /// dy/dt = theta' [rad/s] (relative degree 2).
-  Vec outputRate() const override { return x_.segment(1, 1); }
+  void outputRateInto(Vec& y_dot) const override { y_dot = x_.segment(1, 1); }
   void reset() override;
 
   void setParameter(const std::string& name, double value) override;
@@ -67,7 +67,7 @@ class DcServoPlant : public OdePlant {
   void transferFunction(double temperature, double& A, double& B) const;
 
  protected:
-  Vec derivative(double t, const Vec& x, const Vec& u) const override;
+  void derivative(double t, const Vec& x, const Vec& u, Vec& dx) const override;
 
  private:
   Params p_;

@@ -8,6 +8,7 @@
 
 #include "feedback_error_learning/core/lti/state_space.hpp"
 #include "feedback_error_learning/core/plants/plant.hpp"
+#include "feedback_error_learning/core/lti/gemv.hpp"
 
 namespace fel {
 
@@ -26,20 +27,21 @@ class LtiPlant : public OdePlant {
   std::string type() const override { return "lti"; }
   int numInputs() const override { return p_.ss.numInputs(); }
   int numOutputs() const override { return p_.ss.numOutputs(); }
-  Vec output() const override { return p_.ss.C * x_; }
-  Vec outputRate() const override;
+  void outputInto(Vec& y) const override { gemv(p_.ss.C, x_, y); }
+  void outputRateInto(Vec& y_dot) const override;
   void step(const Vec& u, double Ts) override;
   std::unique_ptr<Plant> clone() const override { return std::make_unique<LtiPlant>(*this); }
   const Params& params() const { return p_; }
 
  protected:
-  Vec derivative(double t, const Vec& x, const Vec& u) const override;
+  void derivative(double t, const Vec& x, const Vec& u, Vec& dx) const override;
 
  private:
   Params p_;
   DiscreteStateSpace zoh_;  // cached for the last Ts
   Vec tmp_;                 // scratch for the allocation-free ZOH step
   bool rate_available_ = false;
+  Mat CA_;                  // C A, for the output rate
 };
 
 }  // namespace fel

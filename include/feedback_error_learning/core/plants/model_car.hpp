@@ -33,8 +33,8 @@ class ModelCarPlant : public OdePlant {
   std::string type() const override { return "model_car"; }
   int numInputs() const override { return 1; }
   int numOutputs() const override { return 1; }
-  Vec output() const override { return x_.segment(1, 1); }
-  Vec outputRate() const override;
+  void outputInto(Vec& y) const override { y = x_.segment(1, 1); }
+  void outputRateInto(Vec& y_dot) const override;
   /// Parameters "v" [m/s] and "l" [m].
   void setParameter(const std::string& name, double value) override;
   double parameter(const std::string& name) const override;
@@ -43,7 +43,7 @@ class ModelCarPlant : public OdePlant {
   const Params& params() const { return p_; }
 
  protected:
-  Vec derivative(double t, const Vec& x, const Vec& u) const override;
+  void derivative(double t, const Vec& x, const Vec& u, Vec& dx) const override;
 
  private:
   Params p_;

@@ -9,6 +9,7 @@
 
 #include "feedback_error_learning/core/lti/state_space.hpp"
 #include "feedback_error_learning/core/plants/plant.hpp"
+#include "feedback_error_learning/core/lti/gemv.hpp"
 
 namespace fel {
 
@@ -19,7 +20,7 @@ class ParametricLtiPlant : public OdePlant {
   ParametricLtiPlant(Vec x0, int substeps, Integrator integrator);
   int numInputs() const override { return ss_.numInputs(); }
   int numOutputs() const override { return ss_.numOutputs(); }
-  Vec output() const override { return ss_.C * x_; }
+  void outputInto(Vec& y) const override { gemv(ss_.C, x_, y); }
   void step(const Vec& u, double Ts) override;
   /// The current continuous-time model.
   const StateSpace& model() const { return ss_; }
@@ -28,12 +29,13 @@ class ParametricLtiPlant : public OdePlant {
  protected:
   /// Sets the model (called by the subclass after any parameter change).
   void setModel(StateSpace ss);
-  Vec derivative(double t, const Vec& x, const Vec& u) const override;
+  void derivative(double t, const Vec& x, const Vec& u, Vec& dx) const override;
 
  private:
   StateSpace ss_;
   Integrator integrator_;
   DiscreteStateSpace zoh_;  // cached for the last Ts; invalidated by setModel
+  Vec tmp_;                 // scratch for the allocation-free ZOH step
 };
 
 }  // namespace fel

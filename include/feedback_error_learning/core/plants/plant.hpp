@@ -19,6 +19,9 @@ namespace fel {
 
 /// A time function per input channel, added to the plant input (e.g. D(t) = 0.01 sin(150.8 t)).
 using InputDisturbance = std::function<Vec(double t)>;
+/// The same, writing d(t) into its argument (no allocation once it is sized): the form the
+/// config layer gives, so that the per-step path allocates nothing.
+using InputDisturbanceInto = std::function<void(double t, Vec& d)>;
 
 class Plant {
  public:
@@ -28,13 +31,24 @@ class Plant {
   virtual int numOutputs() const = 0;
   virtual int numStates() const = 0;
 
-  /// y_k from the state only (all plants are strictly proper).
-  virtual Vec output() const = 0;
+  /// y_k from the state only (all plants are strictly proper), into y (no allocation once y
+  /// has its size: the per-step path).
+  virtual void outputInto(Vec& y) const = 0;
+  Vec output() const {
+    Vec y;
+    outputInto(y);
+    return y;
+  }
   /// dy/dt at the current state, if the plant can give it without knowing u (relative degree
   /// >= 2 in every channel); an empty vector otherwise. Used for derivative feedback.
-  virtual Vec outputRate() const { return Vec(); }
+  virtual void outputRateInto(Vec& y_dot) const { y_dot.resize(0); }
+  Vec outputRate() const {
+    Vec r;
+    outputRateInto(r);
+    return r;
+  }
   /// Full state, for logging and visualisation.
-  virtual Vec state() const = 0;
+  virtual const Vec& state() const = 0;
   /// Advances from t_k to t_k + Ts with u held. @pre u.size() == numInputs(), Ts > 0.
   virtual void step(const Vec& u, double Ts) = 0;
   /// Back to the initial state and t = 0 (parameters keep their current values).
@@ -46,7 +60,10 @@ class Plant {
   virtual double parameter(const std::string& name) const;
   virtual std::vector<std::string> parameterNames() const { return {}; }
 
-  void setInputDisturbance(InputDisturbance d) { disturbance_ = std::move(d); }
+  void setInputDisturbance(InputDisturbanceInto d) { disturbance_ = std::move(d); }
+  void setInputDisturbance(InputDisturbance d) {
+    disturbance_ = [d](double t, Vec& v) { v = d(t); };
+  }
   /// True when an input disturbance is configured.
   bool hasInputDisturbance() const { return static_cast<bool>(disturbance_); }
   double time() const { return t_; }
@@ -54,7 +71,23 @@ class Plant {
   virtual std::unique_ptr<Plant> clone() const = 0;
 
  protected:
-  Vec disturbance(double t) const { return disturbance_ ? disturbance_(t) : Vec(); }
+  /// d(t) (empty when none is configured), in a member buffer.
+  const Vec& disturbance(double t) const {
+    if (disturbance_) disturbance_(t, d_);
+    return d_;
+  }
+  /// u + d(t), or u itself without a disturbance (a member buffer; no allocation).
+  /// @throws Error when d has another size than u.
+  const Vec& inputWithDisturbance(const Vec& u, double t) const {
+    if (!disturbance_) return u;
+    const Vec& d = disturbance(t);
+    if (d.size() == 0) return u;
+    if (d.size() != u.size())
+      throw Error("plant.disturbance: has " + std::to_string(d.size()) + " channels, the plant has " +
+                  std::to_string(u.size()) + " inputs");
+    ud_ = u + d;
+    return ud_;
+  }
   /// t_ += Ts, counted so that t_ = t_base + n Ts: after k equal steps from 0, t_ == k Ts
   /// exactly (the engine's t_k), instead of drifting by repeated addition (1e-10 after 1e5
   /// steps of 1 ms), which would shift a disturbance step or edge by a period. Rebases when Ts
@@ -70,7 +103,8 @@ class Plant {
   double t_ = 0.0;
 
  private:
-  InputDisturbance disturbance_;
+  InputDisturbanceInto disturbance_;
+  mutable Vec d_, ud_;
   double time_base_ = 0.0, time_ts_ = 0.0;
   unsigned long long time_steps_ = 0;
 };
@@ -85,16 +119,20 @@ class OdePlant : public Plant {
  public:
   OdePlant(Vec x0, int substeps);
   int numStates() const override { return static_cast<int>(x_.size()); }
-  Vec state() const override { return x_; }
+  const Vec& state() const override { return x_; }
   void step(const Vec& u, double Ts) override;
   void reset() override { x_ = x0_; t_ = 0.0; }
   void setState(const Vec& x);
   int substeps() const { return substeps_; }
 
  protected:
-  virtual Vec derivative(double t, const Vec& x, const Vec& u) const = 0;
+  /// dx = f(t, x, u) (dx has x's size; write every entry, allocate nothing).
+  virtual void derivative(double t, const Vec& x, const Vec& u, Vec& dx) const = 0;
   Vec x_, x0_;
   int substeps_;
+
+ private:
+  Vec k1_, k2_, k3_, k4_, xs_;  // RK4 stages (per-step buffers)
 };
 
 }  // namespace fel

@@ -2,7 +2,7 @@
 /// @file plant_checks.hpp
 /// Shared checks and helpers for plant implementations (the physical plants use them): parameter
 /// checks that name the key (plant.<name>), the mass-spring-damper pair of the coupled carts and
-/// the two-inertia system, the input-plus-disturbance sum.
+/// the two-inertia system.
 #pragma once
 
 #include <cmath>
@@ -53,15 +53,6 @@ inline Mat pairA(double m1, double m2, double k, double d) {
       k / m2, d / m2, -k / m2, -d / m2;
   return A;
 }
-
-// Input plus the disturbance at time t (if any).
-inline Vec plus(const Vec& u, const Vec& d) {
-  if (!d.size()) return u;
-  require(d.size() == u.size(), "plant.disturbance: has " + std::to_string(d.size()) +
-                                    " channels, the plant has " + std::to_string(u.size()) + " inputs");
-  return u + d;
-}
-
 
 // The coupled carts and the two-inertia system share the parameters m1, m2, k, d of one
 // mass-spring-damper pair; one accessor serves both (returns nullptr for another name).

@@ -39,8 +39,8 @@ class TwoLinkPlant : public OdePlant {
   std::string type() const override { return "two_link"; }
   int numInputs() const override { return 2; }
   int numOutputs() const override { return 2; }
-  Vec output() const override { return x_.head(2); }
-  Vec outputRate() const override { return x_.tail(2); }
+  void outputInto(Vec& y) const override { y = x_.head(2); }
+  void outputRateInto(Vec& y_dot) const override { y_dot = x_.tail(2); }
   /// Parameters "m1", "m2" [kg], "l" [m], "J_m1", "J_m2" [kg m^2].
   void setParameter(const std::string& name, double value) override;
   double parameter(const std::string& name) const override;
@@ -56,10 +56,16 @@ class TwoLinkPlant : public OdePlant {
   double kineticEnergy(const Vec& x) const;
 
  protected:
-  Vec derivative(double t, const Vec& x, const Vec& u) const override;
+  void derivative(double t, const Vec& x, const Vec& u, Vec& dx) const override;
 
  private:
+  void inertiaInto(const Vec& q, Mat& M) const;
+  void coriolisInto(const Vec& q, const Vec& q_dot, Vec& c) const;
   Params p_;
+  // derivative()'s buffers (no allocation per RK4 stage).
+  mutable Mat M_;
+  mutable Eigen::LDLT<Mat> ldlt_;
+  mutable Vec q_, qd_, rhs_, qdd_;
 };
 
 }  // namespace fel

@@ -109,6 +109,8 @@ class Simulation {
   double diverged_at_ = -1.0;
   StepSignals last_;
   LawInput in_;          // per-step scratch, reused so the loop does not allocate
+  LawOutput out_;
+  Vec y_dot_;
   ControllerInput ci_;
   LawFeedback fb_;
   /// Histories of r, w, fb_reference, u_ff, e, u_fb, u, y (in that order, see kSignals).

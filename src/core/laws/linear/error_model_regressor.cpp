@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/core/laws/linear/error_model_regressor.hpp"
+#include "feedback_error_learning/core/lti/gemv.hpp"
 
 namespace fel {
 
@@ -34,15 +35,15 @@ const Vec& ErrorModelRegressor::advance(const Vec& v) {
   require(v.size() == inputs(), "regressor: input has the wrong size");
   if (has_prev_) {
     // x_k = Ad x_{k-1} + B0 v_{k-1} + B1 (v_k - v_{k-1}) = Ad x + (B0 - B1) v_{k-1} + B1 v_k
-    tmp_.noalias() = Ad_ * x_;
-    tmp_.noalias() += Bp_ * prev_;
-    if (foh_) tmp_.noalias() += B1_ * v;
+    gemv(Ad_, x_, tmp_);
+    gemvAdd(Bp_, prev_, tmp_);
+    if (foh_) gemvAdd(B1_, v, tmp_);
     x_.swap(tmp_);
   }
   prev_ = v;
   has_prev_ = true;
-  out_.noalias() = C_ * x_;
-  out_.noalias() += D_ * v;
+  gemv(C_, x_, out_);
+  gemvAdd(D_, v, out_);
   return out_;
 }
 

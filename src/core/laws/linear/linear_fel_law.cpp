@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/core/laws/linear/linear_fel_law.hpp"
+#include "feedback_error_learning/core/lti/gemv.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -144,12 +145,11 @@ void LinearFelLaw::errorModelStep(double Ts) {
   gain_.errorModelStep(theta_, eps_, target, xit, Ts);
 }
 
-LawOutput LinearFelLaw::output(const LawInput& in) const {
-  LawOutput o;
+void LinearFelLaw::outputInto(const LawInput& in, LawOutput& o) const {
   o.fb_reference = in.w;
   if (in.w_derivs.rows() > 1) o.fb_reference_dot = in.w_derivs.row(1).transpose();
-  o.u_ff.noalias() = theta_ * regressorBuffer(in);
-  return o;
+  else o.fb_reference_dot.resize(0);
+  gemv(theta_, regressorBuffer(in), o.u_ff);
 }
 
 LawStatus LinearFelLaw::status() const {

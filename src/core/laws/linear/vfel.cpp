@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/core/laws/linear/vfel.hpp"
+#include "feedback_error_learning/core/lti/gemv.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -56,11 +57,10 @@ void VfelLaw::fillRegressor(const LawInput& in, Vec& xi) const {
   for (int d = 0; d <= rho_bar_; ++d) xi.segment(2 * a + d * m_, m_) = in.w_derivs.row(d).transpose();
 }
 
-LawOutput VfelLaw::output(const LawInput& in) const {
-  LawOutput o;
-  o.fb_reference.noalias() = theta() * regressorBuffer(in);
-  o.u_ff = Vec::Zero(inputs_);
-  return o;
+void VfelLaw::outputInto(const LawInput& in, LawOutput& o) const {
+  gemv(theta(), regressorBuffer(in), o.fb_reference);
+  o.fb_reference_dot.resize(0);
+  o.u_ff.setZero(inputs_);
 }
 
 void VfelLaw::update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) {

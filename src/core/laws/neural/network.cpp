@@ -36,60 +36,66 @@ BipolarNetwork::BipolarNetwork(const Params& p) : p_(p) {
       for (int i = 0; i < ni; ++i) W_(j, i) = p.init_w_scale * (2.0 * rng.next() - 1.0);
 }
 
-Vec BipolarNetwork::augmentInput(const Vec& x) const {
-  require(x.size() == p_.inputs, "network input has size " + std::to_string(x.size()) +
-                                     ", expected " + std::to_string(p_.inputs));
-  if (!p_.hidden_bias) return x;
-  Vec xa(x.size() + 1);
-  xa << x, 1.0;
-  return xa;
+const Vec& BipolarNetwork::augmentInput(const Vec& x) const {
+  if (x.size() != p_.inputs)  // checked every step: the message is built only on failure
+    throw Error("network input has size " + std::to_string(x.size()) + ", expected " +
+                std::to_string(p_.inputs));
+  xa_.resize(x.size() + (p_.hidden_bias ? 1 : 0));
+  xa_.head(x.size()) = x;
+  if (p_.hidden_bias) xa_(x.size()) = 1.0;
+  return xa_;
 }
 
 void BipolarNetwork::forward(const Vec& x, Vec& y, Vec& z) const {
-  const Vec xa = augmentInput(x);
-  y = (W_ * xa).unaryExpr([](double s) { return f(s); });
+  const Vec& xa = augmentInput(x);
+  sh_.noalias() = W_ * xa;
+  y = sh_.unaryExpr([](double v) { return f(v); });
   if (p_.output_bias) {
-    Vec ya(y.size() + 1);
-    ya << y, 1.0;
-    z = (V_ * ya).unaryExpr([](double s) { return f(s); });
+    ya_.resize(y.size() + 1);
+    ya_.head(y.size()) = y;
+    ya_(y.size()) = 1.0;
+    so_.noalias() = V_ * ya_;
   } else {
-    z = (V_ * y).unaryExpr([](double s) { return f(s); });
+    so_.noalias() = V_ * y;
   }
+  z = so_.unaryExpr([](double v) { return f(v); });
 }
 
 Vec BipolarNetwork::output(const Vec& x) const {
-  Vec y, z;
-  forward(x, y, z);
+  Vec z;
+  outputInto(x, z);
   return z;
 }
 
+void BipolarNetwork::outputInto(const Vec& x, Vec& z) const { forward(x, y_, z); }
+
 void BipolarNetwork::gradient(const Vec& x, const Vec& u_fb, Mat& gW, Mat& gV) const {
-  require(u_fb.size() == p_.outputs, "teaching error has size " + std::to_string(u_fb.size()) +
-                                         ", expected " + std::to_string(p_.outputs));
-  const Vec xa = augmentInput(x);
-  Vec y, z;
-  forward(x, y, z);
+  if (u_fb.size() != p_.outputs)
+    throw Error("teaching error has size " + std::to_string(u_fb.size()) + ", expected " +
+                std::to_string(p_.outputs));
+  forward(x, y_, z_);  // also fills xa_
   // delta1_k = dE/ds_o,k = (z_k - t_k) f'(s_o,k) = -u_fb,k * 1/2 (1 - z_k^2)      (3.12)
-  const Vec delta1 = (-0.5 * u_fb.array() * (1.0 - z.array().square())).matrix();
-  Vec ya = y;
+  delta1_ = (-0.5 * u_fb.array() * (1.0 - z_.array().square())).matrix();
   if (p_.output_bias) {
-    ya.resize(y.size() + 1);
-    ya << y, 1.0;
+    ya_.resize(y_.size() + 1);
+    ya_.head(y_.size()) = y_;
+    ya_(y_.size()) = 1.0;
+    gV.noalias() = delta1_ * ya_.transpose();
+  } else {
+    gV.noalias() = delta1_ * y_.transpose();
   }
-  gV = delta1 * ya.transpose();
   // delta2_j = sum_k delta1_k V_kj * 1/2 (1 - y_j^2)                               (3.13)
-  const Vec back = V_.leftCols(p_.hidden).transpose() * delta1;
-  const Vec delta2 = (back.array() * 0.5 * (1.0 - y.array().square())).matrix();
-  gW = delta2 * xa.transpose();
+  back_.noalias() = V_.leftCols(p_.hidden).transpose() * delta1_;
+  delta2_ = (back_.array() * 0.5 * (1.0 - y_.array().square())).matrix();
+  gW.noalias() = delta2_ * xa_.transpose();
 }
 
 void BipolarNetwork::step(const Vec& x, const Vec& u_fb, double eta, double alpha) {
-  Mat gW, gV;
-  gradient(x, u_fb, gW, gV);  // both with V before the update
-  dV_ = -eta * gV + alpha * dV_;  // (5.1)
-  V_ += dV_;                      // (5.2)
-  dW_ = -eta * gW + alpha * dW_;  // (5.3)
-  W_ += dW_;                      // (5.4)
+  gradient(x, u_fb, gW_, gV_);  // both with V before the update
+  dV_ = -eta * gV_ + alpha * dV_;  // (5.1)
+  V_ += dV_;                       // (5.2)
+  dW_ = -eta * gW_ + alpha * dW_;  // (5.3)
+  W_ += dW_;                       // (5.4)
 }
 
 void BipolarNetwork::setV(const Mat& v) {

@@ -29,26 +29,36 @@ NnCascadeLaw::NnCascadeLaw(Params p) : p_(std::move(p)), nn1_((p_.validate(), p_
 
 Vec NnCascadeLaw::upperInput() const { return scaledInput(xe_, p_.error_scale); }
 
-LawOutput NnCascadeLaw::output(const LawInput& in) const {
-  LawOutput o = nn1_.output(in);
-  const double us = net2_.output(upperInput())(0);
+void NnCascadeLaw::upperInputInto(Vec& x) const {
+  x = xe_;
+  if (p_.error_scale.size()) x.array() /= p_.error_scale.array();  // as scaledInput(), in place
+}
+
+void NnCascadeLaw::outputInto(const LawInput& in, LawOutput& o) const {
+  nn1_.outputInto(in, o);
+  upperInputInto(x2_);
+  net2_.outputInto(x2_, z_);
+  const double us = z_(0);
   o.u_ff(0) += p_.plant_sign * us;
-  return o;
 }
 
 void NnCascadeLaw::update(const LawInput& in, const LawOutput& out, const LawFeedback& fb,
                           double Ts) {
   // The outputs that formed u_ff_k (same weights, same inputs as in output()).
-  const Vec x2 = upperInput();
-  last_un_ = nn1_.network().output(nn1_.networkInput(in))(0);
-  last_us_ = net2_.output(x2)(0);
+  upperInputInto(x2_);
+  const Vec& x2 = x2_;
+  nn1_.networkInputInto(in, x1_);
+  nn1_.network().outputInto(x1_, z_);
+  last_un_ = z_(0);
+  net2_.outputInto(x2, z_);
+  last_us_ = z_(0);
   const double us_delayed =
       p_.error_delay == 0 ? last_us_ : us_hist_[static_cast<size_t>(p_.error_delay - 1)];
   if (learning_enabled_) {
     // NN2 (online): E_s = 1/2 u_e^2, u_e = u_f + u_n + error_gain u_s(k - d)   (7.1), (7.10)
-    Vec ue(1);
-    ue(0) = fb.u_fb(0) + last_un_ + p_.error_gain * us_delayed;
-    net2_.step(x2, ue, p_.learn2.eta, p_.learn2.alpha);
+    ue_.resize(1);
+    ue_(0) = fb.u_fb(0) + last_un_ + p_.error_gain * us_delayed;
+    net2_.step(x2, ue_, p_.learn2.eta, p_.learn2.alpha);
     ++updates_;
   }
   nn1_.setLearningEnabled(learning_enabled_);

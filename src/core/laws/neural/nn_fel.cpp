@@ -40,19 +40,24 @@ std::string NnFelLaw::id() const {
 }
 
 Vec NnFelLaw::networkInput(const LawInput& in) const {
-  require(in.r.size() == 1 && in.r_dot.size() == 1 && in.r_ddot.size() == 1,
-          id() + ": needs one reference channel with r, r', r''");
-  Vec x(3);
-  x << in.r(0), in.r_dot(0), in.r_ddot(0);
-  return scaledInput(x, p_.input_scale);
+  Vec x;
+  networkInputInto(in, x);
+  return x;
 }
 
-LawOutput NnFelLaw::output(const LawInput& in) const {
-  LawOutput o;
+void NnFelLaw::networkInputInto(const LawInput& in, Vec& x) const {
+  if (in.r.size() != 1 || in.r_dot.size() != 1 || in.r_ddot.size() != 1)
+    throw Error(id() + ": needs one reference channel with r, r', r''");
+  x.resize(3);
+  x << in.r(0), in.r_dot(0), in.r_ddot(0);
+  if (p_.input_scale.size()) x.array() /= p_.input_scale.array();  // as scaledInput(), in place
+}
+
+void NnFelLaw::outputInto(const LawInput& in, LawOutput& o) const {
   o.fb_reference = in.r;
   o.fb_reference_dot = in.r_dot;
-  o.u_ff = net_.output(networkInput(in));
-  return o;
+  networkInputInto(in, x_);
+  net_.outputInto(x_, o.u_ff);
 }
 
 void NnFelLaw::update(const LawInput& in, const LawOutput&, const LawFeedback& fb, double) {
@@ -64,7 +69,8 @@ void NnFelLaw::update(const LawInput& in, const LawOutput&, const LawFeedback& f
     if (!(std::abs(fb.e(0)) > p_.learn.epsilon)) return;
     n = p_.learn.n_epsilon;
   }
-  const Vec x = networkInput(in);
+  networkInputInto(in, x_);
+  const Vec& x = x_;
   // u_f(k) is fixed within the sample (the plant does not advance), so the N_eps iterations
   // are N_eps gradient steps on the same data point; each re-runs the forward pass.
   for (int i = 0; i < n; ++i) net_.step(x, fb.u_fb, p_.learn.eta, p_.learn.alpha);

@@ -71,7 +71,7 @@ class LinearFelLaw : public LearningLaw {
   void start() override;
   /// The 2-DOF FEL output (all laws but VFEL): fb_reference = w, fb_reference_dot = w'
   /// (when the prefilter provides it), u_ff = Theta_k xi_k.
-  LawOutput output(const LawInput& in) const override;
+  void outputInto(const LawInput& in, LawOutput& out) const override;
   LawStatus status() const override;
   /// "theta" (always); "A", "B" (information matrix, variable / forgetting gain).
   std::map<std::string, Mat> parameters() const override;

@@ -17,7 +17,7 @@ class VfelLaw : public LinearFelLaw {
  public:
   VfelLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs, double Ts);
   void fillRegressor(const LawInput& in, Vec& xi) const override;
-  LawOutput output(const LawInput& in) const override;
+  void outputInto(const LawInput& in, LawOutput& out) const override;
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) override;
   std::vector<std::string> columnLabels() const override;
   CMat feedforwardAt(const Mat& theta, std::complex<double> s) const override;

@@ -52,9 +52,12 @@ class BipolarNetwork {
   /// Hidden activations y and outputs z for input x. @pre x.size() == inputs.
   void forward(const Vec& x, Vec& y, Vec& z) const;
   Vec output(const Vec& x) const;
+  /// output() into z (no allocation once z and the network's buffers are sized).
+  void outputInto(const Vec& x, Vec& z) const;
   /// Gradients of E = 1/2 |z - t|^2 where the teaching error is u_fb = t - z at this x.
   void gradient(const Vec& x, const Vec& u_fb, Mat& gW, Mat& gV) const;
   /// One momentum step (5.1)-(5.4) with teaching error u_fb at input x.
+  /// Allocation-free once the buffers are sized (the per-step path of the NN laws).
   void step(const Vec& x, const Vec& u_fb, double eta, double alpha);
 
   const Params& params() const { return p_; }
@@ -73,9 +76,13 @@ class BipolarNetwork {
   int setBlocks(const std::map<std::string, Mat>& b, const std::string& prefix = "");
 
  private:
-  Vec augmentInput(const Vec& x) const;
+  /// x, or [x; 1] with a hidden bias, in the buffer xa_. @throws Error for a wrong size.
+  const Vec& augmentInput(const Vec& x) const;
   Params p_;
   Mat W_, V_, dW_, dV_;
+  // Per-step buffers (sized on first use; a network is used by one thread at a time).
+  mutable Vec xa_, sh_, so_, y_, ya_, z_, delta1_, back_, delta2_;
+  mutable Mat gW_, gV_;
 };
 
 /// Portable uniform [0, 1) from a 64-bit Mersenne twister (same numbers on every platform).

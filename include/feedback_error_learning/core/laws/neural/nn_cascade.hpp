@@ -35,7 +35,7 @@ class NnCascadeLaw : public LearningLaw {
   std::string id() const override { return "nn_cascade"; }
   int numChannels() const override { return 1; }
   int numInputs() const override { return 1; }
-  LawOutput output(const LawInput& in) const override;
+  void outputInto(const LawInput& in, LawOutput& out) const override;
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) override;
   void reset() override;
   /// Becoming active: the derivative filters restart (e' = e'' = 0 at the first step), the
@@ -57,12 +57,14 @@ class NnCascadeLaw : public LearningLaw {
 
  private:
   Vec upperInput() const;
+  void upperInputInto(Vec& x) const;
   Params p_;
   NnFelLaw nn1_;
   BipolarNetwork net2_, net2_initial_;
   // Signal state: e, e' at k-1 and the NN2 input x_e(k-1); u_s history for the delay.
   double e_prev_ = 0.0, edot_prev_ = 0.0;
   Vec xe_;
+  mutable Vec x1_, x2_, z_, ue_;  // per-step buffers
   std::vector<double> us_hist_;  // us_hist_[0] = u_s(k-1), [1] = u_s(k-2), ...
   double last_un_ = 0.0, last_us_ = 0.0;
   bool have_prev_ = false;  // false: no e(k-1) yet (after reset/start), derivatives are 0

@@ -64,7 +64,7 @@ class NnFelLaw : public LearningLaw {
   std::string id() const override;
   int numChannels() const override { return 1; }
   int numInputs() const override { return p_.net.outputs; }
-  LawOutput output(const LawInput& in) const override;
+  void outputInto(const LawInput& in, LawOutput& out) const override;
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) override;
   /// Back to the initial weights (the seeded initialisation, or the trained weights as loaded).
   void reset() override;
@@ -79,6 +79,8 @@ class NnFelLaw : public LearningLaw {
   void loadTrained(const std::map<std::string, Mat>& p);
   /// Network input for a reference sample (scaled).
   Vec networkInput(const LawInput& in) const;
+  /// networkInput() into x (no allocation once x has its size).
+  void networkInputInto(const LawInput& in, Vec& x) const;
   const BipolarNetwork& network() const { return net_; }
   const Params& params() const { return p_; }
   /// Updates made at the last step (0, 1 or N_eps).
@@ -88,6 +90,7 @@ class NnFelLaw : public LearningLaw {
   Params p_;
   BipolarNetwork net_, initial_;
   int last_updates_ = 0;
+  mutable Vec x_;  // network input (per-step buffer)
 };
 
 }  // namespace fel

@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file gemv.hpp
+/// y = A x and y += A x for the small dynamic-size blocks of the per-step path, without Eigen's
+/// general matrix-vector dispatch (a few hundred instructions per call for a 2 x 2 block), with
+/// the same rounding as Eigen 3.4's product evaluators: each entry of A x is summed over the
+/// columns in order, starting from 0, and then added to y; a one-row A takes Eigen's dot
+/// product, as Eigen does. So the result is bit for bit the one of `y.noalias() = A * x` /
+/// `y.noalias() += A * x` (checked by the engine's before/after traces), at a fraction of the cost.
+/// Larger blocks go to Eigen.
+#pragma once
+
+#include "feedback_error_learning/core/types.hpp"
+
+namespace fel {
+
+/// y += A x. @pre x.size() == A.cols(), y.size() == A.rows(), x and y do not overlap.
+inline void gemvAdd(const Mat& A, const Vec& x, Vec& y) {
+  const Eigen::Index rows = A.rows(), cols = A.cols();
+  if (rows * cols > 256) {
+    y.noalias() += A * x;
+    return;
+  }
+  if (rows == 1) {
+    y(0) += 1.0 * A.row(0).dot(x);
+    return;
+  }
+  const double* a = A.data();
+  const double* xs = x.data();
+  double* ys = y.data();
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    double c = 0.0;
+    for (Eigen::Index j = 0; j < cols; ++j) c += a[i + j * rows] * xs[j];
+    ys[i] += c;
+  }
+}
+
+/// y = A x (y is resized).
+inline void gemv(const Mat& A, const Vec& x, Vec& y) {
+  y.setZero(A.rows());
+  gemvAdd(A, x, y);
+}
+
+}  // namespace fel
