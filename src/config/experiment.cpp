@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/config/experiment.hpp"
 
+#include <cstdio>
+
 #include "feedback_error_learning/config/parsers.hpp"
 #include "feedback_error_learning/core/controllers/parallel_pid.hpp"
 #include "feedback_error_learning/core/controllers/disturbance_observer.hpp"
@@ -66,18 +68,73 @@ int parseDecimation(const ConfigNode& sim) {
 }
 
 void checkEvents(const ConfigNode& simn, const SimulationParams& sim, const Plant& plant,
-                 const Compensator* compensator) {
+                 const Compensator* compensator, const FeedbackController* controller) {
   for (size_t i = 0; i < sim.events.size(); ++i) {
     const auto& e = sim.events[i];
     const ConfigNode en = simn["events"].at(i);
     if (e.kind == ScheduledEvent::Kind::kPlantParameter) {
       en.wrap([&] { auto p = plant.clone(); p->setParameter(e.name, e.value); return 0; });
+    } else if (e.kind == ScheduledEvent::Kind::kLawParameter && compensator != nullptr) {
+      const ConfigNode ln = en["law_parameter"];
+      if (!compensator->hasLaw(e.law)) ln["law"].fail("law '" + e.law + "' is not configured under compensator.laws");
+      ln.wrap([&] {  // on a copy: the law's own rules, keyed by the gain's name
+        auto l = compensator->law(e.law).clone();
+        l->setGain(e.name, e.value);
+        return 0;
+      });
+    } else if (e.kind == ScheduledEvent::Kind::kControllerParameter && controller != nullptr) {
+      en.wrap([&] { auto c = controller->clone(); c->setGain(e.name, e.value); return 0; });
     } else if (compensator != nullptr &&
                (e.kind == ScheduledEvent::Kind::kSwitchLaw || e.kind == ScheduledEvent::Kind::kResetLaw) &&
                !compensator->hasLaw(e.name)) {
       en.fail("law '" + e.name + "' is not configured under compensator.laws");
     }
   }
+}
+
+YAML::Node eventYaml(const ScheduledEvent& e, const std::string& source) {
+  auto num = [](double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return YAML::Node(std::string(b));
+  };
+  auto str = [](const std::string& v) {
+    YAML::Node n(v);
+    n.SetTag("!");  // stays a string in summary.json
+    return n;
+  };
+  YAML::Node y(YAML::NodeType::Map);
+  y["t"] = num(e.t);
+  switch (e.kind) {
+    case ScheduledEvent::Kind::kPlantParameter:
+      y["plant_parameter"] = str(e.name);
+      y["value"] = num(e.value);
+      break;
+    case ScheduledEvent::Kind::kControllerParameter:
+      y["controller_parameter"] = str(e.name);
+      y["value"] = num(e.value);
+      break;
+    case ScheduledEvent::Kind::kLawParameter: {
+      YAML::Node lp(YAML::NodeType::Map);
+      lp["law"] = str(e.law);
+      lp["name"] = str(e.name);
+      lp["value"] = num(e.value);
+      y["law_parameter"] = lp;
+      break;
+    }
+    case ScheduledEvent::Kind::kSwitchLaw:
+      y["law"] = str(e.name);
+      y["reset"] = YAML::Node(e.reset ? "true" : "false");
+      break;
+    case ScheduledEvent::Kind::kLearningEnabled:
+      y["learning_enabled"] = YAML::Node(e.value != 0.0 ? "true" : "false");
+      break;
+    case ScheduledEvent::Kind::kResetLaw:
+      y["reset_law"] = str(e.name);
+      break;
+  }
+  if (!source.empty()) y["source"] = str(source);
+  return y;
 }
 
 Reference makeReference(const ConfigNode& n) {
@@ -149,12 +206,27 @@ SimulationParams makeSimulationParams(const ConfigNode& n) {
     if (!ev.isSequence()) ev.fail("expected a list of events");
     for (size_t i = 0; i < ev.size(); ++i) {
       const ConfigNode e = ev.at(i);
-      e.allowKeys({"t", "plant_parameter", "value", "law", "reset", "learning_enabled", "reset_law"});
+      e.allowKeys({"t", "plant_parameter", "value", "law", "reset", "learning_enabled", "reset_law",
+                   "law_parameter", "controller_parameter", "source"});
       ScheduledEvent s;
       s.t = e["t"].asDouble();
-      const int kinds = e.has("plant_parameter") + e.has("law") + e.has("learning_enabled") + e.has("reset_law");
-      if (kinds != 1) e.fail("give exactly one of plant_parameter (with value), law, learning_enabled, reset_law");
-      if (e.has("plant_parameter")) {
+      const int kinds = e.has("plant_parameter") + e.has("law") + e.has("learning_enabled") + e.has("reset_law") +
+                        e.has("law_parameter") + e.has("controller_parameter");
+      if (kinds != 1)
+        e.fail("give exactly one of plant_parameter (with value), law, learning_enabled, reset_law, "
+               "law_parameter ({law, name, value}), controller_parameter (with value)");
+      if (e.has("law_parameter")) {
+        const ConfigNode lp = e["law_parameter"];
+        lp.allowKeys({"law", "name", "value"});
+        s.kind = ScheduledEvent::Kind::kLawParameter;
+        s.law = lp["law"].asString();
+        s.name = lp["name"].asString();
+        s.value = lp["value"].asDouble();
+      } else if (e.has("controller_parameter")) {
+        s.kind = ScheduledEvent::Kind::kControllerParameter;
+        s.name = e["controller_parameter"].asString();
+        s.value = e["value"].asDouble();
+      } else if (e.has("plant_parameter")) {
         s.kind = ScheduledEvent::Kind::kPlantParameter;
         s.name = e["plant_parameter"].asString();
         s.value = e["value"].asDouble();
@@ -207,7 +279,7 @@ Experiment loadExperiment(const YAML::Node& root_yaml, const std::string& name) 
   const ConfigNode root(root_yaml, "");
   if (!root.isMap()) root.fail("an experiment file must be a map with keys simulation, plant, reference, feedback_controller, compensator");
   root.allowKeys({"simulation", "plant", "reference", "feedback_controller", "compensator",
-                  "recorder", "description", "thesis", "claim"});
+                  "recorder", "visualizer", "description", "thesis", "claim"});
   Experiment ex;
   ex.name = name;
   ex.yaml = YAML::Clone(root_yaml);
@@ -230,7 +302,7 @@ Experiment loadExperiment(const YAML::Node& root_yaml, const std::string& name) 
   ctx.controller = ex.controller.get();
   ctx.reference = &ex.reference;
   ex.compensator = makeCompensator(root.has("compensator") ? root["compensator"] : ConfigNode(YAML::Node(YAML::NodeType::Map), "compensator"), ctx);
-  checkEvents(sim, ex.sim, *ex.plant, &ex.compensator);
+  checkEvents(sim, ex.sim, *ex.plant, &ex.compensator, ex.controller.get());
   return ex;
 }
 

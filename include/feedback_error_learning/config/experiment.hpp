@@ -33,10 +33,16 @@ SimulationParams makeSimulationParams(const ConfigNode& n);
 /// `simulation.decimation` (>= 1; default 1).
 int parseDecimation(const ConfigNode& simulation);
 /// Scheduled events must name things that exist: plant parameters of `plant` (value in range)
-/// and, when `compensator` is given, configured laws. Checked at load time, not at t.
-/// @throws ConfigError naming simulation.events[i].
+/// and, when `compensator` / `controller` are given, configured laws and the laws' and the
+/// controller's run-time gains (value accepted by their validation, on a copy). Checked at
+/// load time, not at t. @throws ConfigError naming simulation.events[i].
 void checkEvents(const ConfigNode& simulation, const SimulationParams& sim, const Plant& plant,
-                 const Compensator* compensator = nullptr);
+                 const Compensator* compensator = nullptr, const FeedbackController* controller = nullptr);
+
+/// The simulation.events entry of an event (the form makeSimulationParams parses), with t
+/// written so that it reads back to the same step; `source` (optional) says who made it (e.g.
+/// dynamic_reconfigure). The recorder appends the live changes of a ROS run this way.
+YAML::Node eventYaml(const ScheduledEvent& e, const std::string& source = "");
 
 /// A whole experiment, parsed and validated before anything runs.
 struct Experiment {

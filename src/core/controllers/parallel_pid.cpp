@@ -54,6 +54,12 @@ ParallelPid::ParallelPid(Params p, double Ts) : p_(std::move(p)), Ts_(Ts) {
   const Eigen::Index m = p_.Kp.size();
   if (!p_.u_min.size()) p_.u_min = Vec::Constant(m, -std::numeric_limits<double>::infinity());
   if (!p_.u_max.size()) p_.u_max = Vec::Constant(m, std::numeric_limits<double>::infinity());
+  derive();
+  reset();
+}
+
+void ParallelPid::derive() {
+  const Eigen::Index m = p_.Kp.size();
   a_ = p_.tau > 0.0 ? std::exp(-Ts_ / p_.tau) : 0.0;
   const bool foh = p_.hold == Hold::kFoh;
   // discretizeFoh for tau x_f' = e - x_f: G1 = 1 - a, G2 = 1 - (tau/Ts)(1 - a); for K_i/s:
@@ -64,7 +70,45 @@ ParallelPid::ParallelPid(Params p, double Ts) : p_(std::move(p)), Ts_(Ts) {
   kb_ = Vec::Zero(m);
   if (p_.anti_windup == AntiWindup::kBackCalculation)
     for (Eigen::Index i = 0; i < m; ++i) kb_(i) = p_.Kb < 0.0 ? p_.Ki(i) / p_.Kp(i) : p_.Kb;
-  reset();
+}
+
+std::vector<TunableGain> ParallelPid::gains() const {
+  const GainRange finite;
+  const Eigen::Index m = p_.Kp.size();
+  std::vector<TunableGain> g;
+  const struct { const char* name; const Vec* v; const char* what; } ks[] = {
+      {"Kp", &p_.Kp, "proportional gain"}, {"Ki", &p_.Ki, "integral gain [1/s]"}, {"Kd", &p_.Kd, "derivative gain [s]"}};
+  for (const auto& k : ks)
+    for (Eigen::Index i = 0; i < m; ++i)
+      g.push_back({m == 1 ? std::string(k.name) : std::string(k.name) + "[" + std::to_string(i) + "]", (*k.v)(i),
+                   finite, std::string(k.what) + (m == 1 ? "" : " of channel " + std::to_string(i))});
+  return g;
+}
+
+void ParallelPid::setGain(const std::string& name, double value) {
+  Params p = p_;
+  Vec* target = nullptr;
+  const std::string base = name.substr(0, 2);
+  if (base == "Kp") target = &p.Kp;
+  if (base == "Ki") target = &p.Ki;
+  if (base == "Kd") target = &p.Kd;
+  Eigen::Index i = -1;
+  const Eigen::Index m = p_.Kp.size();
+  if (target && name.size() == 2 && m == 1) i = 0;
+  if (target && m > 1 && name.size() > 4 && name[2] == '[' && name.back() == ']') {
+    const std::string idx = name.substr(3, name.size() - 4);
+    if (!idx.empty() && idx.find_first_not_of("0123456789") == std::string::npos) i = std::stol(idx);
+  }
+  if (!target || i < 0 || i >= m) throw unknownGain(name);
+  (*target)(i) = value;
+  requireKey(std::isfinite(value), name, "must be finite");
+  try {
+    p.validate(Ts_);
+  } catch (const Error& e) {
+    throw Error(name, e.what());
+  }
+  p_ = p;
+  derive();
 }
 
 void ParallelPid::reset() {

@@ -29,6 +29,24 @@ void PidController::Params::validate() const {
           "feedback_controller.tau: a filtered derivative needs tau > 0 [s]");
 }
 
+std::vector<TunableGain> PidController::gains() const {
+  const GainRange finite;
+  return {{"Kp", p_.gains.Kp, finite, "proportional gain [u/e]"},
+          {"Ki", p_.gains.Ki, finite, "integral gain [u/(e s)]"},
+          {"Kd", p_.gains.Kd, finite, "derivative gain [u s/e]"}};
+}
+
+void PidController::setGain(const std::string& name, double value) {
+  Params p = p_;
+  if (name == "Kp") p.gains.Kp = value;
+  else if (name == "Ki") p.gains.Ki = value;
+  else if (name == "Kd") p.gains.Kd = value;
+  else throw unknownGain(name);
+  requireKey(std::isfinite(value), name, "must be finite");
+  p.validate();
+  p_ = p;
+}
+
 PidController::PidController(Params p, double Ts) : p_(p), Ts_(Ts) {
   p_.validate();
   require(Ts > 0.0, "feedback_controller: Ts must be > 0");

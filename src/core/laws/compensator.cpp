@@ -89,6 +89,11 @@ LearningLaw& Compensator::law(const std::string& id) {
   return *laws_.at(id);
 }
 
+const LearningLaw& Compensator::law(const std::string& id) const {
+  require(laws_.count(id) > 0, "compensator: unknown law '" + id + "'");
+  return *laws_.at(id);
+}
+
 void Compensator::setLearningEnabled(bool on) {
   learning_enabled_ = on;
   for (auto& kv : laws_) kv.second->setLearningEnabled(on);

@@ -79,6 +79,8 @@ void Simulation::applyEvent(const ScheduledEvent& ev) {
     case ScheduledEvent::Kind::kSwitchLaw: compensator_.requestLaw(ev.name, ev.reset); break;
     case ScheduledEvent::Kind::kLearningEnabled: compensator_.setLearningEnabled(ev.value != 0.0); break;
     case ScheduledEvent::Kind::kResetLaw: compensator_.law(ev.name).reset(); break;
+    case ScheduledEvent::Kind::kLawParameter: compensator_.law(ev.law).setGain(ev.name, ev.value); break;
+    case ScheduledEvent::Kind::kControllerParameter: controller_->setGain(ev.name, ev.value); break;
   }
 }
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// fel_sim run <experiment.yaml> [--out DIR] [--set key=value]... [--decimation N]
+// fel_sim run <experiment.yaml | summary.json> [--out DIR] [--set key=value]... [--decimation N]
 
 #include <chrono>
 #include <cstdio>
@@ -36,9 +36,17 @@ std::string stem(const std::string& path) {
 
 int runExperiment(const RunOptions& o) {
   YAML::Node root = config::loadYamlFile(o.file);
+  std::string name = stem(o.file);
+  // A summary.json (of fel_sim run or of the ROS recorder) runs its recorded configuration,
+  // including the changes made live as simulation.events entries: the run is replayed.
+  if (root.IsMap() && root["config"] && root["final_status"]) {
+    if (root["experiment"]) name = root["experiment"].as<std::string>();
+    const YAML::Node cfg = YAML::Clone(root["config"]);
+    root.reset(cfg);
+  }
   for (const auto& s : o.sets) config::applyOverride(root, s);
   // Everything is parsed and validated before anything runs or is written.
-  config::Experiment ex = config::loadExperiment(root, stem(o.file));
+  config::Experiment ex = config::loadExperiment(root, name);
   // simulation.save_parameters: [{law, file}] -- a law's parameters written at the end of the
   // run (e.g. the 40 s training run of Morita Ch. 5.4.1 writes the trained weights).
   std::vector<std::pair<std::string, std::string>> saves;
@@ -94,7 +102,7 @@ int runExperiment(const RunOptions& o) {
 const bool kRegistered = registerSubcommand("run", [](CLI::App& app) -> Runner {
   auto o = std::make_shared<RunOptions>();
   app.description("Run one experiment YAML offline; write trace.csv and summary.json");
-  app.add_option("experiment", o->file, "experiment YAML (config/experiments/*.yaml)")->required();
+  app.add_option("experiment", o->file, "experiment YAML (config/experiments/*.yaml), or a summary.json to replay")->required();
   app.add_option("--out,-o", o->out, "output directory (created if missing)");
   app.add_option("--set,-s", o->sets, "override a key: --set compensator.law=pit_fel (repeatable)");
   app.add_option("--decimation,-d", o->decimation, "write every N-th step to trace.csv (default: simulation.decimation)");

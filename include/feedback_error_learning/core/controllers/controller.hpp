@@ -8,7 +8,9 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "feedback_error_learning/core/tunable.hpp"
 #include "feedback_error_learning/core/types.hpp"
 
 namespace fel {
@@ -44,6 +46,24 @@ class FeedbackController {
   virtual void reset() = 0;
   virtual Vec state() const { return Vec(); }
   virtual std::unique_ptr<FeedbackController> clone() const = 0;
+
+  /// The gains that may change while the controller runs (pid: Kp, Ki, Kd; parallel_pid: Kp,
+  /// Ki, Kd per channel; static_gain: K), with the ranges its validation accepts. The
+  /// controllers with a dynamic realization of their gains (tf, pd, pi) have none: a new gain
+  /// would change the meaning of their state.
+  virtual std::vector<TunableGain> gains() const { return {}; }
+  /// Sets one of gains() from the next output() on; the controller's state is kept.
+  /// @throws Error(name, why) when the name is unknown or the value is refused; then nothing
+  /// is changed.
+  virtual void setGain(const std::string& name, double /*value*/) { throw unknownGain(name); }
+
+ protected:
+  Error unknownGain(const std::string& name) const {
+    std::string known;
+    for (const auto& g : gains()) known += (known.empty() ? "" : ", ") + g.name;
+    return Error(name, "controller '" + type() + "' has no run-time gain '" + name + "' (" +
+                           (known.empty() ? std::string("it has none") : "gains: " + known) + ")");
+  }
 };
 
 }  // namespace fel

@@ -53,6 +53,9 @@ class DisturbanceObserver : public FeedbackController {
   Vec estimate(const ControllerInput& in) const;
   void estimateInto(const ControllerInput& in, Vec& d) const;
   const FeedbackController& inner() const { return *inner_; }
+  /// The wrapped controller's gains (the observer's Q and P_n are not tuned at run time).
+  std::vector<TunableGain> gains() const override { return inner_->gains(); }
+  void setGain(const std::string& name, double value) override { inner_->setGain(name, value); }
   const Params& params() const { return p_; }
   int order() const { return r_; }
 

@@ -40,9 +40,13 @@ class LtiController : public FeedbackController {
     return std::make_unique<LtiController>(*this);
   }
   const Params& params() const { return p_; }
+  /// static_gain only: K (one channel) or K[i][j]; the others (tf, pd, pi) have none.
+  std::vector<TunableGain> gains() const override;
+  void setGain(const std::string& name, double value) override;
 
  private:
   Params p_;
+  double Ts_ = 0.0;
   LtiBlock block_;
   mutable Vec rate_;  // K_d e_dot (buffer)
 };

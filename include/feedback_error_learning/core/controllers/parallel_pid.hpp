@@ -54,10 +54,15 @@ class ParallelPid : public FeedbackController {
   Vec state() const override;
   std::unique_ptr<FeedbackController> clone() const override { return std::make_unique<ParallelPid>(*this); }
   const Params& params() const { return p_; }
+  /// Kp, Ki, Kd (one channel) or Kp[i], Ki[i], Kd[i] per channel i; the states x_I, x_f are
+  /// kept, the derived gains (FOH integral shift, default back-calculation K_i/K_p) follow.
+  std::vector<TunableGain> gains() const override;
+  void setGain(const std::string& name, double value) override;
   /// The unsaturated output K_p e + x_I + (K_d/tau)(e - x_f).
   Vec unsaturated(const Vec& e) const;
 
  private:
+  void derive();  // the gains that follow from p_ (a_, g2f_, bf_, g2i_, kb_)
   Params p_;
   double Ts_;
   double a_ = 0.0;  // exp(-Ts/tau)

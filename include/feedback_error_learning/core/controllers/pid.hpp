@@ -64,6 +64,9 @@ class PidController : public FeedbackController {
     return std::make_unique<PidController>(*this);
   }
   const Params& params() const { return p_; }
+  /// Kp, Ki, Kd (finite; pole_placement_pid: the designed gains, retuned directly).
+  std::vector<TunableGain> gains() const override;
+  void setGain(const std::string& name, double value) override;
 
  private:
   double integral(double e) const;

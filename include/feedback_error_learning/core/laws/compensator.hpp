@@ -44,6 +44,7 @@ class Compensator {
   LearningLaw& active();
   const LearningLaw& active() const;
   LearningLaw& law(const std::string& id);
+  const LearningLaw& law(const std::string& id) const;
 
   void setLearningEnabled(bool on);
   bool learningEnabled() const { return learning_enabled_; }

@@ -18,7 +18,9 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "feedback_error_learning/core/tunable.hpp"
 #include "feedback_error_learning/core/types.hpp"
 
 namespace fel {
@@ -88,6 +90,14 @@ class LearningLaw {
   /// @throws Error naming the block when a name is unknown or a size does not fit; then nothing
   ///         is changed.
   virtual void setParameters(const std::map<std::string, Mat>& p);
+
+  /// The learning gains that may change while the law runs (fixed gain: alpha; variable /
+  /// forgetting: sigma, lambda; NN: eta, alpha = momentum, epsilon, n_epsilon), with their
+  /// current values and the ranges the law's validation accepts. The default has none.
+  virtual std::vector<TunableGain> gains() const { return {}; }
+  /// Sets one of gains() from the next update on. @throws Error(name, why) when the name is
+  /// unknown or the law's validation refuses the value; then nothing is changed.
+  virtual void setGain(const std::string& name, double value);
 
   virtual std::unique_ptr<LearningLaw> clone() const = 0;
 

@@ -32,11 +32,15 @@ namespace fel {
 /// A change applied exactly at step round(t / Ts).
 struct ScheduledEvent {
   double t = 0.0;
-  enum class Kind { kPlantParameter, kSwitchLaw, kLearningEnabled, kResetLaw } kind =
-      Kind::kPlantParameter;
-  std::string name;   ///< plant parameter name or law id
+  enum class Kind {
+    kPlantParameter, kSwitchLaw, kLearningEnabled, kResetLaw,
+    kLawParameter,        ///< a learning gain of law `law` (LearningLaw::setGain)
+    kControllerParameter  ///< a feedback gain (FeedbackController::setGain)
+  } kind = Kind::kPlantParameter;
+  std::string name;   ///< plant parameter name, law id, or the gain's name
   double value = 0.0; ///< parameter value; for kLearningEnabled 0/1
   bool reset = false; ///< kSwitchLaw: reset the new law
+  std::string law;    ///< kLawParameter: the law whose gain changes
 };
 
 /// All signals of one step.

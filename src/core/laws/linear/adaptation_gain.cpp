@@ -2,6 +2,7 @@
 #include "feedback_error_learning/core/laws/linear/adaptation_gain.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace fel {
 
@@ -21,19 +22,63 @@ GainType parseGainType(const std::string& s) {
   throw Error("gain", "unknown gain type '" + s + "' (expected fixed, variable or forgetting)");
 }
 
+namespace {
+// The ranges of the run-time gains, used by validate() and reported by gains().
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const GainRange kAlphaRange{0.0, kInf, true, false};
+const GainRange kSigmaRange{0.0, kInf, true, false};
+const GainRange kLambdaRange{0.0, kInf, false, false};
+}  // namespace
+
 void AdaptationGain::Params::validate() const {
   switch (type) {
     case GainType::kFixed:
-      requireKey(alpha > 0.0 && std::isfinite(alpha), "alpha", "must be > 0");
+      requireKey(kAlphaRange.contains(alpha), "alpha", "must be > 0");
       break;
     case GainType::kForgetting:
-      requireKey(lambda >= 0.0 && std::isfinite(lambda), "lambda", "must be >= 0 [1/s]");
+      requireKey(kLambdaRange.contains(lambda), "lambda", "must be >= 0 [1/s]");
       [[fallthrough]];
     case GainType::kVariable:
-      requireKey(sigma > 0.0 && std::isfinite(sigma), "sigma", "must be > 0");
+      requireKey(kSigmaRange.contains(sigma), "sigma", "must be > 0");
       requireKey(resync_steps >= 1, "resync_steps", "must be >= 1");
       break;
   }
+}
+
+std::vector<TunableGain> AdaptationGain::Params::gains() const {
+  switch (type) {
+    case GainType::kFixed:
+      return {{"alpha", alpha, kAlphaRange, "fixed learning rate alpha [1/(signal^2 s)]"}};
+    case GainType::kVariable:
+      return {{"sigma", sigma, kSigmaRange, "initial gain Z(0) = sigma I (acts from the next reset)"}};
+    case GainType::kForgetting:
+      return {{"sigma", sigma, kSigmaRange, "initial gain Z(0) = sigma I (acts from the next reset)"},
+              {"lambda", lambda, kLambdaRange, "forgetting rate lambda [1/s]"}};
+  }
+  return {};
+}
+
+void AdaptationGain::Params::setGain(const std::string& name, double value) {
+  Params p = *this;
+  bool known = false;
+  for (const auto& g : gains()) known = known || g.name == name;
+  if (!known) {
+    std::string list;
+    for (const auto& g : gains()) list += (list.empty() ? "" : ", ") + g.name;
+    throw Error(name, "the " + gainTypeName(type) + " gain has no run-time gain '" + name + "' (gains: " + list + ")");
+  }
+  if (name == "alpha") p.alpha = value;
+  if (name == "sigma") p.sigma = value;
+  if (name == "lambda") p.lambda = value;
+  p.validate();
+  *this = p;
+}
+
+void AdaptationGain::setParams(const Params& p) {
+  require(p.type == p_.type, "gain: the gain type is not changed at run time (" + gainTypeName(p_.type) +
+                                 " -> " + gainTypeName(p.type) + ")");
+  p.validate();
+  p_ = p;
 }
 
 AdaptationGain::AdaptationGain(Params p) : p_(p) { p_.validate(); }

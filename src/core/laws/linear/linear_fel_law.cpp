@@ -152,6 +152,12 @@ void LinearFelLaw::outputInto(const LawInput& in, LawOutput& o) const {
   gemv(theta_, regressorBuffer(in), o.u_ff);
 }
 
+void LinearFelLaw::setGain(const std::string& name, double value) {
+  AdaptationGain::Params g = gain_.params();
+  g.setGain(name, value);  // throws (naming the key) before anything changes
+  gain_.setParams(g);
+}
+
 LawStatus LinearFelLaw::status() const {
   LawStatus s = LearningLaw::status();
   s.gain_type = gainTypeName(gain_.type());

@@ -134,6 +134,32 @@ void NnCascadeLaw::setParameters(const std::map<std::string, Mat>& p) {
   p_.error_scale = escale;
 }
 
+std::vector<TunableGain> NnCascadeLaw::gains() const {
+  std::vector<TunableGain> g;
+  for (auto& x : nn1_.gains()) {
+    x.name = "nn1." + x.name;
+    g.push_back(x);
+  }
+  for (const auto& x : p_.learn2.gains("nn2.", false)) g.push_back(x);
+  return g;
+}
+
+void NnCascadeLaw::setGain(const std::string& name, double value) {
+  try {
+    if (name.rfind("nn1.", 0) == 0) {
+      nn1_.setGain(name.substr(4), value);
+      return;
+    }
+    if (name.rfind("nn2.", 0) == 0) {
+      p_.learn2.setGain(name.substr(4), value, false);
+      return;
+    }
+  } catch (const Error& e) {
+    throw Error(name, e.detail());
+  }
+  LearningLaw::setGain(name, value);
+}
+
 void NnCascadeLaw::loadTrained(const std::map<std::string, Mat>& p) {
   nn1_.loadTrained(p);
 }

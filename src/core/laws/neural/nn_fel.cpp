@@ -2,6 +2,7 @@
 #include "feedback_error_learning/core/laws/neural/nn_fel.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace fel {
 
@@ -9,11 +10,52 @@ namespace {
 Mat column(const Vec& v) { return Mat(v); }
 }  // namespace
 
+namespace {
+// The ranges of the run-time gains, used by validate() and reported by gains().
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const GainRange kEtaRange{0.0, kInf, false, false};
+const GainRange kMomentumRange{0.0, 1.0, false, true};
+const GainRange kEpsilonRange{-kInf, kInf, false, false};
+const GainRange kNEpsilonRange{1.0, 1e6, false, false, true};
+}  // namespace
+
 void NnLearningParams::validate() const {
-  require(eta >= 0.0 && std::isfinite(eta), "eta: must be >= 0 (learning rate)");
-  require(alpha >= 0.0 && alpha < 1.0, "alpha: must be in [0, 1) (momentum)");
-  require(std::isfinite(epsilon), "epsilon: must be finite (< 0 means: always learn)");
-  require(n_epsilon >= 1, "n_epsilon: must be >= 1");
+  require(kEtaRange.contains(eta), "eta: must be >= 0 (learning rate)");
+  require(kMomentumRange.contains(alpha), "alpha: must be in [0, 1) (momentum)");
+  require(kEpsilonRange.contains(epsilon), "epsilon: must be finite (< 0 means: always learn)");
+  require(kNEpsilonRange.contains(n_epsilon), "n_epsilon: must be >= 1");
+}
+
+std::vector<TunableGain> NnLearningParams::gains(const std::string& prefix, bool integrated) const {
+  std::vector<TunableGain> g = {{prefix + "eta", eta, kEtaRange, "learning rate eta"},
+                            {prefix + "alpha", alpha, kMomentumRange, "momentum (inertia coefficient) alpha"}};
+  if (integrated) {
+    g.push_back({prefix + "epsilon", epsilon, kEpsilonRange, "|e| threshold above which it learns [rad]; < 0: always"});
+    g.push_back({prefix + "n_epsilon", static_cast<double>(n_epsilon), kNEpsilonRange, "N_eps: updates per sample when |e| > epsilon"});
+  }
+  return g;
+}
+
+void NnLearningParams::setGain(const std::string& name, double value, bool integrated) {
+  NnLearningParams p = *this;
+  if (name == "eta") p.eta = value;
+  else if (name == "alpha") p.alpha = value;
+  else if (integrated && name == "epsilon") p.epsilon = value;
+  else if (integrated && name == "n_epsilon") {
+    if (!kNEpsilonRange.contains(value)) throw Error(name, "must be a whole number >= 1");
+    p.n_epsilon = static_cast<int>(value);
+  } else {
+    throw Error(name, std::string("no run-time gain '") + name + "' (gains: eta, alpha" +
+                          (integrated ? ", epsilon, n_epsilon)" : ")"));
+  }
+  try {
+    p.validate();
+  } catch (const Error& e) {  // "alpha: must be ..." -> keyed
+    const std::string w = e.what();
+    const auto c = w.find(": ");
+    throw Error(name, c == std::string::npos ? w : w.substr(c + 2));
+  }
+  *this = p;
 }
 
 void NnFelLaw::Params::validate() const {
@@ -113,6 +155,16 @@ void NnFelLaw::setParameters(const std::map<std::string, Mat>& p) {
   n.setBlocks(p);  // checks every size before changing anything
   net_ = n;
   p_.input_scale = scale;
+}
+
+std::vector<TunableGain> NnFelLaw::gains() const {
+  if (p_.mode == Mode::kOffline) return {};
+  return p_.learn.gains("", p_.mode == Mode::kIntegrated);
+}
+
+void NnFelLaw::setGain(const std::string& name, double value) {
+  if (p_.mode == Mode::kOffline) LearningLaw::setGain(name, value);
+  p_.learn.setGain(name, value, p_.mode == Mode::kIntegrated);
 }
 
 void NnFelLaw::loadTrained(const std::map<std::string, Mat>& p) {

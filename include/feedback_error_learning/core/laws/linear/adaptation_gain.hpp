@@ -17,7 +17,9 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
+#include "feedback_error_learning/core/tunable.hpp"
 #include "feedback_error_learning/core/types.hpp"
 
 namespace fel {
@@ -38,6 +40,11 @@ class AdaptationGain {
     int resync_steps = 1000;  ///< LDLT resync period of the rank-one update; 1 = solve every step
     /// @throws Error naming the key ("alpha", "sigma", "lambda", "resync_steps").
     void validate() const;
+    /// The run-time gains of this type with their ranges (those validate() checks): fixed:
+    /// alpha; variable: sigma; forgetting: sigma, lambda.
+    std::vector<TunableGain> gains() const;
+    /// Sets one of gains(). @throws Error(name, why) (unknown, or refused by validate()).
+    void setGain(const std::string& name, double value);
   };
 
   AdaptationGain() = default;
@@ -45,6 +52,10 @@ class AdaptationGain {
   explicit AdaptationGain(Params p);
 
   const Params& params() const { return p_; }
+  /// Changes alpha / sigma / lambda from the next update on (sigma: Z(0) = sigma I, so it
+  /// acts from the next reset). @throws Error (and changes nothing) when p is invalid or of
+  /// another gain type.
+  void setParams(const Params& p);
   GainType type() const { return p_.type; }
   /// True for the variable and forgetting gains (they keep A and B).
   bool hasInformation() const { return p_.type != GainType::kFixed; }

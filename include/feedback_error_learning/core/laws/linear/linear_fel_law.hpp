@@ -76,7 +76,12 @@ class LinearFelLaw : public LearningLaw {
   /// "theta" (always); "A", "B" (information matrix, variable / forgetting gain).
   std::map<std::string, Mat> parameters() const override;
   void setParameters(const std::map<std::string, Mat>& p) override;
+  /// The adaptation gain's run-time gains (fixed: alpha; variable: sigma; forgetting: sigma,
+  /// lambda), see AdaptationGain::Params::gains().
+  std::vector<TunableGain> gains() const override { return gain_.params().gains(); }
+  void setGain(const std::string& name, double value) override;
 
+  /// The configured parameters (p.gain as configured; the current gains: gains()).
   const LinearFelParams& params() const { return p_; }
   GainType gainType() const { return gain_.type(); }
   int nu() const { return nu_; }

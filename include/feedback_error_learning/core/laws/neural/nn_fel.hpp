@@ -45,6 +45,11 @@ struct NnLearningParams {
   double epsilon = 1e-4 * 3.14159265358979323846 / 180.0;
   int n_epsilon = 10;    ///< N_eps: updates per sample when |e| > epsilon
   void validate() const;
+  /// Run-time gains: eta, alpha (momentum) and, with `integrated`, epsilon, n_epsilon; each
+  /// name prefixed by `prefix` (nn_cascade: "nn1.", "nn2.").
+  std::vector<TunableGain> gains(const std::string& prefix, bool integrated) const;
+  /// Sets the gain `name` (without the prefix). @throws Error(name, why); nothing changes then.
+  void setGain(const std::string& name, double value, bool integrated);
 };
 
 /// nn_online / nn_offline / nn_integrated.
@@ -71,6 +76,10 @@ class NnFelLaw : public LearningLaw {
   LawStatus status() const override;
   std::map<std::string, Mat> parameters() const override;
   void setParameters(const std::map<std::string, Mat>& p) override;
+  /// nn_online: eta, alpha (momentum); nn_integrated: also epsilon [rad], n_epsilon;
+  /// nn_offline: none (it never learns).
+  std::vector<TunableGain> gains() const override;
+  void setGain(const std::string& name, double value) override;
   std::unique_ptr<LearningLaw> clone() const override { return std::make_unique<NnFelLaw>(*this); }
 
   /// Loads trained weights as the new initial weights (what reset() returns to); in the
