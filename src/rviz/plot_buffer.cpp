@@ -30,8 +30,9 @@ void PlotSeries::setMaxPoints(std::size_t max_points) {
 bool PlotSeries::add(double t, double v) {
   if (!std::isfinite(t)) return false;
   if (!points_.empty() && t < points_.back().first) points_.clear();  // a new run
+  // One sample per bin of window / max_points (the first that falls into it): no drift.
   const double spacing = window_ / static_cast<double>(max_points_);
-  if (!points_.empty() && t - points_.back().first < spacing) return false;
+  if (!points_.empty() && std::floor(t / spacing) == std::floor(points_.back().first / spacing)) return false;
   points_.emplace_back(t, v);
   const double t0 = t - window_;
   while (!points_.empty() && points_.front().first < t0) points_.pop_front();

@@ -27,7 +27,7 @@ compensator:
   law: pit_fel
   laws:
     pit_fel: {alpha: 3.0, f: [1]}
-    pit_fel_improved: {gain: forgetting, sigma: 1.0e3, lambda: 0.1, ell: [1, 2, 1]}
+    pit_fel_improved: {gain: forgetting, sigma: 1.0e3, lambda: 0.1, f: [1]}
 )";
 
 YAML::Node base() { return YAML::Load(kBase); }

@@ -2,8 +2,8 @@
 /// @file plot_buffer.hpp
 /// The data of one curve of the rviz plot display (fel_rviz/Plot): (t, value) samples over a
 /// sliding window of sim time, thinned on the way in so that a 1 kHz loop topic keeps at most
-/// about `max_points` samples per window (a sample is kept when it lies at least
-/// window / max_points after the last kept one). No Qt, no ROS: unit-tested.
+/// about `max_points` samples per window (the first sample of each bin of window / max_points
+/// seconds is kept). No Qt, no ROS: unit-tested.
 #pragma once
 
 #include <cstddef>
