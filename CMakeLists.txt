@@ -26,7 +26,8 @@ find_package(Threads REQUIRED)
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp rosbag std_msgs std_srvs rosgraph_msgs diagnostic_msgs diagnostic_updater
-  nodelet pluginlib topic_tools message_generation)
+  nodelet pluginlib topic_tools message_generation
+  tf2_ros geometry_msgs sensor_msgs visualization_msgs dynamic_reconfigure)
 
 # ---------------------------------------------------------------------------------------------
 # Messages and services
@@ -42,6 +43,7 @@ catkin_package(
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_config ${PROJECT_NAME}_ros
   CATKIN_DEPENDS roscpp rosbag std_msgs std_srvs rosgraph_msgs diagnostic_msgs
                  diagnostic_updater nodelet pluginlib topic_tools message_runtime
+                 tf2_ros geometry_msgs sensor_msgs visualization_msgs dynamic_reconfigure
   DEPENDS EIGEN3)
 
 # ---------------------------------------------------------------------------------------------
@@ -122,6 +124,35 @@ if(FEL_ROS_SRC)
 endif()
 
 # ---------------------------------------------------------------------------------------------
+# 4b. The rviz plugin (display feedback_error_learning/Plot, panel feedback_error_learning/Control;
+#     plugin_description.xml). Its logic (plot buffers, field paths, the panel's requests) is a
+#     library without Qt or ROS, always built and unit-tested; the plugin itself only where
+#     librviz-dev (and Qt 5) are installed.
+# ---------------------------------------------------------------------------------------------
+file(GLOB FEL_RVIZ_LOGIC_SRC CONFIGURE_DEPENDS src/rviz/*.cpp)
+add_library(${PROJECT_NAME}_rviz_logic SHARED ${FEL_RVIZ_LOGIC_SRC})
+target_include_directories(${PROJECT_NAME}_rviz_logic PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_compile_options(${PROJECT_NAME}_rviz_logic PRIVATE ${FEL_WARNINGS})
+find_package(rviz QUIET)
+find_package(Qt5 QUIET COMPONENTS Widgets)
+if(rviz_FOUND AND Qt5Widgets_FOUND AND TARGET ${PROJECT_NAME}_ros)
+  file(GLOB FEL_RVIZ_PLUGIN_SRC CONFIGURE_DEPENDS src/rviz/plugin/*.cpp)
+  file(GLOB FEL_RVIZ_PLUGIN_HDR CONFIGURE_DEPENDS include/${PROJECT_NAME}/rviz/plugin/*.hpp)
+  add_library(${PROJECT_NAME}_rviz_plugin SHARED ${FEL_RVIZ_PLUGIN_SRC} ${FEL_RVIZ_PLUGIN_HDR})
+  set_target_properties(${PROJECT_NAME}_rviz_plugin PROPERTIES AUTOMOC ON)
+  target_include_directories(${PROJECT_NAME}_rviz_plugin SYSTEM PRIVATE ${rviz_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${PROJECT_NAME}_rviz_plugin PRIVATE ${PROJECT_NAME}_rviz_logic ${rviz_LIBRARIES}
+    ${catkin_LIBRARIES} Qt5::Widgets)
+  add_dependencies(${PROJECT_NAME}_rviz_plugin ${${PROJECT_NAME}_EXPORTED_TARGETS})
+  # rviz's and Ogre's headers warn under -Wpedantic; our own code is still -Wall -Wextra -Werror.
+  target_compile_options(${PROJECT_NAME}_rviz_plugin PRIVATE -Wall -Wextra -Werror)
+  message(STATUS "feedback_error_learning: building the rviz plugin (rviz ${rviz_VERSION})")
+else()
+  message(STATUS "feedback_error_learning: rviz (librviz-dev) or Qt 5 not found: no rviz plugin")
+endif()
+
+# ---------------------------------------------------------------------------------------------
 # 5. Benchmarks (not tests: they print ratios against a baseline measured in the same run)
 # ---------------------------------------------------------------------------------------------
 file(GLOB FEL_BENCH_SRC CONFIGURE_DEPENDS bench/*.cpp)
@@ -141,7 +172,7 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_config fel_sim
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY launch config data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+install(DIRECTORY launch config data urdf rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
   OPTIONAL)
 
 # ---------------------------------------------------------------------------------------------
@@ -154,7 +185,7 @@ if(CATKIN_ENABLE_TESTING)
   if(FEL_UNIT_SRC)
     catkin_add_gtest(fel_unit_tests ${FEL_UNIT_SRC})
     # Unit tests see only the core and the config layer: no ROS.
-    target_link_libraries(fel_unit_tests ${PROJECT_NAME}_config gtest_main)
+    target_link_libraries(fel_unit_tests ${PROJECT_NAME}_config ${PROJECT_NAME}_rviz_logic gtest_main)
     target_compile_definitions(fel_unit_tests PRIVATE ${FEL_TEST_DEFS})
     add_dependencies(fel_unit_tests fel_sim)
   endif()

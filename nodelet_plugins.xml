@@ -14,4 +14,7 @@
   <class name="feedback_error_learning/RecorderNodelet" type="fel::graph::RecorderNodelet" base_class_type="nodelet::Nodelet">
     <description>Trace / summary writer and bag recorder (rosbag C++ API).</description>
   </class>
+  <class name="feedback_error_learning/VisualizerNodelet" type="fel::graph::VisualizerNodelet" base_class_type="nodelet::Nodelet">
+    <description>tf2 frames, joint states and markers of the plant for rviz (not part of the lockstep loop).</description>
+  </class>
 </library>

@@ -22,6 +22,11 @@
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>topic_tools</depend>
+  <depend>tf2_ros</depend>
+  <depend>geometry_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <depend>dynamic_reconfigure</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <depend>nlohmann-json-dev</depend>
@@ -31,6 +36,10 @@
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rviz</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <build_depend>rviz</build_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
@@ -38,5 +47,6 @@
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+    <rviz plugin="${prefix}/plugin_description.xml"/>
   </export>
 </package>

@@ -16,7 +16,9 @@
   <arg name="horizon" default="" doc="override simulation.horizon [s]"/>
   <arg name="exit_when_done" default="true" doc="the recorder ends the launch once trace, summary and bag are written"/>
   <arg name="clock" default="/clock" doc="topic the plant publishes sim time on (side by side: one experiment keeps /clock)"/>
-  <arg name="rviz" default="false" doc="start rviz"/>
+  <arg name="rviz" default="false" doc="start rviz with the configuration of the experiment's plant (rviz/PLANT.rviz, via scripts/fel_rviz.py)"/>
+  <arg name="viz" default="$(arg rviz)" doc="start the visualizer (tf2 frames, joint states, markers) and robot_state_publisher; on with rviz:=true"/>
+  <arg name="viz_origin" default="[0.0, 0.0, 0.0]" doc="the experiment's frame NS/world in world [m] (side by side: different origins)"/>
   <arg name="output" default="screen"/>
 
   <!-- Every node stamps with t_k = k Ts, published by the plant on /clock. -->
@@ -47,6 +49,22 @@
             required="$(arg exit_when_done)"/>
     </group>
 
+    <!-- Visualisation (not in graph/nodes: it never takes part in the lockstep handshake). -->
+    <group if="$(arg viz)">
+      <param name="robot_description" command="$(find feedback_error_learning)/scripts/fel_urdf.py $(arg config) --prefix $(arg ns)"/>
+      <!-- Every joint state the visualizer sends (it already thins them to visualizer.rate). -->
+      <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher" output="log">
+        <param name="publish_frequency" value="1000.0"/>
+        <param name="ignore_timestamp" value="true"/>
+      </node>
+      <node unless="$(arg nodelets)" name="visualizer" pkg="feedback_error_learning" type="visualizer_node" output="$(arg output)">
+        <rosparam param="origin" subst_value="true">$(arg viz_origin)</rosparam>
+      </node>
+      <node if="$(arg nodelets)" name="visualizer" pkg="nodelet" type="nodelet" args="load feedback_error_learning/VisualizerNodelet manager" output="$(arg output)">
+        <rosparam param="origin" subst_value="true">$(arg viz_origin)</rosparam>
+      </node>
+    </group>
+
     <group if="$(arg nodelets)">
       <node name="manager" pkg="nodelet" type="nodelet" args="manager" output="$(arg output)" required="true"/>
       <node name="plant" pkg="nodelet" type="nodelet" args="load feedback_error_learning/PlantNodelet manager" output="$(arg output)"/>
@@ -57,5 +75,5 @@
     </group>
   </group>
 
-  <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz" args="-d $(find feedback_error_learning)/launch/fel.rviz"/>
+  <node if="$(arg rviz)" name="rviz_$(arg ns)" pkg="feedback_error_learning" type="fel_rviz.py" args="$(arg ns)" output="log"/>
 </launch>

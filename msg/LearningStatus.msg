@@ -11,3 +11,6 @@ float64[] theta              # learned parameters
 float64 e_rms                # RMS of e over the status window [output unit]
 float64 u_fb_rms             # RMS of u_fb over the status window [input unit]
 float64 epsilon_norm         # |learning error| at the last update (law-specific)
+float64 theta_norm           # Frobenius norm of theta (the |Theta| of the theses' figures)
+string[] gain_names          # the active law's run-time gains (alpha, sigma, lambda, eta, ...)
+float64[] gains              # their values in force at this step (live tuning: dynamic_reconfigure)

@@ -14,6 +14,12 @@ PKGS=(
   python3-rosmsg rosbash python3-catkin-pkg
   python3-rospy python3-roslib python3-rosunit python3-diagnostic-msgs python3-rosgraph-msgs python3-std-srvs python3-std-msgs
   python3-numpy python3-scipy python3-matplotlib python3-yaml
+  # visualisation and live tuning (issue #17): tf2, robot_state_publisher + URDFs, markers, the
+  # rviz plugin, dynamic_reconfigure; rviz under Xvfb with Mesa's software OpenGL, screenshots
+  libgeometry-msgs-dev libsensor-msgs-dev libvisualization-msgs-dev liburdf-dev
+  python3-tf2-ros python3-geometry-msgs python3-sensor-msgs python3-visualization-msgs
+  ros-robot-state-publisher rviz librviz-dev python3-dynamic-reconfigure
+  xvfb x11-apps imagemagick libgl1-mesa-dri
 )
 
 missing=()

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The five adapters as nodelets: onInit() builds the same adapter as the node's main(). A bad
+// The adapters as nodelets: onInit() builds the same adapter as the node's main(). A bad
 // parameter throws from onInit(); the nodelet loader then logs "Failed to initialize nodelet"
 // with our message (naming the parameter) and the load fails.
 #include <nodelet/nodelet.h>
@@ -12,6 +12,7 @@
 #include "feedback_error_learning/ros/plant_node.hpp"
 #include "feedback_error_learning/ros/recorder_node.hpp"
 #include "feedback_error_learning/ros/reference_node.hpp"
+#include "feedback_error_learning/ros/visualizer_node.hpp"
 
 namespace fel {
 namespace graph {
@@ -36,6 +37,7 @@ class ReferenceNodelet : public AdapterNodelet<ReferenceNode> {};
 class FeedbackControllerNodelet : public AdapterNodelet<FeedbackControllerNode> {};
 class CompensatorNodelet : public AdapterNodelet<CompensatorNode> {};
 class RecorderNodelet : public AdapterNodelet<RecorderNode> {};
+class VisualizerNodelet : public AdapterNodelet<VisualizerNode> {};
 
 }  // namespace graph
 }  // namespace fel
@@ -45,3 +47,4 @@ PLUGINLIB_EXPORT_CLASS(fel::graph::ReferenceNodelet, nodelet::Nodelet)
 PLUGINLIB_EXPORT_CLASS(fel::graph::FeedbackControllerNodelet, nodelet::Nodelet)
 PLUGINLIB_EXPORT_CLASS(fel::graph::CompensatorNodelet, nodelet::Nodelet)
 PLUGINLIB_EXPORT_CLASS(fel::graph::RecorderNodelet, nodelet::Nodelet)
+PLUGINLIB_EXPORT_CLASS(fel::graph::VisualizerNodelet, nodelet::Nodelet)

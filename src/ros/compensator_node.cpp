@@ -3,9 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "feedback_error_learning/FeedforwardCommand.h"
 #include "feedback_error_learning/LearningStatus.h"
+#include "feedback_error_learning/LiveEvent.h"
 #include "feedback_error_learning/config/experiment.hpp"
 #include "feedback_error_learning/config/io/files.hpp"
 #include "feedback_error_learning/config/io/parameter_file.hpp"
@@ -48,6 +50,7 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
       "feedforward", 0, gate_.track("compensator/feedforward", nh_.getNamespace(), opt_.nodes),
       ros::SubscriberStatusCallback());
   status_pub_ = pnh_.advertise<msg::LearningStatus>("status", 1, true);
+  events_pub_ = pnh_.advertise<msg::LiveEvent>("events", 100, true);
   const auto hints = ros::TransportHints().tcpNoDelay();
   ref_sub_ = nh_.subscribe("reference/output", 0, &CompensatorNode::onReference, this, hints);
   fb_sub_ = nh_.subscribe("feedback_controller/command", 0, &CompensatorNode::onFeedback, this, hints);
@@ -59,6 +62,11 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
   services_.push_back(srv_nh.advertiseService("reset", &CompensatorNode::onReset, this));
   services_.push_back(srv_nh.advertiseService("save_parameters", &CompensatorNode::onSave, this));
   services_.push_back(srv_nh.advertiseService("load_parameters", &CompensatorNode::onLoad, this));
+  ros::NodeHandle tune_nh(pnh_, "learning");
+  tune_nh.setCallbackQueue(&srv_queue_);
+  tuning_ = std::make_unique<ReconfigureServer>(tune_nh, [this](const std::map<std::string, double>& c) { return onTune(c); });
+  tuned_law_ = comp_.activeId();
+  tuning_->publish(tuningParams(), "law " + tuned_law_);
   srv_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &srv_queue_);
   srv_spinner_->start();
 
@@ -102,7 +110,9 @@ bool CompensatorNode::computeStep(bool publish) {
          std::llround(sim_.events[next_event_].t / sim_.Ts) <= static_cast<long long>(k)) {
     const ScheduledEvent& e = sim_.events[next_event_++];
     switch (e.kind) {  // Simulation::applyEvent's semantics
-      case ScheduledEvent::Kind::kPlantParameter: continue;
+      case ScheduledEvent::Kind::kPlantParameter:
+      case ScheduledEvent::Kind::kControllerParameter: continue;
+      case ScheduledEvent::Kind::kLawParameter: comp_.law(e.law).setGain(e.name, e.value); break;
       case ScheduledEvent::Kind::kSwitchLaw: comp_.requestLaw(e.name, e.reset); break;
       case ScheduledEvent::Kind::kLearningEnabled: comp_.setLearningEnabled(e.value != 0.0); break;
       case ScheduledEvent::Kind::kResetLaw: comp_.law(e.name).reset(); break;
@@ -111,6 +121,8 @@ bool CompensatorNode::computeStep(bool publish) {
   }
   for (auto& f : pending_) f();
   pending_.clear();
+  pending_gains_.clear();
+  pending_enabled_ = -1;
   ReferenceSample s;
   s.r = toVec(ri->second->r);
   s.r_dot = toVec(ri->second->r_dot);
@@ -118,6 +130,10 @@ bool CompensatorNode::computeStep(bool publish) {
   const double t = static_cast<double>(k) * sim_.Ts;
   in_ = comp_.input(t, s);
   out_ = comp_.output(in_);  // applies a queued law switch first
+  if (comp_.activeId() != tuned_law_) {  // the tuning server now describes the new law's gains
+    tuned_law_ = comp_.activeId();
+    tuning_->publish(tuningParams(), "law " + tuned_law_ + " from step " + std::to_string(k));
+  }
   if (publish) {
     msg::FeedforwardCommandPtr m(new msg::FeedforwardCommand);
     m->header.stamp = stampOf(k, sim_.Ts);
@@ -163,6 +179,11 @@ void CompensatorNode::publishStatus() {
   m->e_rms = window_ ? std::sqrt(e2_ / static_cast<double>(window_)) : 0.0;
   m->u_fb_rms = window_ ? std::sqrt(ufb2_ / static_cast<double>(window_)) : 0.0;
   m->epsilon_norm = s.epsilon_norm;
+  m->theta_norm = s.theta.size() ? s.theta.norm() : 0.0;
+  for (const auto& g : comp_.active().gains()) {
+    m->gain_names.push_back(g.name);
+    m->gains.push_back(g.value);
+  }
   status_pub_.publish(m);
   e2_ = ufb2_ = 0.0;
   window_ = 0;
@@ -248,6 +269,9 @@ bool CompensatorNode::onSetLaw(msg::SetLearningLaw::Request& req, msg::SetLearni
     return true;
   }
   comp_.requestLaw(req.law, req.reset);  // applied by the next output(): between two steps
+  const std::string law = req.law;
+  const bool reset = req.reset;
+  pending_.push_back([this, law, reset] { publishEvent("law", law, "", 0.0, reset, "set_learning_law"); });
   res.success = true;
   res.active_law = req.law;
   res.message = "law " + req.law + (req.reset ? " (reset)" : "") + " from step " + std::to_string(next_);
@@ -258,7 +282,11 @@ bool CompensatorNode::onSetLaw(msg::SetLearningLaw::Request& req, msg::SetLearni
 bool CompensatorNode::onSetEnabled(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
   std::lock_guard<std::mutex> lock(m_);
   const bool on = req.data;
-  pending_.push_back([this, on] { comp_.setLearningEnabled(on); });
+  pending_.push_back([this, on] {
+    comp_.setLearningEnabled(on);
+    publishEvent("learning_enabled", "", "", on ? 1.0 : 0.0, false, "set_learning_enabled");
+  });
+  pending_enabled_ = on ? 1 : 0;
   res.success = true;
   res.message = std::string("learning ") + (on ? "enabled" : "frozen") + " from step " + std::to_string(next_);
   return true;
@@ -267,7 +295,10 @@ bool CompensatorNode::onSetEnabled(std_srvs::SetBool::Request& req, std_srvs::Se
 bool CompensatorNode::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
   std::lock_guard<std::mutex> lock(m_);
   const std::string id = comp_.activeId();
-  pending_.push_back([this, id] { comp_.law(id).reset(); });
+  pending_.push_back([this, id] {
+    comp_.law(id).reset();
+    publishEvent("reset_law", id, "", 0.0, false, "reset");
+  });
   res.success = true;
   res.message = "law " + id + " reset to its initial parameters at step " + std::to_string(next_);
   return true;
@@ -313,7 +344,11 @@ bool CompensatorNode::onLoad(msg::LoadParameters::Request& req, msg::LoadParamet
       return true;
     }
     comp_.law(law).clone()->setParameters(blocks);  // validate on a copy: sizes, names
-    pending_.push_back([this, law, blocks] { comp_.law(law).setParameters(blocks); });
+    const std::string file = res.path;
+    pending_.push_back([this, law, blocks, file] {
+      comp_.law(law).setParameters(blocks);
+      publishEvent("load_parameters", law, file, 0.0, false, "load_parameters");
+    });
     res.message = "loaded " + std::to_string(blocks.size()) + " block(s) into law " + law + " from step " +
                   std::to_string(next_);
   } catch (const std::exception& e) {
@@ -322,6 +357,101 @@ bool CompensatorNode::onLoad(msg::LoadParameters::Request& req, msg::LoadParamet
   }
   res.success = true;
   return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Live tuning (dynamic_reconfigure ~learning) and the record of every run-time change.
+// ---------------------------------------------------------------------------------------------
+std::vector<ReconfigureServer::Param> CompensatorNode::tuningParams() const {
+  std::vector<ReconfigureServer::Param> ps;
+  for (const auto& g : comp_.active().gains()) {
+    ReconfigureServer::Param p = ReconfigureServer::Param::gain(g);
+    for (const auto& pg : pending_gains_)
+      if (pg.law == comp_.activeId() && pg.name == g.name) p.value = pg.value;
+    ps.push_back(p);
+  }
+  ReconfigureServer::Param on;
+  on.name = "learning_enabled";
+  on.type = ReconfigureServer::Param::Type::kBool;
+  on.value = pending_enabled_ >= 0 ? pending_enabled_ : (comp_.learningEnabled() ? 1.0 : 0.0);
+  on.description = "learn (true) or use what was learned (false)";
+  ps.push_back(on);
+  return ps;
+}
+
+std::pair<std::string, std::vector<ReconfigureServer::Param>> CompensatorNode::onTune(
+    const std::map<std::string, double>& changes) {
+  std::lock_guard<std::mutex> lock(m_);
+  std::string status;
+  auto say = [&status](const std::string& s) { status += (status.empty() ? "" : "; ") + s; };
+  const std::string law = comp_.activeId();
+  const std::string from = " from step " + std::to_string(next_);
+  if (next_ >= n_) {
+    say("refused: the run has finished (step " + std::to_string(next_) + ")");
+    return {status, tuningParams()};
+  }
+  // Validate on a copy of the law with the changes already accepted for this step.
+  auto probe = comp_.law(law).clone();
+  for (const auto& pg : pending_gains_)
+    if (pg.law == law) probe->setGain(pg.name, pg.value);
+  for (const auto& kv : changes) {
+    const std::string& name = kv.first;
+    const double v = kv.second;
+    if (name == "status") continue;
+    if (name == "learning_enabled") {
+      const bool on = v != 0.0;
+      const bool now = pending_enabled_ >= 0 ? pending_enabled_ != 0 : comp_.learningEnabled();
+      if (on == now) continue;
+      pending_.push_back([this, on] {
+        comp_.setLearningEnabled(on);
+        publishEvent("learning_enabled", "", "", on ? 1.0 : 0.0, false, "dynamic_reconfigure");
+      });
+      pending_enabled_ = on ? 1 : 0;
+      say(std::string("learning ") + (on ? "on" : "frozen") + from);
+      continue;
+    }
+    double current = std::nan("");
+    for (const auto& g : probe->gains())
+      if (g.name == name) current = g.value;
+    if (current == v) continue;  // unchanged: nothing to apply or record
+    try {
+      probe->setGain(name, v);
+    } catch (const std::exception& e) {
+      say("refused " + name + " = " + std::to_string(v) + ": " + e.what());
+      ROS_WARN("%s: learning: refused %s = %g: %s", pnh_.getNamespace().c_str(), name.c_str(), v, e.what());
+      continue;
+    }
+    pending_gains_.push_back({law, name, v});
+    pending_.push_back([this, law, name, v] {
+      comp_.law(law).setGain(name, v);
+      publishEvent("law_parameter", law, name, v, false, "dynamic_reconfigure");
+    });
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    say(law + "." + name + " = " + buf + from);
+  }
+  if (status.empty()) status = "no change";
+  ROS_INFO("%s: learning: %s", pnh_.getNamespace().c_str(), status.c_str());
+  return {status, tuningParams()};
+}
+
+void CompensatorNode::publishEvent(const std::string& kind, const std::string& law, const std::string& name,
+                                   double value, bool reset, const std::string& source) {
+  msg::LiveEventPtr e(new msg::LiveEvent);
+  e->header.stamp = stampOf(next_, sim_.Ts);
+  e->step = next_;
+  e->kind = kind;
+  e->law = law;
+  e->name = name;
+  e->value = value;
+  e->reset = reset;
+  e->source = source;
+  events_pub_.publish(e);
+  if (kind == "law_parameter" || kind == "learning_enabled")
+    tuning_->publish(tuningParams(), kind == "law_parameter" ? law + "." + name + " in force from step " +
+                                                                   std::to_string(next_)
+                                                             : std::string("learning ") + (value != 0.0 ? "on" : "frozen") +
+                                                                   " from step " + std::to_string(next_));
 }
 
 }  // namespace graph

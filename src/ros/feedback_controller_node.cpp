@@ -1,7 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/ros/feedback_controller_node.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
 #include "feedback_error_learning/FeedbackCommand.h"
+#include "feedback_error_learning/LiveEvent.h"
 #include "feedback_error_learning/config/experiment.hpp"
 #include "feedback_error_learning/ros/conversions.hpp"
 #include "feedback_error_learning/ros/param_bridge.hpp"
@@ -21,6 +26,9 @@ FeedbackControllerNode::FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHand
   const auto plant = config::makePlant(r["plant"]);
   inputs_ = plant->numInputs();
   controller_ = config::makeControllerFor(r["feedback_controller"], sim_.Ts, *plant);
+  config::checkEvents(r["simulation"], sim_, *plant, nullptr, controller_.get());
+  std::stable_sort(sim_.events.begin(), sim_.events.end(),
+                   [](const ScheduledEvent& a, const ScheduledEvent& b) { return a.t < b.t; });
 
   pub_ = pnh_.advertise<msg::FeedbackCommand>(
       "command", 0, gate_.track("feedback_controller/command", nh_.getNamespace(), opt_.nodes),
@@ -45,12 +53,91 @@ FeedbackControllerNode::FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHand
     st.add("late feedforward (realtime)", ff_late_);
     st.add("FB-only steps (realtime)", fallback_steps_);
   });
+  events_pub_ = pnh_.advertise<msg::LiveEvent>("events", 100, true);
+  ros::NodeHandle tune_nh(pnh_, "gains");
+  tune_nh.setCallbackQueue(&srv_queue_);
+  tuning_ = std::make_unique<ReconfigureServer>(tune_nh, [this](const std::map<std::string, double>& c) { return onTune(c); });
+  tuning_->publish(tuningParams(), controller_->gains().empty()
+                                       ? "controller " + controller_->type() + " has no run-time gains"
+                                       : "controller " + controller_->type());
+  srv_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &srv_queue_);
+  srv_spinner_->start();
   announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
   timer_ = nh_.createWallTimer(ros::WallDuration(0.05), &FeedbackControllerNode::onTimer, this);
 }
 
+FeedbackControllerNode::~FeedbackControllerNode() {
+  if (srv_spinner_) srv_spinner_->stop();
+}
+
+std::vector<ReconfigureServer::Param> FeedbackControllerNode::tuningParams() const {
+  std::vector<ReconfigureServer::Param> ps;
+  for (const auto& g : controller_->gains()) {
+    ReconfigureServer::Param p = ReconfigureServer::Param::gain(g);
+    for (const auto& pg : pending_)
+      if (pg.first == g.name) p.value = pg.second;
+    ps.push_back(p);
+  }
+  return ps;
+}
+
+std::pair<std::string, std::vector<ReconfigureServer::Param>> FeedbackControllerNode::onTune(
+    const std::map<std::string, double>& changes) {
+  std::lock_guard<std::mutex> lock(m_);
+  std::string status;
+  auto say = [&status](const std::string& s) { status += (status.empty() ? "" : "; ") + s; };
+  auto probe = controller_->clone();
+  for (const auto& pg : pending_) probe->setGain(pg.first, pg.second);
+  for (const auto& kv : changes) {
+    if (kv.first == "status") continue;
+    double current = std::nan("");
+    for (const auto& g : probe->gains())
+      if (g.name == kv.first) current = g.value;
+    if (current == kv.second) continue;
+    try {
+      probe->setGain(kv.first, kv.second);
+    } catch (const std::exception& e) {
+      say("refused " + kv.first + " = " + std::to_string(kv.second) + ": " + e.what());
+      ROS_WARN("%s: gains: refused %s = %g: %s", pnh_.getNamespace().c_str(), kv.first.c_str(), kv.second, e.what());
+      continue;
+    }
+    pending_.emplace_back(kv.first, kv.second);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", kv.second);
+    say(kv.first + " = " + buf + " from step " + std::to_string(next_));
+  }
+  if (status.empty()) status = "no change";
+  ROS_INFO("%s: gains: %s", pnh_.getNamespace().c_str(), status.c_str());
+  return {status, tuningParams()};
+}
+
 void FeedbackControllerNode::compute(const msg::PlantOutput& ym, const Vec& fb_reference, const Vec& fb_reference_dot,
                              const Vec& u_ff, unsigned long long ff_step, bool fallback) {
+  // engine step 0: the controller_parameter events of this step (the others are the plant's
+  // and the compensator's).
+  while (next_event_ < sim_.events.size() &&
+         std::llround(sim_.events[next_event_].t / sim_.Ts) <= static_cast<long long>(ym.step)) {
+    const ScheduledEvent& e = sim_.events[next_event_++];
+    if (e.kind != ScheduledEvent::Kind::kControllerParameter) continue;
+    controller_->setGain(e.name, e.value);
+    ROS_INFO("%s: step %llu: event %s = %g", pnh_.getNamespace().c_str(),
+             static_cast<unsigned long long>(ym.step), e.name.c_str(), e.value);
+  }
+  if (!pending_.empty()) {  // live tuning, after the scheduled events (as a service request)
+    for (const auto& pg : pending_) {
+      controller_->setGain(pg.first, pg.second);
+      msg::LiveEventPtr ev(new msg::LiveEvent);
+      ev->header.stamp = stampOf(ym.step, sim_.Ts);
+      ev->step = ym.step;
+      ev->kind = "controller_parameter";
+      ev->name = pg.first;
+      ev->value = pg.second;
+      ev->source = "dynamic_reconfigure";
+      events_pub_.publish(ev);
+    }
+    pending_.clear();
+    tuning_->publish(tuningParams(), "in force from step " + std::to_string(ym.step));
+  }
   const Vec y = toVec(ym.y), y_dot = toVec(ym.y_dot);
   ControllerInput ci;
   ci.e = fb_reference - y;
@@ -88,6 +175,7 @@ void FeedbackControllerNode::process() {
 }
 
 void FeedbackControllerNode::onPlant(const msg::PlantOutput::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(m_);
   if (opt_.lockstep()) {
     ys_[m->step] = m;
     process();
@@ -118,6 +206,7 @@ void FeedbackControllerNode::onPlant(const msg::PlantOutput::ConstPtr& m) {
 }
 
 void FeedbackControllerNode::onFeedforward(const msg::FeedforwardCommand::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(m_);
   if (opt_.lockstep()) {
     ffs_[m->step] = m;
     process();
@@ -130,6 +219,7 @@ void FeedbackControllerNode::onReference(const msg::Reference::ConstPtr& m) { re
 
 void FeedbackControllerNode::onTimer(const ros::WallTimerEvent&) {
   if (!started_ && gate_.open()) {
+    std::lock_guard<std::mutex> lock(m_);
     started_ = true;
     process();
   }

@@ -14,7 +14,7 @@ namespace fel {
 namespace graph {
 
 const char* const kSections[] = {"simulation", "plant", "reference", "feedback_controller",
-                                 "compensator", "recorder", "description", "thesis", "claim",
+                                 "compensator", "recorder", "visualizer", "description", "thesis", "claim",
                                  nullptr};
 
 namespace {

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "feedback_error_learning/LiveEvent.h"
 #include "feedback_error_learning/LoopStatus.h"
 #include "feedback_error_learning/PlantOutput.h"
 #include "feedback_error_learning/config/experiment.hpp"
@@ -38,6 +39,7 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
       "output", 0, gate_.track("plant/output", nh_.getNamespace(), opt_.nodes), ros::SubscriberStatusCallback());
   clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
   status_pub_ = pnh_.advertise<msg::LoopStatus>("loop_status", 1, true);
+  events_pub_ = pnh_.advertise<msg::LiveEvent>("events", 100, true);
   cmd_sub_ = nh_.subscribe("feedback_controller/command", 0, &PlantNode::onCommand, this,
                            ros::TransportHints().tcpNoDelay());
   ros::NodeHandle srv_nh(pnh_);
@@ -73,6 +75,14 @@ void PlantNode::beginStep() {
   for (const auto& p : pending_) {
     plant_->setParameter(p.first, p.second);
     ROS_INFO("%s: step %lld: set_parameter %s = %g", pnh_.getNamespace().c_str(), k, p.first.c_str(), p.second);
+    msg::LiveEventPtr ev(new msg::LiveEvent);
+    ev->header.stamp = stampOf(k_, sim_.Ts);
+    ev->step = k_;
+    ev->kind = "plant_parameter";
+    ev->name = p.first;
+    ev->value = p.second;
+    ev->source = "set_parameter";
+    events_pub_.publish(ev);
   }
   pending_.clear();
   const ros::Time stamp = stampOf(k_, sim_.Ts);

@@ -91,6 +91,8 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
   subs_.push_back(nh_.subscribe("feedback_controller/command", 0, &RecorderNode::onFeedback, this, hints));
   subs_.push_back(nh_.subscribe("compensator/status", 0, &RecorderNode::onStatus, this, hints));
   subs_.push_back(nh_.subscribe("plant/loop_status", 0, &RecorderNode::onLoop, this, hints));
+  for (const char* t : {"compensator/events", "feedback_controller/events", "plant/events"})
+    subs_.push_back(nh_.subscribe(t, 0, &RecorderNode::onEvent, this));
   done_pub_ = pnh_.advertise<std_msgs::String>("done", 1, true);
   ros::NodeHandle srv_nh(pnh_);
   srv_nh.setCallbackQueue(&srv_queue_);
@@ -208,6 +210,36 @@ void RecorderNode::onLoop(const msg::LoopStatus::ConstPtr& m) {
   assemble(false);
 }
 
+void RecorderNode::onEvent(const msg::LiveEvent::ConstPtr& m) {
+  ScheduledEvent e;
+  e.t = static_cast<double>(m->step) * sim_.Ts;
+  e.name = m->name;
+  e.value = m->value;
+  e.reset = m->reset;
+  e.law = m->law;
+  if (m->kind == "law_parameter") e.kind = ScheduledEvent::Kind::kLawParameter;
+  else if (m->kind == "controller_parameter") e.kind = ScheduledEvent::Kind::kControllerParameter;
+  else if (m->kind == "plant_parameter") e.kind = ScheduledEvent::Kind::kPlantParameter;
+  else if (m->kind == "learning_enabled") e.kind = ScheduledEvent::Kind::kLearningEnabled;
+  else if (m->kind == "law") {
+    e.kind = ScheduledEvent::Kind::kSwitchLaw;
+    e.name = m->law;
+  } else if (m->kind == "reset_law") {
+    e.kind = ScheduledEvent::Kind::kResetLaw;
+    e.name = m->law;
+  } else {
+    not_replayed_.push_back(m->kind + " " + m->name + " (law " + m->law + ") at step " + std::to_string(m->step));
+    ROS_WARN("%s: step %llu: %s cannot be replayed by fel_sim (listed in summary.json)", pnh_.getNamespace().c_str(),
+             static_cast<unsigned long long>(m->step), m->kind.c_str());
+    return;
+  }
+  YAML::Node sim = root_["simulation"];
+  if (!sim["events"] || !sim["events"].IsSequence()) sim["events"] = YAML::Node(YAML::NodeType::Sequence);
+  sim["events"].push_back(config::eventYaml(e, m->source));
+  ROS_INFO("%s: step %llu: live %s recorded as a simulation.events entry", pnh_.getNamespace().c_str(),
+           static_cast<unsigned long long>(m->step), m->kind.c_str());
+}
+
 void RecorderNode::assemble(bool give_up) {
   for (;;) {
     const unsigned long long k = next_row_;
@@ -322,6 +354,7 @@ void RecorderNode::finalize() {
       j["late_inputs"] = loop_->late_inputs;
       j["stale_inputs"] = loop_->stale_inputs;
       if (!bag.empty()) j["bag"] = bag;
+      if (!not_replayed_.empty()) j["live_events_not_replayed"] = not_replayed_;
       config::writeFileAtomic(summary, j.dump(2) + "\n");
     } catch (const std::exception& e) {
       ROS_ERROR("%s: %s", pnh_.getNamespace().c_str(), e.what());

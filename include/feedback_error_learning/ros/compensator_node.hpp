@@ -13,6 +13,12 @@
 /// (FeedforwardCommand), `~status` (LearningStatus, latched). Services `~set_learning_law`,
 /// `~set_learning_enabled` (std_srvs/SetBool), `~reset` (std_srvs/Trigger),
 /// `~save_parameters`, `~load_parameters`.
+/// Live tuning: a dynamic_reconfigure server `~learning` (ReconfigureServer) with the active
+/// law's run-time gains (LearningLaw::gains(): alpha; sigma, lambda; eta, alpha, epsilon,
+/// n_epsilon) and `learning_enabled`; its parameter set follows the active law. Every change
+/// made at run time (the services above and the tuning) is applied at the start of a step, like
+/// a scheduled event, and published when applied on `~events` (LiveEvent, latched), from which
+/// the recorder writes it into summary.json as a simulation.events entry.
 ///
 /// lockstep, step k (engine.hpp steps 0, 2, 3, 6): the scheduled events of step k (law switch,
 /// learning_enabled, reset_law), then the queued service requests, are applied; with r_k:
@@ -42,6 +48,7 @@
 #include "feedback_error_learning/core/sim/engine.hpp"
 #include "feedback_error_learning/ros/graph_options.hpp"
 #include "feedback_error_learning/ros/publish_gate.hpp"
+#include "feedback_error_learning/ros/reconfigure_server.hpp"
 
 namespace fel {
 namespace graph {
@@ -63,6 +70,13 @@ class CompensatorNode {
   bool computeStep(bool publish);                    // output of step next_; false without r_k
   void update(const feedback_error_learning::FeedbackCommand& fb);  // update of step await_k_
   void publishStatus();
+  /// The tuning server's parameters: the active law's gains with the accepted changes that
+  /// wait for their step, and learning_enabled. Caller holds m_.
+  std::vector<ReconfigureServer::Param> tuningParams() const;
+  std::pair<std::string, std::vector<ReconfigureServer::Param>> onTune(const std::map<std::string, double>& changes);
+  /// Publishes a LiveEvent for step next_ (called while the step's requests are applied).
+  void publishEvent(const std::string& kind, const std::string& law, const std::string& name, double value,
+                    bool reset, const std::string& source);
 
   bool onSetLaw(feedback_error_learning::SetLearningLaw::Request& req,
                 feedback_error_learning::SetLearningLaw::Response& res);
@@ -85,6 +99,13 @@ class CompensatorNode {
   std::mutex m_;  // guards the compensator and the step state (data thread vs service thread)
   Compensator comp_;
   std::vector<std::function<void()>> pending_;  // service requests, applied before step next_
+  struct PendingGain {
+    std::string law, name;
+    double value;
+  };
+  std::vector<PendingGain> pending_gains_;      // tuning accepted for step next_ (for tuningParams)
+  int pending_enabled_ = -1;                    // learning_enabled accepted for step next_ (-1: none)
+  std::string tuned_law_;                       // the law the tuning server describes
   unsigned long long next_ = 0;                 // the next step to compute
   bool awaiting_ = false;                       // out of step await_k_ waits for its feedback
   unsigned long long await_k_ = 0;
@@ -97,11 +118,12 @@ class CompensatorNode {
   std::map<unsigned long long, feedback_error_learning::Reference::ConstPtr> refs_;
   std::map<unsigned long long, feedback_error_learning::FeedbackCommand::ConstPtr> fbs_;
 
-  ros::Publisher ff_pub_, status_pub_;
+  ros::Publisher ff_pub_, status_pub_, events_pub_;
   ros::Subscriber ref_sub_, fb_sub_;
   ros::CallbackQueue srv_queue_;
   std::unique_ptr<ros::AsyncSpinner> srv_spinner_;
   std::vector<ros::ServiceServer> services_;
+  std::unique_ptr<ReconfigureServer> tuning_;  // after srv_queue_: its service goes first
   ros::WallTimer timer_;
   std::unique_ptr<diagnostic_updater::Updater> diag_;
   ros::WallTime last_diag_;

@@ -14,13 +14,21 @@
 /// realtime: computed when y_k arrives with the latest feedforward held; when none has come
 /// for simulation.realtime.compensator_timeout steps the loop goes on FB only (u_ff = 0,
 /// fb_reference = r_k) and says so (diagnostics WARN, FeedbackCommand.fb_only_fallback).
+/// Live tuning: a dynamic_reconfigure server `~gains` (ReconfigureServer) with the controller's
+/// run-time gains (FeedbackController::gains(): pid Kp, Ki, Kd; parallel_pid per channel;
+/// static_gain K; none for tf, pd, pi); an accepted change holds from the next step computed,
+/// like a controller_parameter event, and is published on `~events` (LiveEvent, latched) when
+/// applied.
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <ros/ros.h>
 
+#include <ros/callback_queue.h>
+
 #include <map>
 #include <memory>
+#include <mutex>
 
 #include "feedback_error_learning/FeedforwardCommand.h"
 #include "feedback_error_learning/PlantOutput.h"
@@ -28,6 +36,7 @@
 #include "feedback_error_learning/core/sim/engine.hpp"
 #include "feedback_error_learning/ros/graph_options.hpp"
 #include "feedback_error_learning/ros/publish_gate.hpp"
+#include "feedback_error_learning/ros/reconfigure_server.hpp"
 
 namespace fel {
 namespace graph {
@@ -36,6 +45,7 @@ class FeedbackControllerNode {
  public:
   /// @throws config::ConfigError naming the parameter on a bad value.
   FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~FeedbackControllerNode();
   int exitCode() const { return 0; }
 
  private:
@@ -44,6 +54,8 @@ class FeedbackControllerNode {
   void onReference(const feedback_error_learning::Reference::ConstPtr& m);
   void onTimer(const ros::WallTimerEvent&);
   void process();  // lockstep: computes every step whose inputs are complete
+  std::vector<ReconfigureServer::Param> tuningParams() const;  // caller holds m_
+  std::pair<std::string, std::vector<ReconfigureServer::Param>> onTune(const std::map<std::string, double>& changes);
   void compute(const feedback_error_learning::PlantOutput& y, const Vec& fb_reference,
                const Vec& fb_reference_dot, const Vec& u_ff, unsigned long long ff_step, bool fallback);
 
@@ -53,13 +65,19 @@ class FeedbackControllerNode {
   GraphOptions opt_;
   std::unique_ptr<FeedbackController> controller_;
   int inputs_ = 0;
+  size_t next_event_ = 0;
+  std::mutex m_;  // the controller and its pending changes: data thread vs tuning (service) thread
+  std::vector<std::pair<std::string, double>> pending_;  // accepted gains, applied before the next step
   unsigned long long next_ = 0, computed_ = 0, ff_late_ = 0, fallback_steps_ = 0;
   bool started_ = false, fallback_ = false;
   std::map<unsigned long long, feedback_error_learning::PlantOutput::ConstPtr> ys_;
   std::map<unsigned long long, feedback_error_learning::FeedforwardCommand::ConstPtr> ffs_;
   std::map<unsigned long long, feedback_error_learning::Reference::ConstPtr> refs_;
   feedback_error_learning::FeedforwardCommand::ConstPtr latest_ff_;
-  ros::Publisher pub_;
+  ros::Publisher pub_, events_pub_;
+  ros::CallbackQueue srv_queue_;
+  std::unique_ptr<ReconfigureServer> tuning_;
+  std::unique_ptr<ros::AsyncSpinner> srv_spinner_;
   ros::Subscriber plant_sub_, ff_sub_, ref_sub_;
   ros::WallTimer timer_;
   std::unique_ptr<diagnostic_updater::Updater> diag_;

@@ -6,7 +6,9 @@
 /// mode, events, lockstep/realtime options), parsed by the same factories as fel_sim.
 /// Publishes `~output` (PlantOutput y_k, y'_k, x_k), `/clock` (t_k = k Ts; remappable),
 /// `~loop_status` (LoopStatus, latched). Subscribes `feedback_controller/command`.
-/// Service `~set_parameter` (SetParameter). Diagnostics on /diagnostics.
+/// Service `~set_parameter` (SetParameter); each request is published on `~events` (LiveEvent,
+/// latched) at the step it takes effect, for the recorder's summary.json. Diagnostics on
+/// /diagnostics.
 ///
 /// lockstep, step k (the engine's order, engine.hpp): plant-parameter events of step k, then
 /// pending set_parameter requests, are applied; /clock = t_k and y_k are published; the plant
@@ -81,7 +83,7 @@ class PlantNode {
   double delay_sum_ = 0.0, delay_max_ = 0.0;
   int exit_code_ = 0;
 
-  ros::Publisher out_pub_, clock_pub_, status_pub_;
+  ros::Publisher out_pub_, clock_pub_, status_pub_, events_pub_;
   ros::Subscriber cmd_sub_;
   ros::CallbackQueue srv_queue_;
   std::unique_ptr<ros::AsyncSpinner> srv_spinner_;

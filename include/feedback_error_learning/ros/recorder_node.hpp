@@ -17,7 +17,12 @@
 /// plus `simulation` (decimation, metrics, horizon) and `plant` (dimensions).
 /// Subscribes reference/output, plant/output, compensator/feedforward,
 /// feedback_controller/command, compensator/status, plant/loop_status (+ any other recorded
-/// topic, generically). Publishes `~done` (std_msgs/String, latched: JSON with the paths).
+/// topic, generically), and the live changes compensator/events, feedback_controller/events,
+/// plant/events (LiveEvent): each is written into summary.json's configuration as a
+/// simulation.events entry at its step (config.simulation.events), so that `fel_sim run
+/// summary.json` replays the run; a change that cannot be replayed (load_parameters) is listed
+/// under `live_events_not_replayed`. Publishes `~done` (std_msgs/String, latched: JSON with
+/// the paths).
 /// Services `~start` (StartRecording), `~stop` (std_srvs/Trigger).
 #pragma once
 
@@ -36,6 +41,7 @@
 #include "feedback_error_learning/FeedbackCommand.h"
 #include "feedback_error_learning/FeedforwardCommand.h"
 #include "feedback_error_learning/LearningStatus.h"
+#include "feedback_error_learning/LiveEvent.h"
 #include "feedback_error_learning/LoopStatus.h"
 #include "feedback_error_learning/PlantOutput.h"
 #include "feedback_error_learning/Reference.h"
@@ -65,6 +71,7 @@ class RecorderNode {
   void onFeedback(const feedback_error_learning::FeedbackCommand::ConstPtr& m);
   void onStatus(const feedback_error_learning::LearningStatus::ConstPtr& m);
   void onLoop(const feedback_error_learning::LoopStatus::ConstPtr& m);
+  void onEvent(const feedback_error_learning::LiveEvent::ConstPtr& m);
   void onGeneric(const ros::MessageEvent<topic_tools::ShapeShifter const>& ev, const std::string& topic);
   void onTimer(const ros::WallTimerEvent&);
   bool onStart(feedback_error_learning::StartRecording::Request& req,
@@ -96,6 +103,7 @@ class RecorderNode {
   feedback_error_learning::LearningStatus::ConstPtr status_;
   feedback_error_learning::LoopStatus::ConstPtr loop_;
   unsigned long long next_row_ = 0, skipped_rows_ = 0;
+  std::vector<std::string> not_replayed_;  // live changes that are no simulation.events entry
   bool done_ = false;
   ros::WallTime finished_seen_;
 
