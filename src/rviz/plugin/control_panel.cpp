@@ -18,6 +18,7 @@
 #include "feedback_error_learning/LoadParameters.h"
 #include "feedback_error_learning/SaveParameters.h"
 #include "feedback_error_learning/SetLearningLaw.h"
+#include "feedback_error_learning/rviz/plugin/dock_placement.hpp"
 
 namespace fel {
 namespace rviz_plugin {
@@ -82,7 +83,10 @@ ControlPanel::~ControlPanel() {
   if (thread_.joinable()) thread_.join();
 }
 
-void ControlPanel::onInitialize() { refresh(); }
+void ControlPanel::onInitialize() {
+  refresh();
+  placeDockLater(this, Qt::RightDockWidgetArea, Qt::Vertical, 300);
+}
 
 std::string ControlPanel::ns() const {
   std::string n = ns_edit_->text().trimmed().toStdString();

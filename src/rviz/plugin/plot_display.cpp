@@ -15,6 +15,7 @@
 #include "feedback_error_learning/LoopStatus.h"
 #include "feedback_error_learning/PlantOutput.h"
 #include "feedback_error_learning/Reference.h"
+#include "feedback_error_learning/rviz/plugin/dock_placement.hpp"
 #include "feedback_error_learning/rviz/plugin/plot_widget.hpp"
 
 namespace fel {
@@ -103,6 +104,7 @@ PlotDisplay::~PlotDisplay() { unsubscribe(); }
 void PlotDisplay::onInitialize() {
   widget_ = new PlotWidget();
   setAssociatedWidget(widget_);
+  placeDockLater(widget_, Qt::BottomDockWidgetArea, Qt::Horizontal, 210);
 }
 
 void PlotDisplay::onEnable() { subscribe(); }
