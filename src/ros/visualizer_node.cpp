@@ -181,15 +181,24 @@ void VisualizerNode::onPlant(const msg::PlantOutput::ConstPtr& m) {
 
 void VisualizerNode::onFeedforward(const msg::FeedforwardCommand::ConstPtr& m) {
   law_ = m->law;
+  ff_w_ = m->w;  // for the tracking error w - y of the same step (feedback comes after it)
+  ff_step_ = m->step;
   if (m->step % every_ != 0) return;
   w_ = toVec(m->w);
+  if (kind_ == viz::SceneKind::kCar && w_.size() == 1) {
+    const double t = static_cast<double>(m->step) * sim_.Ts;
+    wpath_.push_back({t, car_v_ * t, w_(0)});
+    while (!wpath_.empty() && wpath_.front().t < t - trail_window_) wpath_.pop_front();
+  }
   if (kind_ == viz::SceneKind::kChannels)
     for (int i = 0; i < w_.size(); ++i)
       sendFrame("reference_" + std::to_string(i), viz::channelPose(i, w_(i)), stampOf(m->step, sim_.Ts));
 }
 
 void VisualizerNode::onFeedback(const msg::FeedbackCommand::ConstPtr& m) {
-  // RMS of e over the last complete window of rms_window seconds.
+  // RMS of the tracking error w - y over the last complete window of rms_window seconds (the
+  // error FEL drives to zero; for VFEL the controller's e is u~ - y, not this).
+  if (ff_step_ != m->step || ff_w_.size() != m->y.size()) return;
   const long long block = std::llround(std::floor(static_cast<double>(m->step) * sim_.Ts / rms_window_ + 1e-9));
   if (block != rms_block_) {
     if (e_count_) rms_e_ = std::sqrt(e2_sum_ / static_cast<double>(e_count_));
@@ -197,7 +206,7 @@ void VisualizerNode::onFeedback(const msg::FeedbackCommand::ConstPtr& m) {
     e_count_ = 0;
     rms_block_ = block;
   }
-  for (double e : m->e) e2_sum_ += e * e;
+  for (size_t i = 0; i < m->y.size(); ++i) e2_sum_ += (ff_w_[i] - m->y[i]) * (ff_w_[i] - m->y[i]);
   ++e_count_;
 }
 
@@ -312,6 +321,13 @@ void VisualizerNode::addReferencePath(MarkerArray& a) const {
 }
 
 void VisualizerNode::addTrailMarkers(MarkerArray& a) const {
+  if (wpath_.size() >= 2) {  // the car: the path the loop tracks, w = W r over x2 = v t
+    Marker w = marker("desired", 0, Marker::LINE_STRIP, frame("world"));
+    w.scale.x = 0.012;
+    color(w, 0.95, 0.85, 0.3, 0.8);
+    for (const auto& p : wpath_) w.points.push_back(point(p.x, p.y, 0.005));
+    a.markers.push_back(w);
+  }
   if (trail_.size() < 2) return;
   Marker line = marker("trail", 0, Marker::LINE_STRIP, frame("world"));
   line.scale.x = 0.015;
@@ -333,8 +349,8 @@ void VisualizerNode::addText(MarkerArray& a) const {
   char buf[200];
   const std::string law = law_.empty() ? "-" : law_ + (gain_type_.empty() ? "" : " (" + gain_type_ + ")");
   if (rms_e_ >= 0.0)
-    std::snprintf(buf, sizeof buf, "%s: %s  step %llu  t = %.2f s  RMS e = %.3g", prefix_.c_str(), law.c_str(), step_,
-                  t_, rms_e_);
+    std::snprintf(buf, sizeof buf, "%s: %s  step %llu  t = %.2f s  RMS(w - y) = %.3g", prefix_.c_str(), law.c_str(),
+                  step_, t_, rms_e_);
   else
     std::snprintf(buf, sizeof buf, "%s: %s  step %llu  t = %.2f s", prefix_.c_str(), law.c_str(), step_, t_);
   t.text = buf;

@@ -13,8 +13,8 @@
 ///   origin (list of 3 doubles [m], default [0, 0, 0]) — the experiment's frame <prefix>/world
 ///     in `world` (two experiments side by side: give them different origins)
 ///   frame_prefix (string, default: the namespace, e.g. "fel") — frames are <prefix>/car, ...
-///   rms_window (double [s], default reference.period, else 1) — the text shows the RMS of e
-///     over the last complete window
+///   rms_window (double [s], default reference.period, else 1) — the text shows the RMS of the
+///     tracking error w - y over the last complete window
 ///   trail_window (double [s], default 120) — the travelled path keeps this much sim time
 ///   lane_ahead, lane_behind (double [s], default 10, 60) — the car's lane is drawn from
 ///     t - lane_behind to t + lane_ahead
@@ -30,8 +30,9 @@
 ///   joint_states (sensor_msgs/JointState, in the namespace) for the URDF plants (coupled_carts,
 ///     dc_servo, two_inertia, two_link), whose frames robot_state_publisher publishes;
 ///   ~markers (visualization_msgs/MarkerArray, latched): the body (car), the reference path
-///     (the car's lane r(x2 = v t), the arm's end-effector target, ghosts of r), the travelled
-///     path with a mark every mark_period, and a text with law, step, t and RMS e.
+///     (the car's lane r(x2 = v t) and the path it tracks, w = W r; the arm's end-effector
+///     target; ghosts of r), the travelled path with a mark every mark_period, and a text with
+///     law, step, t and the RMS of w - y.
 #pragma once
 
 #include <ros/ros.h>
@@ -103,7 +104,9 @@ class VisualizerNode {
   double e2_sum_ = 0.0, rms_e_ = -1.0;
   unsigned long long e_count_ = 0;
   long long rms_block_ = 0;
-  std::deque<Point> trail_, marks_;
+  std::deque<Point> trail_, marks_, wpath_;
+  std::vector<double> ff_w_;
+  unsigned long long ff_step_ = ~0ULL;
   long long last_mark_ = -1;
   bool dirty_ = false;
   ros::WallTime last_markers_;
