@@ -91,12 +91,29 @@ void SuccessRule::validate() const {
   require(peak_max > 0.0, "success rule: peak_max must be > 0");
 }
 
-bool SuccessRule::succeeded(const RunMetrics& m) const {
-  if (m.diverged || !std::isfinite(m.l2) || !std::isfinite(m.final_rms)) return false;
-  if (m.max_abs > peak_max) return false;  // a blow-up, even if it recovers
-  if (!(m.final_rms < rms_max)) return false;
-  if (m.final_rms < floor) return true;
-  return m.final_rms <= ratio * m.mid_rms;
+FailureCause SuccessRule::cause(const RunMetrics& m) const {
+  if (m.diverged || !std::isfinite(m.l2) || !std::isfinite(m.final_rms)) return FailureCause::kDiverged;
+  if (m.max_abs > peak_max) return FailureCause::kBlewUp;  // a blow-up, even if it recovers
+  if (!(m.final_rms < rms_max)) return FailureCause::kNotConverged;
+  if (m.final_rms < floor) return FailureCause::kNone;
+  return m.final_rms <= ratio * m.mid_rms ? FailureCause::kNone : FailureCause::kNotConverged;
+}
+
+const char* causeName(FailureCause c) {
+  switch (c) {
+    case FailureCause::kNone: return "ok";
+    case FailureCause::kDiverged: return "diverged";
+    case FailureCause::kBlewUp: return "blew_up";
+    case FailureCause::kNotConverged: return "not_converged";
+  }
+  return "?";
+}
+
+FailureCause parseCause(const std::string& text) {
+  for (FailureCause c : {FailureCause::kNone, FailureCause::kDiverged, FailureCause::kBlewUp,
+                         FailureCause::kNotConverged})
+    if (text == causeName(c)) return c;
+  throw Error("cause", "unknown failure cause '" + text + "' (expected ok, diverged, blew_up or not_converged)");
 }
 
 std::string SuccessRule::describe() const {

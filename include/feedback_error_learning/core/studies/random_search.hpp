@@ -87,6 +87,18 @@ struct RunMetrics {
   bool diverged = false;    ///< stopped at the divergence bound (or NaN)
 };
 
+/// Why a run failed, as the success rule below sees it (checked in this order).
+enum class FailureCause {
+  kNone,          ///< it succeeded
+  kDiverged,      ///< stopped at the divergence bound, or a non-finite figure
+  kBlewUp,        ///< no divergence, but max |e| above the peak bound (even if it recovers)
+  kNotConverged,  ///< final RMS not below rms_max, or above it and not decreasing
+};
+/// "ok", "diverged", "blew_up", "not_converged" (the result CSV's `cause` column).
+const char* causeName(FailureCause c);
+/// The inverse of causeName. @throws Error naming the text otherwise.
+FailureCause parseCause(const std::string& text);
+
 /// The success rule (our reading of the thesis's "learning succeeds", e -> 0, judged there by
 /// eye on plots of e(t) for a unit-amplitude sine): no blow-up — no divergence and max |e|
 /// over [0, T] at most `peak_max` (10 x the reference amplitude; the thesis's own examples of
@@ -102,7 +114,9 @@ struct SuccessRule {
   double floor = 1e-3;
   double peak_max = 10.0;  ///< max |e| over [0, T] (infinity: no peak bound)
   void validate() const;  ///< window > 0, rms_max > 0, 0 < ratio, floor >= 0, peak_max > 0
-  bool succeeded(const RunMetrics& m) const;
+  bool succeeded(const RunMetrics& m) const { return cause(m) == FailureCause::kNone; }
+  /// The first reason of the rule that `m` fails (kNone when it succeeds).
+  FailureCause cause(const RunMetrics& m) const;
   /// One-line description for reports.
   std::string describe() const;
 };
