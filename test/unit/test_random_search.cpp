@@ -12,6 +12,7 @@
 #include "feedback_error_learning/config/config_node.hpp"
 #include "feedback_error_learning/config/experiment.hpp"
 #include "feedback_error_learning/config/studies/random_search.hpp"
+#include "feedback_error_learning/config/studies/search_results.hpp"
 #include "feedback_error_learning/core/studies/random_search.hpp"
 
 using namespace fel;
@@ -293,7 +294,10 @@ TEST(RandomSearch, DivergingRunStopsEarlyAndIsMarked) {
   EXPECT_LT(runs[0].diverged_at, 10.0);
   const std::string csv = config::searchResultCsv(runs);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "index,l2_norm,final_rms,max_abs_e,diverged,success,mid_rms,diverged_at,horizon");
+            "index,l2_norm,final_rms,max_abs_e,diverged,success,mid_rms,diverged_at,horizon,method,cause,"
+            "a2,a1,a0,b1,b0,poles,zero,b1_over_a2,loop_pole");
+  EXPECT_EQ(runs[0].cause, FailureCause::kDiverged);
+  EXPECT_EQ(runs[0].method, "fb_only");
 }
 
 // simulation.record_history: false keeps no histories, so metrics cannot be asked for.

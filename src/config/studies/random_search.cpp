@@ -14,34 +14,13 @@
 
 #include "feedback_error_learning/config/config_node.hpp"
 #include "feedback_error_learning/config/experiment.hpp"
+#include "feedback_error_learning/config/io/csv.hpp"
 #include "feedback_error_learning/core/laws/linear/adaptation_gain.hpp"
 
 namespace fel {
 namespace config {
 
 namespace {
-
-std::string trim(const std::string& s) {
-  const auto a = s.find_first_not_of(" \t\r");
-  if (a == std::string::npos) return "";
-  const auto b = s.find_last_not_of(" \t\r");
-  return s.substr(a, b - a + 1);
-}
-
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : line) {
-    if (c == ',') {
-      out.push_back(trim(cur));
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(trim(cur));
-  return out;
-}
 
 /// A CSV file as (line number, fields) rows after the header; '#' lines and blank lines skipped.
 struct CsvTable {
@@ -59,7 +38,7 @@ CsvTable readCsv(const std::string& file, const std::string& header) {
   bool have_header = false;
   while (std::getline(in, line)) {
     ++no;
-    const std::string s = trim(line);
+    const std::string s = trimField(line);
     if (s.empty() || s[0] == '#') continue;
     if (!have_header) {
       std::string h;
@@ -71,7 +50,7 @@ CsvTable readCsv(const std::string& file, const std::string& header) {
       have_header = true;
       continue;
     }
-    t.rows.emplace_back(no, splitCsv(s));
+    t.rows.emplace_back(no, splitCsvLine(s));
   }
   if (!have_header) throw ConfigError(file, "no header line '" + header + "'");
   return t;
@@ -81,33 +60,10 @@ std::string fieldPath(const CsvTable& t, int line, const std::string& column) {
   return t.file + ":" + std::to_string(line) + ": " + column;
 }
 
-double parseNumber(const std::string& s, const std::string& where) {
-  if (s.empty()) throw ConfigError(where, "empty field, expected a number");
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end == s.c_str() || *end != '\0' || !std::isfinite(v))
-    throw ConfigError(where, "'" + s + "' is not a finite number");
-  return v;
-}
-
-int parseInt(const std::string& s, const std::string& where) {
-  const double v = parseNumber(s, where);
-  if (v != std::floor(v) || std::abs(v) > 1e9) throw ConfigError(where, "'" + s + "' is not an integer");
-  return static_cast<int>(v);
-}
-
 void requireFields(const CsvTable& t, int line, const std::vector<std::string>& f, size_t n) {
   if (f.size() != n)
     throw ConfigError(t.file + ":" + std::to_string(line),
                       "expected " + std::to_string(n) + " fields, found " + std::to_string(f.size()));
-}
-
-std::string formatNumber(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.4f", v);
-  if (std::strtod(buf, nullptr) == v) return buf;
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
 }
 
 YAML::Node polyYaml(const Polynomial& p) {
@@ -135,7 +91,7 @@ std::vector<search::RandomPlant> readPlantCsv(const std::string& file) {
   for (const auto& row : t.rows) {
     requireFields(t, row.first, row.second, 5);
     double v[5];
-    for (int i = 0; i < 5; ++i) v[i] = parseNumber(row.second[i], fieldPath(t, row.first, kCols[i]));
+    for (int i = 0; i < 5; ++i) v[i] = parseCsvNumber(row.second[i], fieldPath(t, row.first, kCols[i]));
     search::RandomPlant p{v[0], v[1], v[2], v[3], v[4]};
     if (p.a2 == 0.0) throw ConfigError(fieldPath(t, row.first, "a2"), "must be nonzero (order-2 plant)");
     if (p.b1 == 0.0 && p.b0 == 0.0) throw ConfigError(fieldPath(t, row.first, "b1"), "the numerator is zero");
@@ -151,8 +107,8 @@ std::string plantCsv(const std::vector<search::RandomPlant>& plants,
   for (const auto& c : comment) s << "# " << c << "\n";
   s << "a2,a1,a0,b1,b0\n";
   for (const auto& p : plants)
-    s << formatNumber(p.a2) << "," << formatNumber(p.a1) << "," << formatNumber(p.a0) << ","
-      << formatNumber(p.b1) << "," << formatNumber(p.b0) << "\n";
+    s << exactNumber(p.a2) << "," << exactNumber(p.a1) << "," << exactNumber(p.a0) << ","
+      << exactNumber(p.b1) << "," << exactNumber(p.b0) << "\n";
   return s.str();
 }
 
@@ -162,10 +118,10 @@ std::vector<PrintedResult> readPrintedResults(const std::string& file) {
   for (const auto& row : t.rows) {
     requireFields(t, row.first, row.second, 4);
     PrintedResult r;
-    r.chapter = parseInt(row.second[0], fieldPath(t, row.first, "chapter"));
-    r.number = parseInt(row.second[1], fieldPath(t, row.first, "number"));
-    r.l2 = parseNumber(row.second[2], fieldPath(t, row.first, "l2_printed"));
-    const int f = parseInt(row.second[3], fieldPath(t, row.first, "failed"));
+    r.chapter = parseCsvInt(row.second[0], fieldPath(t, row.first, "chapter"));
+    r.number = parseCsvInt(row.second[1], fieldPath(t, row.first, "number"));
+    r.l2 = parseCsvNumber(row.second[2], fieldPath(t, row.first, "l2_printed"));
+    const int f = parseCsvInt(row.second[3], fieldPath(t, row.first, "failed"));
     if (f != 0 && f != 1) throw ConfigError(fieldPath(t, row.first, "failed"), "must be 0 or 1");
     r.failed = f == 1;
     out.push_back(r);
@@ -181,21 +137,21 @@ std::vector<RetunedRun> readRetuned(const std::string& file) {
     const auto& f = row.second;
     requireFields(t, row.first, f, 10);
     RetunedRun r;
-    r.chapter = parseInt(f[0], fieldPath(t, row.first, "chapter"));
-    r.number = parseInt(f[1], fieldPath(t, row.first, "number"));
-    if (!f[2].empty()) r.alpha = parseNumber(f[2], fieldPath(t, row.first, "alpha"));
+    r.chapter = parseCsvInt(f[0], fieldPath(t, row.first, "chapter"));
+    r.number = parseCsvInt(f[1], fieldPath(t, row.first, "number"));
+    if (!f[2].empty()) r.alpha = parseCsvNumber(f[2], fieldPath(t, row.first, "alpha"));
     int given = 0;
     for (int i = 3; i < 9; ++i) given += !f[static_cast<size_t>(i)].empty();
     if (given != 0 && given != 6)
       throw ConfigError(fieldPath(t, row.first, "n2..d0"), "give all six K_fb coefficients or none");
     if (given == 6) {
       double c[6];
-      for (int i = 0; i < 6; ++i) c[i] = parseNumber(f[static_cast<size_t>(3 + i)], fieldPath(t, row.first, kCols[i]));
+      for (int i = 0; i < 6; ++i) c[i] = parseCsvNumber(f[static_cast<size_t>(3 + i)], fieldPath(t, row.first, kCols[i]));
       r.has_K = true;
       r.K_num = Polynomial({c[0], c[1], c[2]});
       r.K_den = Polynomial({c[3], c[4], c[5]});
     }
-    r.horizon = f[9].empty() ? 5000.0 : parseNumber(f[9], fieldPath(t, row.first, "horizon"));
+    r.horizon = f[9].empty() ? 5000.0 : parseCsvNumber(f[9], fieldPath(t, row.first, "horizon"));
     out.push_back(r);
   }
   return out;
@@ -419,9 +375,12 @@ std::vector<SearchRun> runSearch(const std::vector<SearchJob>& jobs, int threads
         const SimulationResult r = sim.run([&sm](const StepSignals& s) { sm.add(s); });
         SearchRun& run = out[i];
         run.number = jobs[i].number;
+        run.method = o.method;
         run.plant = jobs[i].plant;
+        run.features = search::plantFeatures(run.plant, o.K);
         run.metrics = sm.result(r.diverged);
-        run.success = o.rule.succeeded(run.metrics);
+        run.cause = o.rule.cause(run.metrics);
+        run.success = run.cause == search::FailureCause::kNone;
         run.diverged_at = r.diverged ? r.diverged_at : -1.0;
         run.horizon = o.horizon;
         run.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -471,19 +430,6 @@ Agreement compareWithPrinted(const std::vector<SearchRun>& runs,
     a.median_ratio = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
   }
   return a;
-}
-
-std::string searchResultCsv(const std::vector<SearchRun>& runs) {
-  std::ostringstream s;
-  s << "index,l2_norm,final_rms,max_abs_e,diverged,success,mid_rms,diverged_at,horizon\n";
-  char buf[256];
-  for (const auto& r : runs) {
-    std::snprintf(buf, sizeof buf, "%d,%.10g,%.10g,%.10g,%d,%d,%.10g,%.6g,%.6g\n", r.number,
-                  r.metrics.l2, r.metrics.final_rms, r.metrics.max_abs, r.metrics.diverged ? 1 : 0,
-                  r.success ? 1 : 0, r.metrics.mid_rms, r.diverged_at, r.horizon);
-    s << buf;
-  }
-  return s.str();
 }
 
 }  // namespace config

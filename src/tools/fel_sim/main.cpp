@@ -12,11 +12,16 @@ std::vector<Subcommand>& subcommands() {
   static std::vector<Subcommand> s;
   return s;
 }
+std::vector<std::string>& commandLine() {
+  static std::vector<std::string> argv;
+  return argv;
+}
 }  // namespace sim
 }  // namespace fel
 
 int main(int argc, char** argv) {
   using namespace fel::sim;
+  commandLine().assign(argv, argv + argc);
   CLI::App app{"fel_sim: offline runner for feedback_error_learning experiments (no roscore)"};
   app.require_subcommand(1);
   std::map<std::string, Runner> runners;

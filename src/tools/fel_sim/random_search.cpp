@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // fel_sim random-search: the random-plant search of Noguchi 2011 (Secs. 3.5, 4.6, 5.7) on a
-// plant table (or freshly drawn plants), in parallel, with the thesis's setting as defaults.
+// plant table (or freshly drawn plants), for one or several methods on the same plants, in
+// parallel, with the thesis's setting as defaults; whole or as one shard (study.hpp).
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -14,7 +16,10 @@
 #include "feedback_error_learning/config/config_node.hpp"
 #include "feedback_error_learning/config/io/files.hpp"
 #include "feedback_error_learning/config/studies/random_search.hpp"
-#include "subcommand.hpp"
+#include "feedback_error_learning/config/studies/search_report.hpp"
+#include "feedback_error_learning/config/studies/search_results.hpp"
+#include "feedback_error_learning/core/studies/shards.hpp"
+#include "study.hpp"
 
 #ifndef FEL_DATA_DIR
 #define FEL_DATA_DIR "data/noguchi"
@@ -26,26 +31,18 @@ namespace {
 
 struct SearchCli {
   config::SearchOptions o;
+  std::vector<std::string> methods{"pit_fel"};
   std::string plants_file;
   int generate = 0;
   unsigned long long seed = 1;
   std::string write_plants;
   bool no_run = false;
-  int jobs = 0;
-  std::string out;
   std::string data_dir = FEL_DATA_DIR;
   int chapter = 0;  // 0 = detect from the plant table
   bool retuned = false;
   std::vector<int> only;
   std::string kfb;  // "num;den", e.g. "1 1 1;1 3 3"
-  bool quiet = false;
 };
-
-std::string join(const std::vector<int>& v) {
-  std::string s;
-  for (int x : v) s += (s.empty() ? "" : ", ") + std::to_string(x);
-  return s.empty() ? "none" : s;
-}
 
 Polynomial parsePoly(const std::string& s, const std::string& what) {
   std::istringstream in(s);
@@ -74,8 +71,8 @@ class ProgressBar {
     const int width = 30;
     const int fill = static_cast<int>(width * done / std::max<size_t>(1, total));
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-    std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu plants, %.1f s", fill,
-                 "##############################", width - fill, "", done, total, el);
+    std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu runs, %.1f s", fill, "##############################",
+                 width - fill, "", done, total, el);
     if (done == total) std::fprintf(stderr, "\n");
     std::fflush(stderr);
   }
@@ -85,117 +82,212 @@ class ProgressBar {
   std::chrono::steady_clock::time_point t0_;
 };
 
-int runSearchCli(SearchCli c) {
-  if (c.plants_file.empty() == (c.generate <= 0))
-    throw config::ConfigError("random-search", "give exactly one of --plants FILE.csv or --generate N --seed S");
-  if (!c.kfb.empty()) {
-    const auto semi = c.kfb.find(';');
-    if (semi == std::string::npos) throw config::ConfigError("--kfb", "expected 'num;den' (descending coefficients)");
-    c.o.K = TransferFunction(parsePoly(c.kfb.substr(0, semi), "--kfb"), parsePoly(c.kfb.substr(semi + 1), "--kfb"));
-  }
-  if (!c.o.ell.empty() && c.o.ell != "L" && c.o.ell != "monic" && c.o.ell != "default") {
-    c.o.ell_poly = parsePoly(c.o.ell, "--ell");
-    c.o.ell = "poly";
-  }
-  c.o.validate();
-
-  std::vector<search::RandomPlant> plants;
-  if (c.generate > 0) {
-    unsigned long long draws = 0;
-    plants = search::generatePlants(c.generate, c.seed, search::GenerationParams(), &draws);
-    std::string file = c.write_plants;
-    if (file.empty()) {
-      // Outputs belong under out/: without --out the plants go to out/random_search_plants.csv.
-      const std::string base = c.out.empty() ? "out/random_search" : c.out.substr(0, c.out.rfind(".csv"));
-      file = base + "_plants.csv";
-    }
-    std::ostringstream seed;
-    seed << c.seed;
-    config::writeFileAtomic(
-        file, config::plantCsv(plants, {"drawn by fel_sim random-search --generate " +
-                                            std::to_string(c.generate) + " --seed " + seed.str() +
-                                            " (" + std::to_string(draws) + " draws; coefficients "
-                                            "uniform in [-100, 100), rounded to 4 decimals; kept when "
-                                            "minimum phase and stable with K_fb = 0.5 + 0.5 s/(0.01 s + 1))"}));
-    if (!c.quiet)
-      std::printf("generated %d plants from seed %s in %llu draws -> %s\n", c.generate,
-                  seed.str().c_str(), draws, file.c_str());
-    if (c.no_run) return kExitOk;
-  } else {
-    plants = config::readPlantCsv(c.plants_file);
-  }
-  const int chapter = c.chapter > 0 ? c.chapter : detectChapter(plants, c.data_dir);
-
-  // Jobs: every plant (or --only), or the re-tuned rows of the chapter.
-  std::vector<config::SearchJob> jobs;
-  const std::set<int> only(c.only.begin(), c.only.end());
-  if (c.retuned) {
-    if (chapter == 0)
-      throw config::ConfigError("--retuned", "needs one of the thesis plant tables (or --chapter)");
-    for (const auto& r : config::readRetuned(c.data_dir + "/retuned.csv")) {
-      if (r.chapter != chapter || (!only.empty() && !only.count(r.number))) continue;
-      if (r.number < 1 || r.number > static_cast<int>(plants.size()))
-        throw config::ConfigError("retuned.csv", "plant No. " + std::to_string(r.number) + " is not in the table");
-      config::SearchJob j{r.number, plants[static_cast<size_t>(r.number - 1)], c.o};
-      if (!std::isnan(r.alpha)) j.options.alpha = r.alpha;
-      if (r.has_K) j.options.K = TransferFunction(r.K_num, r.K_den);
-      j.options.horizon = r.horizon;
-      jobs.push_back(j);
-    }
-  } else {
-    for (size_t i = 0; i < plants.size(); ++i) {
-      const int no = static_cast<int>(i + 1);
-      if (!only.empty() && !only.count(no)) continue;
-      jobs.push_back({no, plants[i], c.o});
-    }
-  }
-  if (jobs.empty()) throw config::ConfigError("--only", "selects no plant");
-
-  const ProgressBar bar(!c.quiet && ::isatty(STDERR_FILENO));
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto runs = config::runSearch(jobs, c.jobs, [&bar](size_t d, size_t n) { bar(d, n); });
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!c.out.empty()) config::writeFileAtomic(c.out, config::searchResultCsv(runs));
-
-  if (c.quiet) return kExitOk;
-  std::vector<int> failed, diverged;
-  int ok = 0;
-  double sim_seconds = 0.0;
-  for (const auto& r : runs) {
-    if (r.success) ++ok; else failed.push_back(r.number);
-    if (r.metrics.diverged) diverged.push_back(r.number);
-    sim_seconds += r.horizon;
-  }
-  std::printf("random-search %s (%s gain%s): %d/%zu succeeded in %.1f s wall (%.3f s/plant, "
-              "%.2f us per simulated second)\n",
-              c.o.method.c_str(), c.o.gainType().c_str(), c.retuned ? ", re-tuned" : "", ok,
-              runs.size(), wall, wall / static_cast<double>(runs.size()),
-              1e6 * wall / std::max(1.0, sim_seconds));
-  std::printf("  failed: %s\n  diverged: %s\n", join(failed).c_str(), join(diverged).c_str());
-  std::printf("  rule: %s\n", c.o.rule.describe().c_str());
-  if (chapter > 0 && !c.retuned) {
-    const auto printed = config::readPrintedResults(c.data_dir + "/printed_results.csv");
-    const auto a = config::compareWithPrinted(runs, printed, chapter);
-    std::printf("  thesis Ch. %d table: printed %d/%d succeeded, failed %s\n", chapter,
-                a.printed_success, a.plants, join(a.printed_failed).c_str());
-    std::printf("  success set %s the printed one; failure set ours {%s} vs printed {%s}\n",
-                a.ours_failed == a.printed_failed ? "equals" : "differs from",
-                join(a.ours_failed).c_str(), join(a.printed_failed).c_str());
-    std::printf("  L2 ours/printed over the %d printed successes: median %.4f, within 5 %%: %d/%d "
-                "(%.0f %%)\n",
-                a.printed_success, a.median_ratio, a.within5, a.printed_success,
-                100.0 * a.share_within5());
-  }
-  if (!c.out.empty()) std::printf("  wrote %s\n", c.out.c_str());
-  return kExitOk;
+std::string stripCsv(const std::string& out) {
+  return out.size() > 4 && out.compare(out.size() - 4, 4, ".csv") == 0 ? out.substr(0, out.size() - 4) : out;
 }
 
-const bool kRegistered = registerSubcommand("random-search", [](CLI::App& app) -> Runner {
+/// The search as a study: its units are the plants (the rows of --only or --retuned), each run
+/// with every method; rows are method-major (all plants of the first method, then the next).
+class SearchStudy : public Study {
+ public:
+  SearchStudy(SearchCli c, const StudyCli& s) : c_(std::move(c)), s_(s) {
+    if (c_.plants_file.empty() == (c_.generate <= 0))
+      throw config::ConfigError("random-search", "give exactly one of --plants FILE.csv or --generate N --seed S");
+    if (!c_.kfb.empty()) {
+      const auto semi = c_.kfb.find(';');
+      if (semi == std::string::npos) throw config::ConfigError("--kfb", "expected 'num;den' (descending coefficients)");
+      c_.o.K = TransferFunction(parsePoly(c_.kfb.substr(0, semi), "--kfb"), parsePoly(c_.kfb.substr(semi + 1), "--kfb"));
+    }
+    if (!c_.o.ell.empty() && c_.o.ell != "L" && c_.o.ell != "monic" && c_.o.ell != "default") {
+      c_.o.ell_poly = parsePoly(c_.o.ell, "--ell");
+      c_.o.ell = "poly";
+    }
+    if (c_.methods.empty()) throw config::ConfigError("--method", "give at least one method");
+    for (size_t i = 0; i < c_.methods.size(); ++i)
+      for (size_t j = 0; j < i; ++j)
+        if (c_.methods[i] == c_.methods[j]) throw config::ConfigError("--method", c_.methods[i] + " is given twice");
+    for (const auto& m : c_.methods) {
+      config::SearchOptions o = c_.o;
+      o.method = m;
+      o.validate();
+      gains_.push_back(o.gainType());
+    }
+    if (c_.generate > 0) {
+      plants_ = search::generatePlants(c_.generate, c_.seed, search::GenerationParams(), &draws_);
+      std::ostringstream seed;
+      seed << c_.seed;
+      seed_ = seed.str();
+    } else {
+      plants_ = config::readPlantCsv(c_.plants_file);
+    }
+    chapter_ = c_.chapter > 0 ? c_.chapter : detectChapter(plants_, c_.data_dir);
+    buildJobs();
+    if (chapter_ > 0 && !c_.retuned) printed_ = config::readPrintedResults(c_.data_dir + "/printed_results.csv");
+  }
+
+  size_t units() const override { return jobs_.size(); }
+
+  std::string configuration() const override {
+    std::string text = "rule " + c_.o.rule.describe() + "\n";
+    for (const auto& m : c_.methods)
+      for (const auto& j : jobs_) {
+        YAML::Emitter e;
+        e.SetDoublePrecision(17);
+        e << config::searchExperimentYaml(j.plant, withMethod(j.options, m));
+        text += "--- " + m + " No. " + std::to_string(j.number) + "\n" + e.c_str() + "\n";
+      }
+    return text;
+  }
+
+  bool begin(bool sharded) override {
+    if (c_.generate <= 0) return true;
+    std::string file = c_.write_plants;
+    if (file.empty() && sharded) return !c_.no_run;  // the merge writes them
+    if (file.empty()) file = plantsFile(s_.out);
+    config::writeFileAtomic(file, plantsCsv());
+    if (!s_.quiet)
+      std::printf("generated %d plants from seed %s in %llu draws -> %s\n", c_.generate, seed_.c_str(), draws_,
+                  file.c_str());
+    return !c_.no_run;
+  }
+
+  std::string run(const std::vector<size_t>& units, int threads, bool progress) const override {
+    std::vector<config::SearchJob> jobs;
+    for (const auto& m : c_.methods)
+      for (size_t u : units) {
+        config::SearchJob j = jobs_[u];
+        j.options = withMethod(j.options, m);
+        jobs.push_back(j);
+      }
+    const ProgressBar bar(progress);
+    return config::searchResultCsv(config::runSearch(jobs, threads, [&bar](size_t d, size_t n) { bar(d, n); }));
+  }
+
+  std::string assemble(const std::vector<config::ShardPart>& parts) const override {
+    std::map<std::pair<std::string, int>, std::string> rows;
+    for (const auto& p : parts) {
+      const auto t = config::readSearchResultCsv(p.csv, p.csv_path);
+      std::set<std::pair<std::string, int>> expected;
+      for (const auto& m : c_.methods)
+        for (size_t u : study::shardUnits(units(), p.manifest.shard)) expected.insert({m, jobs_[u].number});
+      for (size_t i = 0; i < t.runs.size(); ++i) {
+        const std::pair<std::string, int> key{t.runs[i].method, t.runs[i].number};
+        const std::string what = "the row of plant No. " + std::to_string(key.second) + " (" + key.first + ")";
+        if (!expected.count(key))
+          throw config::ConfigError(p.csv_path, what + " does not belong to shard " +
+                                                    std::to_string(p.manifest.shard.index) + "/" +
+                                                    std::to_string(p.manifest.shard.count));
+        if (!rows.emplace(key, t.lines[i]).second) throw config::ConfigError(p.csv_path, what + " appears twice");
+      }
+      for (const auto& key : expected)
+        if (!rows.count(key))
+          throw config::ConfigError(p.csv_path, "no row of plant No. " + std::to_string(key.second) + " (" +
+                                                    key.first + ")");
+    }
+    std::string csv = config::searchResultHeader() + "\n";
+    for (const auto& m : c_.methods)
+      for (const auto& j : jobs_) csv += rows.at({m, j.number}) + "\n";
+    return csv;
+  }
+
+  std::string finish(const std::string& csv, const std::string& out, bool merged) const override {
+    const auto table = config::readSearchResultCsv(csv, out.empty() ? "results" : out);
+    if (!out.empty()) config::writeFileAtomic(out, csv);
+    if (!out.empty() && merged && c_.generate > 0) config::writeFileAtomic(plantsFile(out), plantsCsv());
+    config::SearchReportContext rc;
+    rc.plants = c_.generate > 0 ? "drawn by --generate " + std::to_string(c_.generate) + " --seed " + seed_
+                                : c_.plants_file + (c_.retuned ? ", re-tuned rows" : "");
+    rc.gains = gains_;
+    rc.retuned = c_.retuned;
+    rc.rule = c_.o.rule.describe();
+    rc.chapter = chapter_;
+    rc.printed = printed_;
+    std::string report = config::searchReport(table.runs, rc);
+    if (!out.empty()) {
+      const std::string file = stripCsv(out) + "_report.txt";
+      config::writeFileAtomic(file, report);
+      report += "\nwrote " + out + " and " + file + "\n";
+    }
+    return report;
+  }
+
+  std::string timing(const std::string& csv, double wall, int threads) const override {
+    const auto table = config::readSearchResultCsv(csv, "results");
+    double sim_seconds = 0.0;
+    for (const auto& r : table.runs) sim_seconds += r.horizon;
+    const size_t n = std::max<size_t>(1, table.runs.size());
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "random-search: %zu runs (%zu method%s x %zu plants) in %.1f s wall on %d threads "
+                  "(%.3f s/run, %.2f us per simulated second)",
+                  table.runs.size(), c_.methods.size(), c_.methods.size() == 1 ? "" : "s", jobs_.size(), wall,
+                  threads, wall / static_cast<double>(n), 1e6 * wall / std::max(1.0, sim_seconds));
+    return buf;
+  }
+
+ private:
+  static config::SearchOptions withMethod(config::SearchOptions o, const std::string& m) {
+    o.method = m;
+    return o;
+  }
+
+  std::string plantsFile(const std::string& out) const {
+    // Outputs belong under out/: without --out the plants go to out/random_search_plants.csv.
+    return (out.empty() ? std::string("out/random_search") : stripCsv(out)) + "_plants.csv";
+  }
+
+  std::string plantsCsv() const {
+    return config::plantCsv(plants_, {"drawn by fel_sim random-search --generate " + std::to_string(c_.generate) +
+                                      " --seed " + seed_ + " (" + std::to_string(draws_) +
+                                      " draws; coefficients uniform in [-100, 100), rounded to 4 decimals; "
+                                      "kept when minimum phase and stable with K_fb = 0.5 + 0.5 s/(0.01 s + 1))"});
+  }
+
+  /// The units: every plant (or --only), or the re-tuned rows of the chapter.
+  void buildJobs() {
+    const std::set<int> only(c_.only.begin(), c_.only.end());
+    if (c_.retuned) {
+      if (chapter_ == 0) throw config::ConfigError("--retuned", "needs one of the thesis plant tables (or --chapter)");
+      for (const auto& r : config::readRetuned(c_.data_dir + "/retuned.csv")) {
+        if (r.chapter != chapter_ || (!only.empty() && !only.count(r.number))) continue;
+        if (r.number < 1 || r.number > static_cast<int>(plants_.size()))
+          throw config::ConfigError("retuned.csv", "plant No. " + std::to_string(r.number) + " is not in the table");
+        config::SearchJob j{r.number, plants_[static_cast<size_t>(r.number - 1)], c_.o};
+        if (!std::isnan(r.alpha)) j.options.alpha = r.alpha;
+        if (r.has_K) j.options.K = TransferFunction(r.K_num, r.K_den);
+        j.options.horizon = r.horizon;
+        jobs_.push_back(j);
+      }
+    } else {
+      for (size_t i = 0; i < plants_.size(); ++i) {
+        const int no = static_cast<int>(i + 1);
+        if (!only.empty() && !only.count(no)) continue;
+        jobs_.push_back({no, plants_[i], c_.o});
+      }
+    }
+    if (jobs_.empty()) throw config::ConfigError("--only", "selects no plant");
+  }
+
+  SearchCli c_;
+  const StudyCli& s_;
+  std::vector<std::string> gains_;
+  std::vector<search::RandomPlant> plants_;
+  unsigned long long draws_ = 0;
+  std::string seed_;
+  int chapter_ = 0;
+  std::vector<config::SearchJob> jobs_;
+  std::vector<config::PrintedResult> printed_;
+};
+
+const bool kRegistered = registerStudy("random-search", [](CLI::App& app, StudyCli& s) -> StudyFactory {
   auto c = std::make_shared<SearchCli>();
   app.description(
       "Noguchi 2011 random-plant search (Secs. 3.5, 4.6, 5.7): run a plant table a2,a1,a0,b1,b0 in "
       "parallel; defaults are the thesis setting");
-  app.add_option("--method,-m", c->o.method, "pit_fel (Ch. 3) | pit_fel_improved (Ch. 4) | vfel (Ch. 5) | fb_only")
+  app.add_option("--method,-m", c->methods,
+                 "pit_fel (Ch. 3) | pit_fel_improved (Ch. 4) | vfel (Ch. 5) | fb_only; several, comma-separated, "
+                 "run on the same plants")
+      ->delimiter(',')
       ->capture_default_str();
   app.add_option("--gain", c->o.gain, "fixed | variable | forgetting (default: fixed for pit_fel, variable otherwise)");
   app.add_option("--alpha", c->o.alpha, "fixed learning rate")->capture_default_str();
@@ -208,8 +300,9 @@ const bool kRegistered = registerSubcommand("random-search", [](CLI::App& app) -
   app.add_flag("--no-run", c->no_run, "with --generate: only write the plants");
   app.add_option("--horizon,-T", c->o.horizon, "simulated time per plant [s]")->capture_default_str();
   app.add_option("--Ts", c->o.Ts, "control period [s]")->capture_default_str();
-  app.add_option("--jobs,-j", c->jobs, "threads (default: all cores)");
-  app.add_option("--out,-o", c->out, "result CSV: index,l2_norm,final_rms,max_abs_e,diverged,success,...");
+  app.add_option("--jobs,-j", s.jobs, "threads (default: all cores)");
+  app.add_option("--out,-o", s.out, "result CSV: index,l2_norm,final_rms,max_abs_e,diverged,success,...; the report goes "
+                 "to <out without .csv>_report.txt (with --shard: the shard's directory)");
   app.add_option("--only", c->only, "run only these plant numbers (1-based)")->delimiter(',');
   app.add_flag("--retuned", c->retuned,
                "run the thesis's re-tuned failures of this table (data/noguchi/retuned.csv: Table 5, "
@@ -239,9 +332,9 @@ const bool kRegistered = registerSubcommand("random-search", [](CLI::App& app) -
       ->capture_default_str();
   app.add_option("--chapter", c->chapter, "compare with this chapter's printed table (default: detect)");
   app.add_option("--data-dir", c->data_dir, "the thesis tables (data/noguchi)")->capture_default_str();
-  app.add_flag("--quiet,-q", c->quiet, "print nothing");
-  return [c] { return runSearchCli(*c); };
-});
+  app.add_flag("--quiet,-q", s.quiet, "print nothing");
+  return [c, &s] { return std::unique_ptr<Study>(new SearchStudy(*c, s)); };
+}, {"--write-plants"});
 
 }  // namespace
 }  // namespace sim

@@ -28,6 +28,8 @@ struct Subcommand {
 };
 
 std::vector<Subcommand>& subcommands();
+/// The whole command line (argv) of this fel_sim process, set by main.
+std::vector<std::string>& commandLine();
 inline bool registerSubcommand(const std::string& name, Setup s) {
   subcommands().push_back({name, std::move(s)});
   return true;

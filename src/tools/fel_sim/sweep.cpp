@@ -1,20 +1,24 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // fel_sim sweep <experiment.yaml> --x KEY=v1,v2,... --y KEY=w1,w2,... [--set k=v]... [--out DIR]
-// Runs the experiment on the grid x * y (in parallel threads) and writes one table CSV per
-// metric: rows = x values, columns = y values (the layout of Morita's Tables 6.1-6.4, which
-// `fel_sim tune` reads). A diverged run gets the metric value "inf".
+// Runs the experiment on the grid x * y (in parallel threads) and writes <out>/cells.csv (one
+// row per cell) and one table CSV per metric: rows = x values, columns = y values (the layout
+// of Morita's Tables 6.1-6.4, which `fel_sim tune` reads). A diverged run gets the metric value
+// "inf". Whole or as one shard of the cells (study.hpp).
 
 #include <atomic>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "feedback_error_learning/config/experiment.hpp"
 #include "feedback_error_learning/config/io/files.hpp"
-#include "subcommand.hpp"
+#include "feedback_error_learning/config/studies/sweep_results.hpp"
+#include "feedback_error_learning/core/studies/shards.hpp"
+#include "study.hpp"
 
 namespace fel {
 namespace sim {
@@ -41,86 +45,139 @@ Axis parseAxis(const std::string& s, const char* opt) {
 }
 
 struct SweepOptions {
-  std::string file, out = "out/sweep", x, y;
+  std::string file, x, y;
   std::vector<std::string> sets;
-  int jobs = 0;
-  bool quiet = false;
 };
 
-int runSweep(const SweepOptions& o) {
-  YAML::Node base = config::loadYamlFile(o.file);
-  for (const auto& s : o.sets) config::applyOverride(base, s);
-  const Axis ax = parseAxis(o.x, "--x"), ay = parseAxis(o.y, "--y");
-  const size_t nx = ax.values.size(), ny = ay.values.size(), n = nx * ny;
-  // Validate every grid point's configuration before running anything.
-  std::vector<YAML::Node> cfgs(n);
-  std::vector<std::string> metric_names;
-  for (size_t i = 0; i < nx; ++i)
-    for (size_t j = 0; j < ny; ++j) {
-      YAML::Node c = YAML::Clone(base);
-      config::applyOverride(c, ax.key + "=" + ax.values[i]);
-      config::applyOverride(c, ay.key + "=" + ay.values[j]);
-      const config::Experiment ex = config::loadExperiment(c, "sweep");
-      if (metric_names.empty())
-        for (const auto& m : ex.sim.metrics) metric_names.push_back(m.name);
-      cfgs[i * ny + j] = c;
-    }
-  std::vector<std::vector<double>> results(n);
-  std::atomic<size_t> next{0}, done{0};
-  std::mutex io;
-  const int jobs = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  auto worker = [&] {
-    for (size_t k; (k = next++) < n;) {
-      const config::Experiment ex = config::loadExperiment(cfgs[k], "sweep");
-      Simulation sim = ex.makeSimulation();
-      const SimulationResult r = sim.run();
-      for (const auto& kv : r.metrics) results[k].push_back(kv.second);
-      const size_t d = ++done;
-      if (!o.quiet) {
-        std::lock_guard<std::mutex> lock(io);
-        std::fprintf(stderr, "\r  %zu/%zu runs", d, n);
+class SweepStudy : public Study {
+ public:
+  SweepStudy(const SweepOptions& o, const StudyCli& s) : s_(s) {
+    YAML::Node base = config::loadYamlFile(o.file);
+    for (const auto& s : o.sets) config::applyOverride(base, s);
+    const Axis ax = parseAxis(o.x, "--x"), ay = parseAxis(o.y, "--y");
+    g_.experiment = o.file;
+    g_.x_key = ax.key;
+    g_.y_key = ay.key;
+    g_.x_values = ax.values;
+    g_.y_values = ay.values;
+    // Validate every grid point's configuration before running anything.
+    for (size_t i = 0; i < ax.values.size(); ++i)
+      for (size_t j = 0; j < ay.values.size(); ++j) {
+        YAML::Node c = YAML::Clone(base);
+        config::applyOverride(c, ax.key + "=" + ax.values[i]);
+        config::applyOverride(c, ay.key + "=" + ay.values[j]);
+        const config::Experiment ex = config::loadExperiment(c, "sweep");
+        if (g_.metrics.empty())
+          for (const auto& m : ex.sim.metrics) g_.metrics.push_back(m.name);
+        cfgs_.push_back(c);
       }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < jobs; ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (!o.quiet) std::fprintf(stderr, "\n");
-  for (size_t m = 0; m < metric_names.size(); ++m) {
-    std::string csv = "# fel_sim sweep " + o.file + ": metric " + metric_names[m] + "; rows " + ax.key +
-                      ", columns " + ay.key + "\n" + "x";
-    for (const auto& v : ay.values) csv += "," + v;
-    csv += "\n";
-    for (size_t i = 0; i < nx; ++i) {
-      csv += ax.values[i];
-      for (size_t j = 0; j < ny; ++j) {
-        char buf[40];
-        std::snprintf(buf, sizeof buf, ",%.6g", results[i * ny + j][m]);
-        csv += buf;
-      }
-      csv += "\n";
-    }
-    config::writeFileAtomic(o.out + "/" + metric_names[m] + ".csv", csv);
   }
-  if (!o.quiet)
-    std::printf("wrote %zu tables (%zu x %zu) to %s/\n", metric_names.size(), nx, ny, o.out.c_str());
-  return kExitOk;
-}
 
-const bool kRegistered = registerSubcommand("sweep", [](CLI::App& app) -> Runner {
+  size_t units() const override { return cfgs_.size(); }
+
+  bool begin(bool sharded) override {
+    config::makeDirs(s_.out);  // before the runs: a bad directory fails now, not after them
+    (void)sharded;
+    return true;
+  }
+
+  std::string configuration() const override {
+    std::string text;
+    for (size_t k = 0; k < cfgs_.size(); ++k) {
+      YAML::Emitter e;
+      e.SetDoublePrecision(17);
+      e << cfgs_[k];
+      text += "--- cell " + std::to_string(k + 1) + "\n" + e.c_str() + "\n";
+    }
+    return text;
+  }
+
+  std::string run(const std::vector<size_t>& units, int threads, bool progress) const override {
+    const size_t n = units.size();
+    std::vector<std::vector<double>> results(n);
+    std::atomic<size_t> next{0}, done{0};
+    std::mutex io;
+    const int jobs = threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    auto worker = [&] {
+      for (size_t k; (k = next++) < n;) {
+        const config::Experiment ex = config::loadExperiment(cfgs_[units[k]], "sweep");
+        Simulation sim = ex.makeSimulation();
+        const SimulationResult r = sim.run();
+        for (const auto& kv : r.metrics) results[k].push_back(kv.second);
+        const size_t d = ++done;
+        if (progress) {
+          std::lock_guard<std::mutex> lock(io);
+          std::fprintf(stderr, "\r  %zu/%zu runs", d, n);
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 0; t < jobs; ++t) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+    if (progress) std::fprintf(stderr, "\n");
+    return config::sweepCellsCsv(g_, units, results);
+  }
+
+  std::string assemble(const std::vector<config::ShardPart>& parts) const override {
+    std::vector<std::string> lines(g_.cells());
+    std::vector<bool> have(g_.cells(), false);
+    for (const auto& p : parts) {
+      const auto expected = study::shardUnits(units(), p.manifest.shard);
+      const std::set<size_t> mine(expected.begin(), expected.end());
+      for (const auto& r : config::readSweepCellsCsv(p.csv, g_, p.csv_path)) {
+        if (!mine.count(r.cell))
+          throw config::ConfigError(p.csv_path, "cell " + std::to_string(r.cell + 1) + " does not belong to shard " +
+                                                    std::to_string(p.manifest.shard.index) + "/" +
+                                                    std::to_string(p.manifest.shard.count));
+        if (have[r.cell]) throw config::ConfigError(p.csv_path, "cell " + std::to_string(r.cell + 1) + " appears twice");
+        have[r.cell] = true;
+        lines[r.cell] = r.line;
+      }
+      for (size_t k : expected)
+        if (!have[k]) throw config::ConfigError(p.csv_path, "no row of cell " + std::to_string(k + 1));
+    }
+    std::string csv = config::sweepCellsCsv(g_, {}, {});
+    for (const auto& l : lines) csv += l + "\n";
+    return csv;
+  }
+
+  std::string finish(const std::string& csv, const std::string& out, bool) const override {
+    if (out.empty()) throw config::ConfigError("--out", "a sweep needs an output directory");
+    std::vector<std::vector<double>> values(g_.cells());
+    for (auto& r : config::readSweepCellsCsv(csv, g_, out + "/cells.csv")) values[r.cell] = r.values;
+    config::makeDirs(out);
+    config::writeFileAtomic(out + "/cells.csv", csv);
+    for (size_t m = 0; m < g_.metrics.size(); ++m)
+      config::writeFileAtomic(out + "/" + g_.metrics[m] + ".csv", config::sweepTableCsv(g_, m, values));
+    return "wrote " + std::to_string(g_.metrics.size()) + " tables (" + std::to_string(g_.x_values.size()) + " x " +
+           std::to_string(g_.y_values.size()) + ") and cells.csv to " + out + "/\n";
+  }
+
+  std::string timing(const std::string& csv, double wall, int threads) const override {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "sweep: %zu runs in %.1f s wall on %d threads", csvDataLines(csv).size(), wall,
+                  threads);
+    return buf;
+  }
+
+ private:
+  const StudyCli& s_;
+  config::SweepGrid g_;
+  std::vector<YAML::Node> cfgs_;
+};
+
+const bool kRegistered = registerStudy("sweep", [](CLI::App& app, StudyCli& s) -> StudyFactory {
   auto o = std::make_shared<SweepOptions>();
+  s.out = "out/sweep";
   app.description("Run an experiment over a 2-D parameter grid; one table CSV per metric");
   app.add_option("experiment", o->file, "experiment YAML")->required();
   app.add_option("--x", o->x, "row axis: KEY=v1,v2,... (e.g. compensator.laws.nn_integrated.eta=0.0002,0.0004)")->required();
   app.add_option("--y", o->y, "column axis: KEY=w1,w2,... (e.g. compensator.laws.nn_integrated.n_epsilon=3,5)")->required();
   app.add_option("--set,-s", o->sets, "override a key for every run (repeatable)");
-  app.add_option("--out,-o", o->out, "output directory (must exist or be creatable)");
-  app.add_option("--jobs,-j", o->jobs, "parallel runs (default: hardware threads)");
-  app.add_flag("--quiet,-q", o->quiet, "no progress output");
-  return [o] {
-    config::makeDirs(o->out);
-    return runSweep(*o);
-  };
+  app.add_option("--out,-o", s.out, "output directory (created with its parents; with --shard: the shard's directory)");
+  app.add_option("--jobs,-j", s.jobs, "parallel runs (default: hardware threads)");
+  app.add_flag("--quiet,-q", s.quiet, "no progress output");
+  return [o, &s] { return std::unique_ptr<Study>(new SweepStudy(*o, s)); };
 });
 
 }  // namespace

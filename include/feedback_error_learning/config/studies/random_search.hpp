@@ -13,6 +13,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "feedback_error_learning/core/studies/plant_features.hpp"
 #include "feedback_error_learning/core/studies/random_search.hpp"
 
 namespace fel {
@@ -109,9 +110,12 @@ struct SearchJob {
 /// Outcome of one plant.
 struct SearchRun {
   int number = 0;
+  std::string method;          ///< the law id of the run's options
   search::RandomPlant plant;
+  search::PlantFeatures features;  ///< of the plant, with the run's K_fb
   search::RunMetrics metrics;  ///< on the tracking error w - y (e for FEL, e~ for VFEL)
   bool success = false;
+  search::FailureCause cause = search::FailureCause::kNone;  ///< by the run's success rule
   double diverged_at = -1.0;   ///< [s], < 0 if it did not diverge
   double horizon = 0.0;        ///< [s]
   double wall = 0.0;           ///< [s]
@@ -138,10 +142,6 @@ struct Agreement {
 };
 Agreement compareWithPrinted(const std::vector<SearchRun>& runs,
                              const std::vector<PrintedResult>& printed, int chapter);
-
-/// The search result CSV: `index,l2_norm,final_rms,max_abs_e,diverged,success` (+ extra
-/// columns mid_rms, diverged_at, horizon after these).
-std::string searchResultCsv(const std::vector<SearchRun>& runs);
 
 }  // namespace config
 }  // namespace fel
