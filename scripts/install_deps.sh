@@ -20,6 +20,8 @@ PKGS=(
   python3-tf2-ros python3-geometry-msgs python3-sensor-msgs python3-visualization-msgs
   ros-robot-state-publisher rviz librviz-dev python3-dynamic-reconfigure
   xvfb x11-apps imagemagick libgl1-mesa-dri
+  # studies on Slurm (issue #15): a one-node cluster for scripts/slurm/ and its test
+  slurm-wlm munge
 )
 
 missing=()
