@@ -58,6 +58,7 @@ std::string manifestJson(const ShardManifest& m) {
   j["csv"] = m.csv;
   j["csv_hash"] = m.csv_hash;
   j["wall_seconds"] = m.wall_seconds;
+  j["cpu_seconds"] = m.cpu_seconds;
   j["threads"] = m.threads;
   j["host"] = m.host;
   return j.dump(2) + "\n";
@@ -98,6 +99,7 @@ ShardManifest readManifest(const std::string& path) {
   get("csv", m.csv);
   get("csv_hash", m.csv_hash);
   get("wall_seconds", m.wall_seconds);
+  m.cpu_seconds = j.value("cpu_seconds", -1.0);  // optional: a figure for people, not a check
   get("threads", m.threads);
   get("host", m.host);
   if (m.shard.count < 1 || m.shard.index < 1 || m.shard.index > m.shard.count)

@@ -49,14 +49,17 @@ int runMerge(const MergeOptions& o) {
   const std::string csv = study->assemble(parts);
   const std::string report = study->finish(csv, o.out, true);
   if (o.quiet) return kExitOk;
-  double total = 0.0, longest = 0.0;
+  double total = 0.0, longest = 0.0, cpu = 0.0;
   for (const auto& p : parts) {
     total += p.manifest.wall_seconds * p.manifest.threads;
     longest = std::max(longest, p.manifest.wall_seconds);
+    cpu = cpu < 0.0 || p.manifest.cpu_seconds < 0.0 ? -1.0 : cpu + p.manifest.cpu_seconds;
   }
-  std::printf("merged %zu shards of %s (%zu units, %zu rows; shards ran %.1f core-seconds, the longest %.1f s "
+  char used[64] = "";
+  if (cpu >= 0.0) std::snprintf(used, sizeof used, ", %.1f s CPU", cpu);
+  std::printf("merged %zu shards of %s (%zu units, %zu rows; shards: %.1f s wall x threads%s, the longest %.1f s "
               "wall)\n%s",
-              parts.size(), first.study.c_str(), first.units, csvDataLines(csv).size(), total, longest,
+              parts.size(), first.study.c_str(), first.units, csvDataLines(csv).size(), total, used, longest,
               report.c_str());
   return kExitOk;
 }

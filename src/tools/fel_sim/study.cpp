@@ -2,6 +2,7 @@
 // Running a study whole or as one shard (--shard K/N), with its manifest.
 #include "study.hpp"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -31,6 +32,14 @@ std::vector<std::string> subcommandArgs(const std::string& name) {
   for (size_t i = 1; i < argv.size(); ++i)
     if (argv[i] == name) return std::vector<std::string>(argv.begin() + static_cast<long>(i) + 1, argv.end());
   return {};
+}
+
+/// User + system CPU time of this process so far [s].
+double cpuSeconds() {
+  rusage u{};
+  if (::getrusage(RUSAGE_SELF, &u) != 0) return -1.0;
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 std::string hostName() {
@@ -66,8 +75,10 @@ int runStudy(const StudyKind& kind, const CLI::App& app, const StudyCli& cli, co
   }
   const bool progress = !cli.quiet && ::isatty(STDERR_FILENO);
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = cpuSeconds();
   const std::string csv = study->run(units, cli.jobs, progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = cpu0 < 0.0 ? -1.0 : cpuSeconds() - cpu0;
   const int threads = cli.jobs > 0 ? cli.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
   if (!sharded) {
@@ -96,12 +107,14 @@ int runStudy(const StudyKind& kind, const CLI::App& app, const StudyCli& cli, co
   m.csv = stem + ".csv";
   m.csv_hash = config::contentHash(csv);
   m.wall_seconds = wall;
+  m.cpu_seconds = cpu;
   m.threads = threads;
   m.host = hostName();
   config::writeFileAtomic(manifest_path, config::manifestJson(m));
   if (!cli.quiet)
-    std::printf("%s shard %d/%d: %zu of %zu units, %zu rows in %.1f s wall -> %s\n", kind.name.c_str(),
-                shard.index, shard.count, units.size(), m.units, m.rows, wall, manifest_path.c_str());
+    std::printf("%s shard %d/%d: %zu of %zu units, %zu rows in %.1f s wall (%.1f s CPU) -> %s\n",
+                kind.name.c_str(), shard.index, shard.count, units.size(), m.units, m.rows, wall, cpu,
+                manifest_path.c_str());
   return kExitOk;
 }
 

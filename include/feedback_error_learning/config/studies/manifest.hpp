@@ -30,6 +30,7 @@ struct ShardManifest {
   std::string csv;                ///< the CSV's file name, in the manifest's directory
   std::string csv_hash;           ///< contentHash of the CSV file
   double wall_seconds = 0.0;      ///< the shard's run time
+  double cpu_seconds = -1.0;      ///< the CPU time (user + system) of its runs; < 0: not recorded
   int threads = 0;
   std::string host;
   std::string path;               ///< where it was read from (not written)
