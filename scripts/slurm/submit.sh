@@ -86,14 +86,14 @@ else
   fel_sim="$(realpath "${fel_sim}")"
   dir="$(realpath -m "${out}")"
   if [ -f "${dir}/study.env" ]; then die "${dir} already holds a study; use --resume ${out}, or another --out"; fi
+  # Check the command before anything is written or queued: --check validates every option and
+  # input (exit 2 naming a bad one), runs nothing and prints the study's size.
+  check=$("${fel_sim}" "${sub}" "${args[@]+"${args[@]}"}" --check) || die "fel_sim ${sub} refused the command (above)"
+  echo "${check}"
   mkdir -p "${dir}/shards" "${dir}/logs"
   workdir="$(pwd)"
   name="fel-${sub}-$(basename "${dir}")-$(printf '%s' "${dir}" | md5sum | cut -c1-6)"
   if [ "${sub}" = random-search ]; then result="${dir}/results.csv"; else result="${dir}/results"; fi
-  # Check the command before anything is queued: --check validates every option and input
-  # (exit 2 naming a bad one), runs nothing and prints the study's size.
-  check=$("${fel_sim}" "${sub}" "${args[@]+"${args[@]}"}" --check) || die "fel_sim ${sub} refused the command (above)"
-  echo "${check}"
   sb_common=(--job-name="${name}" --chdir="${workdir}")
   [ -n "${partition}" ] && sb_common+=(--partition="${partition}")
   sb_common+=("${extra[@]+"${extra[@]}"}")
@@ -153,8 +153,8 @@ fi
 merge_id=$(sbatch_cmd "${dep[@]+"${dep[@]}"}" "${sb_common[@]}" "${dir}/merge.sbatch")
 [ "${dry}" -eq 1 ] || echo "array=${array_id} tasks=${spec} merge=${merge_id}" >> "${dir}/jobs"
 
-report="${result%.csv}_report.txt"
-[ "${sub}" = sweep ] && report="${dir}/logs/merge.out"
+if [ "${sub}" = sweep ]; then report="${result}/ (the tables; cells.csv)"; else report="${result%.csv}_report.txt"; fi
+[ "${dry}" -eq 0 ] || echo "dry run: nothing was submitted; the job scripts are in ${dir}"
 if [ -n "${array_id}" ]; then
   echo "study ${dir}: fel_sim ${sub} in ${tasks} shards, ${cpus} CPU(s) each"
   echo "  submitted: job array ${array_id} (tasks ${spec}), merge job ${merge_id} when all of them succeed"
@@ -164,5 +164,5 @@ fi
 ids="${array_id:+${array_id},}${merge_id}"
 echo "  follow:    squeue -j ${ids}      (task logs: ${dir}/logs/shard-K.out)"
 echo "  progress:  ls ${dir}/shards/*.json | wc -l      (of ${tasks})"
-echo "  report:    ${report}      (merge log: ${dir}/logs/merge.out)"
+echo "  result:    ${report}      (merge log: ${dir}/logs/merge.out)"
 echo "  if a task fails or is cancelled (the merge is then cancelled too): $0 --resume ${dir}"
