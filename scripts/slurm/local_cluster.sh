@@ -33,28 +33,33 @@ wait_for() {
 # A process is alive when it exists and is not a zombie (a daemon whose parent is gone may stay
 # a zombie where PID 1 does not reap, as in containers).
 running() { [ -r "/proc/$1/stat" ] && ! awk '{exit ($3 == "Z") ? 0 : 1}' "/proc/$1/stat" 2>/dev/null; }
-pid_alive() { [ -f "$1" ] && running "$(cat "$1" 2>/dev/null)"; }
 node_up() { SLURM_CONF="${conf}" sinfo -h -N -o %t | grep -qE '^(idle|mix|alloc)'; }
 
 gone() { ! running "$1"; }
 
-# Ends the process of pid file $1: waits $2 seconds (it was asked to stop), then TERM, then KILL.
+# The pid in pid file $1, or nothing (a daemon removes its pid file when it exits).
+pid_of() { cat "$1" 2>/dev/null || true; }
+
+# Ends process $1 (if any): waits $2 seconds (it was asked to stop), then TERM, then KILL.
 end_process() {
-  [ -f "$1" ] || return 0
-  local pid
-  pid="$(cat "$1")"
-  wait_for "$2" gone "${pid}" && return 0
-  kill "${pid}" 2>/dev/null || true
-  wait_for 10 gone "${pid}" || kill -9 "${pid}" 2>/dev/null || true
+  [ -n "$1" ] || return 0
+  wait_for "$2" gone "$1" && return 0
+  kill "$1" 2>/dev/null || true
+  wait_for 10 gone "$1" || kill -9 "$1" 2>/dev/null || true
 }
 
+# The pids are read before the shutdown: the daemons delete their pid files on the way out.
 stop() {
-  if [ -f "${conf}" ] && { pid_alive "${dir}/slurmctld.pid" || pid_alive "${dir}/slurmd.pid"; }; then
+  local ctld slurmd munged
+  ctld="$(pid_of "${dir}/slurmctld.pid")"
+  slurmd="$(pid_of "${dir}/slurmd.pid")"
+  munged="$(pid_of "${dir}/munge/munged.pid")"
+  if [ -f "${conf}" ] && { { [ -n "${ctld}" ] && running "${ctld}"; } || { [ -n "${slurmd}" ] && running "${slurmd}"; }; }; then
     SLURM_CONF="${conf}" scontrol shutdown >/dev/null 2>&1 || true
   fi
-  end_process "${dir}/slurmctld.pid" 20
-  end_process "${dir}/slurmd.pid" 20
-  end_process "${dir}/munge/munged.pid" 0
+  end_process "${ctld}" 20
+  end_process "${slurmd}" 20
+  end_process "${munged}" 0
 }
 
 case "${cmd}" in

@@ -6,8 +6,9 @@ plus the dependent merge for a small three-method search, waits for it with a ti
 compares the merged result with the single-machine run, byte for byte; then cancels a running
 task of a second study with scancel (the merge is cancelled with it), and checks that
 submit.sh --resume resubmits only that shard and the merge, and that the result again equals
-the single-machine run. The daemons are stopped at the end, also on failure. Where the cluster
-cannot start (not root, or Slurm / munge not installed) the test is skipped, saying why."""
+the single-machine run. The daemons are stopped at the end, also on failure, and the test checks
+that all three are gone. Where the cluster cannot start (not root, or Slurm / munge not
+installed) the test is skipped, saying why."""
 import os
 import shutil
 import subprocess
@@ -90,6 +91,15 @@ def same_result(study, reference):
         assert read(got) == read(want), f"{got} differs from {want}"
 
 
+def alive(pid):
+    """pid exists and is not a zombie."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
 reason = why_not()
 if reason:
     s.skip("slurm_cluster", f"Slurm cannot start here: {reason}")
@@ -99,12 +109,15 @@ tmp = tempfile.mkdtemp(prefix="fel_slurm_")  # short: the munge socket path must
 os.chmod(tmp, 0o755)  # munged wants every directory above its socket searchable by all
 state = os.path.join(tmp, "cluster")
 env = dict(os.environ, SLURM_CONF=os.path.join(state, "slurm.conf"), FEL_SIM=a.fel_sim)
+daemons = {}  # name: pid, once the cluster is up
 try:
     with s.case("cluster_starts"):
         r = run(["bash", cluster_sh, "start", state], env, timeout=120)
         assert "local_cluster: up" in r.stdout, r.stdout
     if s.cases[-1][2]:
         raise SystemExit  # no cluster: the cases below cannot run (the failure is recorded)
+    daemons = {n: int(open(os.path.join(state, f)).read()) for n, f in (
+        ("slurmctld", "slurmctld.pid"), ("slurmd", "slurmd.pid"), ("munged", os.path.join("munge", "munged.pid")))}
 
     with s.case("array_and_merge_equal_the_single_machine_run"):
         study = os.path.join(tmp, "small")
@@ -155,6 +168,11 @@ except SystemExit:
 finally:
     r = subprocess.run(["bash", cluster_sh, "stop", state], capture_output=True, text=True, timeout=120, env=env)
     print(r.stdout + r.stderr)
+    if daemons:
+        with s.case("cluster_stop_ends_every_daemon"):
+            assert r.returncode == 0 and "local_cluster: stopped" in r.stdout, (r.returncode, r.stdout, r.stderr)
+            for n, pid in daemons.items():
+                wait_until(f"{n} (pid {pid}) to end", lambda: not alive(pid), 30)
     if s.cases and not any(c[2] for c in s.cases):
         shutil.rmtree(tmp, ignore_errors=True)
     else:
