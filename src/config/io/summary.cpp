@@ -15,8 +15,15 @@ nlohmann::json summaryJson(const std::string& experiment, const SimulationResult
   j["steps"] = r.steps;
   j["wall_seconds"] = wall_seconds;
   nlohmann::json m = nlohmann::json::object();
-  for (const auto& kv : r.metrics) m[kv.first] = numberJson(kv.second);
+  // An absent metric (its window held no sample of the run) is null, with the reason beside.
+  nlohmann::json notes = nlohmann::json::object();
+  for (const auto& kv : r.metrics) {
+    const auto note = r.metric_notes.find(kv.first);
+    m[kv.first] = note != r.metric_notes.end() ? nlohmann::json(nullptr) : numberJson(kv.second);
+    if (note != r.metric_notes.end()) notes[kv.first] = note->second;
+  }
   j["metrics"] = m;
+  j["metric_notes"] = notes;
   nlohmann::json st;
   st["law"] = r.final_status.law;
   st["gain_type"] = r.final_status.gain_type;

@@ -50,4 +50,10 @@ double CoupledCartsPlant::parameter(const std::string& name) const {
   return pairParameter(p_, type(), parameterNames(), name);
 }
 
+std::vector<Channel> CoupledCartsPlant::outputChannels() const { return {{"cart_A_position", "m"}, {"cart_B_position", "m"}}; }
+std::vector<Channel> CoupledCartsPlant::inputChannels() const { return {{"force_on_A", "N"}, {"force_on_B", "N"}}; }
+std::vector<Channel> CoupledCartsPlant::stateChannels() const {
+  return {{"cart_A_position", "m"}, {"cart_A_velocity", "m/s"}, {"cart_B_position", "m"}, {"cart_B_velocity", "m/s"}};
+}
+
 }  // namespace fel

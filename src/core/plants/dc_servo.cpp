@@ -104,4 +104,10 @@ double DcServoPlant::parameter(const std::string& name) const {
   return Plant::parameter(name);
 }
 
+std::vector<Channel> DcServoPlant::outputChannels() const { return {{"theta", "rad"}}; }
+std::vector<Channel> DcServoPlant::inputChannels() const { return {{"voltage", "V"}}; }
+std::vector<Channel> DcServoPlant::stateChannels() const {
+  return {{"theta", "rad"}, {"omega", "rad/s"}, {"winding_temperature", "degC"}};
+}
+
 }  // namespace fel

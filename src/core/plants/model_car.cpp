@@ -50,4 +50,10 @@ double ModelCarPlant::parameter(const std::string& name) const {
   unknownParameter(type(), name, parameterNames());
 }
 
+std::vector<Channel> ModelCarPlant::outputChannels() const { return {{"lateral_position", "m"}}; }
+std::vector<Channel> ModelCarPlant::inputChannels() const { return {{"steering_angle", "rad"}}; }
+std::vector<Channel> ModelCarPlant::stateChannels() const {
+  return {{"heading", "rad"}, {"lateral_position", "m"}, {"longitudinal_position", "m"}};
+}
+
 }  // namespace fel

@@ -13,6 +13,18 @@ double Plant::parameter(const std::string& name) const {
   throw Error("plant '" + type() + "' has no run-time parameter '" + name + "'");
 }
 
+namespace {
+std::vector<Channel> numbered(const char* prefix, int n) {
+  std::vector<Channel> c;
+  for (int i = 0; i < n; ++i) c.push_back({prefix + std::to_string(i), ""});
+  return c;
+}
+}  // namespace
+
+std::vector<Channel> Plant::outputChannels() const { return numbered("y", numOutputs()); }
+std::vector<Channel> Plant::inputChannels() const { return numbered("u", numInputs()); }
+std::vector<Channel> Plant::stateChannels() const { return numbered("x", numStates()); }
+
 OdePlant::OdePlant(Vec x0, int substeps) : x_(x0), x0_(std::move(x0)), substeps_(substeps) {
   require(substeps >= 1, "substeps must be >= 1");
 }

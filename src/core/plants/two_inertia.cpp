@@ -48,4 +48,10 @@ double TwoInertiaPlant::parameter(const std::string& name) const {
   return pairParameter(p_, type(), parameterNames(), name);
 }
 
+std::vector<Channel> TwoInertiaPlant::outputChannels() const { return {{p_.load_side ? "load_position" : "motor_position", "m"}}; }
+std::vector<Channel> TwoInertiaPlant::inputChannels() const { return {{"force", "N"}}; }
+std::vector<Channel> TwoInertiaPlant::stateChannels() const {
+  return {{"motor_position", "m"}, {"motor_velocity", "m/s"}, {"load_position", "m"}, {"load_velocity", "m/s"}};
+}
+
 }  // namespace fel

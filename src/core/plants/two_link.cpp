@@ -88,4 +88,10 @@ double TwoLinkPlant::parameter(const std::string& name) const {
   unknownParameter(type(), name, parameterNames());
 }
 
+std::vector<Channel> TwoLinkPlant::outputChannels() const { return {{"q1", "rad"}, {"q2", "rad"}}; }
+std::vector<Channel> TwoLinkPlant::inputChannels() const { return {{"tau1", "N m"}, {"tau2", "N m"}}; }
+std::vector<Channel> TwoLinkPlant::stateChannels() const {
+  return {{"q1", "rad"}, {"q2", "rad"}, {"q1_dot", "rad/s"}, {"q2_dot", "rad/s"}};
+}
+
 }  // namespace fel

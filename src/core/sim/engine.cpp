@@ -166,9 +166,9 @@ SimulationResult Simulation::result() const {
   r.diverged_at = diverged_at_;
   r.steps = k_;
   for (const auto& m : p_.metrics) {
-    double v = history(m.signal).evaluate(m, p_.horizon);
-    if (diverged_) v = std::numeric_limits<double>::infinity();
-    r.metrics.emplace_back(m.name, v);
+    std::string note;
+    r.metrics.emplace_back(m.name, runMetric(history(m.signal), m, p_.horizon, diverged_, note));
+    if (!note.empty()) r.metric_notes[m.name] = note;
   }
   r.final_status = compensator_.active().status();
   return r;

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 
 namespace fel {
 
@@ -62,6 +64,12 @@ void SignalHistory::window(double from, double to, size_t& k0, size_t& k1) const
   k0 = static_cast<size_t>(std::max(0.0, std::ceil(from / Ts_ - 1e-9)));
   k1 = to < 0 ? n_ : std::min(n_, static_cast<size_t>(std::max(0.0, std::ceil(to / Ts_ - 1e-9))));
   if (k0 > k1) k0 = k1;
+}
+
+size_t SignalHistory::samplesIn(double from, double to) const {
+  size_t k0, k1;
+  window(from, to, k0, k1);
+  return k1 - k0;
 }
 
 double SignalHistory::l2(double from, double to, int channel) const {
@@ -150,6 +158,21 @@ double SignalHistory::evaluate(const MetricSpec& s, double horizon) const {
     case MetricSpec::Kind::kPeak: return s.scale * peak(s.from, to, s.channel);
   }
   return 0.0;
+}
+
+double runMetric(const SignalHistory& h, const MetricSpec& s, double horizon, bool diverged,
+                 std::string& note) {
+  note.clear();
+  if (diverged) return std::numeric_limits<double>::infinity();
+  const double to = s.to < 0 ? horizon : s.to;
+  if (h.samplesIn(s.from, to) == 0) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "absent: the window [%g, %g) s holds no sample of the run [0, %g) s",
+                  s.from, to, static_cast<double>(h.size()) * h.Ts());
+    note = buf;
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  return h.evaluate(s, horizon);
 }
 
 }  // namespace fel

@@ -92,7 +92,11 @@ int runExperiment(const RunOptions& o) {
     std::printf("%s: %llu steps (%.3f s simulated) in %.2f s wall%s\n", ex.name.c_str(), r.steps,
                 static_cast<double>(r.steps) * ex.sim.Ts, wall,
                 r.diverged ? ", DIVERGED" : "");
-    for (const auto& kv : r.metrics) std::printf("  %-24s %.6g\n", kv.first.c_str(), kv.second);
+    for (const auto& kv : r.metrics) {
+      const auto note = r.metric_notes.find(kv.first);
+      if (note != r.metric_notes.end()) std::printf("  %-24s %s\n", kv.first.c_str(), note->second.c_str());
+      else std::printf("  %-24s %.6g\n", kv.first.c_str(), kv.second);
+    }
     std::printf("  wrote %s/trace.csv (%zu rows) and %s/summary.json\n", o.out.c_str(), trace.rows(),
                 o.out.c_str());
   }

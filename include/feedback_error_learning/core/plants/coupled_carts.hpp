@@ -38,6 +38,9 @@ class CoupledCartsPlant : public ParametricLtiPlant {
   void setParameter(const std::string& name, double value) override;
   double parameter(const std::string& name) const override;
   std::vector<std::string> parameterNames() const override { return {"m1", "m2", "k", "d"}; }
+  std::vector<Channel> outputChannels() const override;
+  std::vector<Channel> inputChannels() const override;
+  std::vector<Channel> stateChannels() const override;
   std::unique_ptr<Plant> clone() const override { return std::make_unique<CoupledCartsPlant>(*this); }
   const Params& params() const { return p_; }
   /// The model (49)-(50) for the given parameters.

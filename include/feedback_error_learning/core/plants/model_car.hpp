@@ -39,6 +39,9 @@ class ModelCarPlant : public OdePlant {
   void setParameter(const std::string& name, double value) override;
   double parameter(const std::string& name) const override;
   std::vector<std::string> parameterNames() const override { return {"v", "l"}; }
+  std::vector<Channel> outputChannels() const override;
+  std::vector<Channel> inputChannels() const override;
+  std::vector<Channel> stateChannels() const override;
   std::unique_ptr<Plant> clone() const override { return std::make_unique<ModelCarPlant>(*this); }
   const Params& params() const { return p_; }
 

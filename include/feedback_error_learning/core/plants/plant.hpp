@@ -23,6 +23,14 @@ using InputDisturbance = std::function<Vec(double t)>;
 /// config layer gives, so that the per-step path allocates nothing.
 using InputDisturbanceInto = std::function<void(double t, Vec& d)>;
 
+/// Name and unit of one signal channel (e.g. {"theta", "rad"}): what the ROS graph publishes on
+/// `plant/description` and what plots label their axes with. The unit is SI ("" = unitless or
+/// unknown, e.g. a transfer function given without units).
+struct Channel {
+  std::string name;
+  std::string unit;
+};
+
 class Plant {
  public:
   virtual ~Plant() = default;
@@ -59,6 +67,15 @@ class Plant {
   virtual void setParameter(const std::string& name, double value);
   virtual double parameter(const std::string& name) const;
   virtual std::vector<std::string> parameterNames() const { return {}; }
+
+  /// The output channels y_0..y_{m-1}; the reference r, the prefiltered w, fb_reference and e
+  /// share them (r is a reference for y). Default (the generic `lti` plant): "y0", "y1", ...
+  /// without unit.
+  virtual std::vector<Channel> outputChannels() const;
+  /// The input channels u_0..u_{n-1} (u, u_fb and u_ff share them). Default: "u0", ... no unit.
+  virtual std::vector<Channel> inputChannels() const;
+  /// The state channels x_0.. as state() returns them. Default: "x0", ... no unit.
+  virtual std::vector<Channel> stateChannels() const;
 
   void setInputDisturbance(InputDisturbanceInto d) { disturbance_ = std::move(d); }
   void setInputDisturbance(InputDisturbance d) {

@@ -40,6 +40,9 @@ class TwoInertiaPlant : public ParametricLtiPlant {
   void setParameter(const std::string& name, double value) override;
   double parameter(const std::string& name) const override;
   std::vector<std::string> parameterNames() const override { return {"m1", "m2", "k", "d"}; }
+  std::vector<Channel> outputChannels() const override;
+  std::vector<Channel> inputChannels() const override;
+  std::vector<Channel> stateChannels() const override;
   std::unique_ptr<Plant> clone() const override { return std::make_unique<TwoInertiaPlant>(*this); }
   const Params& params() const { return p_; }
   static StateSpace modelOf(const Params& p);

@@ -45,6 +45,9 @@ class TwoLinkPlant : public OdePlant {
   void setParameter(const std::string& name, double value) override;
   double parameter(const std::string& name) const override;
   std::vector<std::string> parameterNames() const override { return {"m1", "m2", "l", "J_m1", "J_m2"}; }
+  std::vector<Channel> outputChannels() const override;
+  std::vector<Channel> inputChannels() const override;
+  std::vector<Channel> stateChannels() const override;
   std::unique_ptr<Plant> clone() const override { return std::make_unique<TwoLinkPlant>(*this); }
   const Params& params() const { return p_; }
 

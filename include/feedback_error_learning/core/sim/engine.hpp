@@ -74,7 +74,8 @@ struct SimulationResult {
   bool diverged = false;
   double diverged_at = -1.0;  ///< [s]
   unsigned long long steps = 0;
-  std::vector<std::pair<std::string, double>> metrics;
+  std::vector<std::pair<std::string, double>> metrics;  ///< NaN: absent (see metric_notes)
+  std::map<std::string, std::string> metric_notes;      ///< why a metric is absent (runMetric)
   LawStatus final_status;
 };
 

@@ -55,6 +55,8 @@ class SignalHistory {
   /// Signed value of the sample with the largest |v| in [from, to) (channel >= 0, or the norm).
   double peak(double from, double to, int channel = -1) const;
   double evaluate(const MetricSpec& spec, double horizon) const;
+  /// Number of samples in the window [from, to) (to < 0: to the end).
+  size_t samplesIn(double from, double to) const;
 
  private:
   void window(double from, double to, size_t& k0, size_t& k1) const;
@@ -63,5 +65,12 @@ class SignalHistory {
   size_t n_ = 0;
   std::vector<double> data_;
 };
+
+/// A metric as a run reports it (the engine and the ROS recorder alike): +inf when the run
+/// diverged; NaN, "absent", with the reason in `note`, when its window holds no sample of the
+/// run (e.g. the last 20 s of a 5-s run), so that an empty window is never mistaken for a
+/// perfect 0; otherwise h.evaluate(spec, horizon) and an empty note.
+double runMetric(const SignalHistory& h, const MetricSpec& spec, double horizon, bool diverged,
+                 std::string& note);
 
 }  // namespace fel
