@@ -49,7 +49,7 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
   const config::ConfigNode rc = r.has("recorder") ? r["recorder"] : config::ConfigNode(YAML::Node(YAML::NodeType::Map), "recorder");
   rc.allowKeys({"out_dir", "experiment", "bag", "bag_name", "topics", "trace", "exit_when_done"});
   experiment_ = rc.get("experiment", baseName(nh_.getNamespace()).c_str());
-  out_dir_ = config::expandHome(rc.get("out_dir", ("~/.ros/fel/" + experiment_).c_str()));
+  out_dir_ = config::expandHome(rc.get("out_dir", (config::rosHome() + "/fel/" + experiment_).c_str()));
   bag_name_ = rc.get("bag_name", (experiment_ + ".bag").c_str());
   rc.optional("bag_name").wrap([&] {
     try {
@@ -78,9 +78,10 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
   }
   trace_writer_ = std::make_unique<config::TraceWriter>(m_, n_in_, nx_, decimation_);
   config::makeDirs(out_dir_);
+  for (const char* t : kDefaultTopics) typed_[t] = nh_.resolveName(t);
   if (bag) {
     std::lock_guard<std::mutex> lock(bag_m_);
-    openBag(bag_name_, topics_);
+    main_bag_ = openBag(bag_name_, topics_, "main");
   }
 
   const auto hints = ros::TransportHints().tcpNoDelay();
@@ -104,11 +105,16 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
   diag_->setHardwareID("recorder");
   diag_->add("recording", [this](diagnostic_updater::DiagnosticStatusWrapper& st) {
     std::lock_guard<std::mutex> lock(bag_m_);
+    std::string open;
+    for (const auto& b : bags_)
+      if (b->isOpen()) open += (open.empty() ? "" : ", ") + b->path();
     st.summary(diagnostic_msgs::DiagnosticStatus::OK,
-               done_ ? "done" : recording_ ? "recording " + bag_path_ : "not recording a bag");
+               done_ ? "done" : !open.empty() ? "recording " + open : "not recording a bag");
     st.add("trace rows assembled", next_row_);
     st.add("skipped rows", skipped_rows_);
-    for (const auto& kv : bag_counts_) st.add("bag: " + kv.first, kv.second);
+    for (const auto& b : bags_)
+      st.add("bag " + b->path(), std::to_string(b->summary()["messages"].get<unsigned long long>()) + " messages" +
+                                     (b->isOpen() ? " (recording)" : ""));
   });
   announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
   timer_ = nh_.createWallTimer(ros::WallDuration(0.1), &RecorderNode::onTimer, this);
@@ -116,26 +122,28 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
 
 RecorderNode::~RecorderNode() {
   if (srv_spinner_) srv_spinner_->stop();
+  std::vector<ros::Subscriber> dropped;
   std::lock_guard<std::mutex> lock(bag_m_);
-  closeBag();  // SIGINT / unload: the bag still gets its index and its final name
+  for (const auto& b : bags_)  // SIGINT / unload: every bag gets its index and its final name
+    for (auto& d : closeBag(b)) dropped.push_back(d);
 }
 
-std::string RecorderNode::openBag(const std::string& name, const std::vector<std::string>& topics) {
+std::shared_ptr<BagWriter> RecorderNode::openBag(const std::string& name, const std::vector<std::string>& topics,
+                                                 const std::string& role) {
   config::checkPlainName(name, "bag_name");
-  if (recording_) throw std::runtime_error("already recording to " + bag_path_ + "; call recorder/stop first");
-  bag_path_ = out_dir_ + "/" + name;
-  bag_.open(bag_path_ + ".active", rosbag::bagmode::Write);
-  recording_ = true;
-  bag_topics_.clear();
-  bag_counts_.clear();
-  generic_subs_.clear();
+  const std::string path = out_dir_ + "/" + name;
+  for (const auto& b : bags_)
+    if (b->path() == path)
+      throw std::runtime_error(path + " is already a bag of this run (the " + b->role() +
+                               " bag); choose another bag_name");
+  std::set<std::string> resolved;
+  for (const auto& t : topics) resolved.insert(nh_.resolveName(t));
+  auto bag = std::make_shared<BagWriter>(path, resolved, role);
+  bags_.push_back(bag);
   std::set<std::string> typed;
-  for (const char* t : kDefaultTopics) typed.insert(nh_.resolveName(t));
-  for (const auto& t : topics) {
-    const std::string rt = nh_.resolveName(t);
-    bag_topics_.insert(rt);
-    bag_counts_[rt] = 0;
-    if (typed.count(rt)) continue;
+  for (const auto& kv : typed_) typed.insert(kv.second);
+  for (const auto& rt : resolved) {
+    if (typed.count(rt) || generic_subs_.count(rt)) continue;
     ros::SubscribeOptions ops;  // any message type, as rosbag's recorder subscribes
     ops.topic = rt;
     ops.queue_size = 0;
@@ -144,39 +152,53 @@ std::string RecorderNode::openBag(const std::string& name, const std::vector<std
     ops.helper = boost::make_shared<
         ros::SubscriptionCallbackHelperT<const ros::MessageEvent<topic_tools::ShapeShifter const>&>>(
         [this, rt](const ros::MessageEvent<topic_tools::ShapeShifter const>& ev) { onGeneric(ev, rt); });
-    generic_subs_.push_back(nh_.subscribe(ops));
+    generic_subs_[rt] = nh_.subscribe(ops);
   }
-  ROS_INFO("%s: recording %zu topics to %s", pnh_.getNamespace().c_str(), bag_topics_.size(), bag_path_.c_str());
-  return bag_path_;
+  ROS_INFO("%s: recording %zu topics to %s (%s bag)", pnh_.getNamespace().c_str(), resolved.size(), path.c_str(),
+           role.c_str());
+  return bag;
 }
 
-std::string RecorderNode::closeBag() {
-  if (!recording_) return "";
-  recording_ = false;
-  generic_subs_.clear();
-  bag_.close();
-  if (std::rename((bag_path_ + ".active").c_str(), bag_path_.c_str()) != 0)
-    ROS_ERROR("%s: cannot rename %s.active", pnh_.getNamespace().c_str(), bag_path_.c_str());
-  last_bag_ = bag_path_;
-  return bag_path_;
+std::vector<ros::Subscriber> RecorderNode::closeBag(const std::shared_ptr<BagWriter>& b) {
+  std::vector<ros::Subscriber> dropped;
+  if (!b || !b->isOpen()) return dropped;
+  std::string error;
+  if (!b->close(error)) {
+    ROS_ERROR("%s: %s", pnh_.getNamespace().c_str(), error.c_str());
+    exit_code_ = 1;
+  }
+  for (auto it = generic_subs_.begin(); it != generic_subs_.end();) {
+    bool needed = false;
+    for (const auto& o : bags_) needed = needed || o->wants(it->first);
+    if (needed) {
+      ++it;
+    } else {
+      dropped.push_back(it->second);
+      it = generic_subs_.erase(it);
+    }
+  }
+  return dropped;
+}
+
+nlohmann::json RecorderNode::bagsJson() const {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& b : bags_) j.push_back(b->summary());
+  return j;
 }
 
 template <typename M>
 void RecorderNode::record(const std::string& topic, const M& m, const ros::Time& stamp) {
   std::lock_guard<std::mutex> lock(bag_m_);
-  if (!recording_) return;
-  const std::string rt = nh_.resolveName(topic);
-  if (!bag_topics_.count(rt)) return;
-  // rosbag refuses times below TIME_MIN (t_0 = 0): step 0 is stored at 1 ns.
-  bag_.write(rt, std::max(stamp, ros::TIME_MIN), m);
-  ++bag_counts_[rt];
+  const std::string& rt = typed_.at(topic);
+  if (main_bag_) main_bag_->write(rt, stamp, m);
+  if (extra_bag_) extra_bag_->write(rt, stamp, m);
 }
 
 void RecorderNode::onGeneric(const ros::MessageEvent<topic_tools::ShapeShifter const>& ev, const std::string& topic) {
   std::lock_guard<std::mutex> lock(bag_m_);
-  if (!recording_) return;
-  bag_.write(topic, std::max(ros::Time::now(), ros::TIME_MIN), ev.getMessage(), ev.getConnectionHeaderPtr());
-  ++bag_counts_[topic];
+  const ros::Time now = ros::Time::now();  // other topics: stored at the time they arrive
+  if (main_bag_) main_bag_->writeGeneric(topic, now, ev);
+  if (extra_bag_) extra_bag_->writeGeneric(topic, now, ev);
 }
 
 void RecorderNode::onReference(const msg::Reference::ConstPtr& m) {
@@ -317,22 +339,21 @@ void RecorderNode::onTimer(const ros::WallTimerEvent&) {
 
 void RecorderNode::finalize() {
   done_ = true;
-  std::string bag;
-  {
-    std::lock_guard<std::mutex> lock(bag_m_);
-    bag = closeBag();
-    if (bag.empty()) bag = last_bag_;
-  }
+  std::vector<ros::Subscriber> dropped;
+  std::unique_lock<std::mutex> lock(bag_m_);
+  for (const auto& b : bags_)  // the end of the run ends every bag (a service-started one too)
+    for (auto& d : closeBag(b)) dropped.push_back(d);
+  const std::string bag = main_bag_ ? main_bag_->path() : "";
   std::string trace, summary;
   if (trace_) {
     SimulationResult r;
     r.diverged = loop_->diverged;
     r.diverged_at = loop_->diverged_at;
     r.steps = loop_->steps;
-    for (const auto& m : sim_.metrics) {
-      double v = hist_.at(m.signal).evaluate(m, sim_.horizon);
-      if (r.diverged) v = std::numeric_limits<double>::infinity();
-      r.metrics.emplace_back(m.name, v);
+    for (const auto& m : sim_.metrics) {  // as the engine reports them (absent: null + note)
+      std::string note;
+      r.metrics.emplace_back(m.name, runMetric(hist_.at(m.signal), m, sim_.horizon, r.diverged, note));
+      if (!note.empty()) r.metric_notes[m.name] = note;
     }
     if (status_) {
       r.final_status.law = status_->law;
@@ -348,14 +369,14 @@ void RecorderNode::finalize() {
     summary = out_dir_ + "/summary.json";
     try {
       config::writeFileAtomic(trace, trace_writer_->csv());
-      auto j = config::summaryJson(experiment_, r, root_, loop_->wall_seconds);
-      j["mode"] = loop_->mode;
-      j["skipped_rows"] = skipped_rows_;
-      j["late_inputs"] = loop_->late_inputs;
-      j["stale_inputs"] = loop_->stale_inputs;
-      if (!bag.empty()) j["bag"] = bag;
-      if (!not_replayed_.empty()) j["live_events_not_replayed"] = not_replayed_;
-      config::writeFileAtomic(summary, j.dump(2) + "\n");
+      summary_ = config::summaryJson(experiment_, r, root_, loop_->wall_seconds);
+      summary_["mode"] = loop_->mode;
+      summary_["skipped_rows"] = skipped_rows_;
+      summary_["late_inputs"] = loop_->late_inputs;
+      summary_["stale_inputs"] = loop_->stale_inputs;
+      if (!bag.empty()) summary_["bag"] = bag;
+      if (!not_replayed_.empty()) summary_["live_events_not_replayed"] = not_replayed_;
+      writeSummary();
     } catch (const std::exception& e) {
       ROS_ERROR("%s: %s", pnh_.getNamespace().c_str(), e.what());
       exit_code_ = 1;
@@ -368,6 +389,11 @@ void RecorderNode::finalize() {
   d["trace"] = trace;
   d["summary"] = summary;
   d["bag"] = bag;
+  d["bags"] = nlohmann::json::array();
+  for (const auto& b : bags_) d["bags"].push_back(b->path());
+  d["exit_code"] = exit_code_;
+  lock.unlock();
+  dropped.clear();
   std_msgs::StringPtr m(new std_msgs::String);
   m->data = d.dump();
   done_pub_.publish(m);
@@ -378,24 +404,65 @@ void RecorderNode::finalize() {
   if (exit_when_done_) ros::requestShutdown();
 }
 
+void RecorderNode::writeSummary() {
+  if (summary_.is_null()) return;
+  nlohmann::json j = summary_;
+  j["bags"] = bagsJson();
+  config::writeFileAtomic(out_dir_ + "/summary.json", j.dump(2) + "\n");
+}
+
 bool RecorderNode::onStart(msg::StartRecording::Request& req, msg::StartRecording::Response& res) {
   std::lock_guard<std::mutex> lock(bag_m_);
+  res.success = false;
   try {
-    res.path = openBag(req.bag_name.empty() ? bag_name_ : req.bag_name, req.topics.empty() ? topics_ : req.topics);
+    if (extra_bag_ && extra_bag_->isOpen())
+      throw std::runtime_error("already recording " + extra_bag_->path() +
+                               " (started by recorder/start); call recorder/stop first");
+    std::string name = req.bag_name;
+    if (name.empty()) {  // recorder.bag_name, or <stem>_2.bag, ... when this run used it already
+      name = bag_name_;
+      const auto dot = bag_name_.rfind(".bag");
+      const std::string stem = dot == std::string::npos ? bag_name_ : bag_name_.substr(0, dot);
+      auto used = [&](const std::string& n) {
+        for (const auto& b : bags_)
+          if (b->path() == out_dir_ + "/" + n) return true;
+        return false;
+      };
+      for (int i = 2; used(name); ++i) name = stem + "_" + std::to_string(i) + ".bag";
+    }
+    extra_bag_ = openBag(name, req.topics.empty() ? topics_ : req.topics, "service");
+    res.path = extra_bag_->path();
     res.success = true;
-    res.message = "recording " + std::to_string(bag_topics_.size()) + " topics";
+    res.message = "recording " + std::to_string(extra_bag_->topics().size()) + " topics to " + res.path +
+                  (main_bag_ && main_bag_->isOpen() ? " beside the main bag " + main_bag_->path() : "");
   } catch (const std::exception& e) {
-    res.success = false;
     res.message = e.what();
   }
   return true;
 }
 
 bool RecorderNode::onStop(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  std::vector<ros::Subscriber> dropped;
   std::lock_guard<std::mutex> lock(bag_m_);
-  const std::string p = closeBag();
-  res.success = !p.empty();
-  res.message = p.empty() ? "not recording" : "wrote " + p;
+  if (!extra_bag_ || !extra_bag_->isOpen()) {
+    res.success = false;
+    res.message = "not recording a bag started by recorder/start";
+    if (main_bag_ && main_bag_->isOpen())
+      res.message += " (the main bag " + main_bag_->path() + " records to the end of the run; recorder/stop never ends it)";
+    return true;
+  }
+  dropped = closeBag(extra_bag_);
+  const nlohmann::json j = extra_bag_->summary();
+  res.success = true;
+  res.message = "wrote " + extra_bag_->path() + " (" + std::to_string(j["messages"].get<unsigned long long>()) +
+                " messages" +
+                (j["t_start"].is_null() ? "" : ", t = " + numberText(j["t_start"].get<double>()) + " to " +
+                                                   numberText(j["t_end"].get<double>()) + " s") + ")";
+  try {
+    writeSummary();  // after the end of the run: summary.json lists this bag too
+  } catch (const std::exception& e) {
+    ROS_ERROR("%s: %s", pnh_.getNamespace().c_str(), e.what());
+  }
   return true;
 }
 

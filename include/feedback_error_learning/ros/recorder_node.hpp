@@ -3,11 +3,17 @@
 /// The `recorder` node: turns the graph's messages back into the offline runner's outputs
 /// (trace.csv and summary.json, written by the same TraceWriter / summaryJson as `fel_sim
 /// run`, so the two can be compared number by number) and records a bag through the rosbag C++
-/// API (rosbag::Bag; written as <name>.active, renamed when closed, so a finished bag always has
+/// API (BagWriter: written as <name>.active, renamed when closed, so a finished bag always has
 /// its index — also after SIGINT, which closes it on shutdown).
 ///
+/// Bags: the main bag (`bag: true`, from the start to the end of the run) and at most one bag at
+/// a time started by `~start` beside it, which `~stop` closes; `~stop` never closes the main
+/// bag. Every bag still open at the end of the run is closed then; summary.json lists every bag
+/// of the run with its topics, message counts and time range (rewritten when a bag started
+/// after the end is stopped).
+///
 /// Parameters: the experiment's `recorder` section (private, ~):
-///   out_dir (string, default ~/.ros/fel/<experiment>) — where trace.csv, summary.json, bags go
+///   out_dir (string, default $ROS_HOME/fel/<experiment>, ~/.ros/fel/... without ROS_HOME) — where trace.csv, summary.json, bags go
 ///   experiment (string, default: the namespace's base name) — the name in summary.json
 ///   bag (bool, default false) — record a bag from the start
 ///   bag_name (string, default <experiment>.bag) — plain file name
@@ -23,13 +29,12 @@
 /// summary.json` replays the run; a change that cannot be replayed (load_parameters) is listed
 /// under `live_events_not_replayed`. Publishes `~done` (std_msgs/String, latched: JSON with
 /// the paths).
-/// Services `~start` (StartRecording), `~stop` (std_srvs/Trigger).
+/// Services `~start` (StartRecording), `~stop` (std_srvs/Trigger: the service-started bag).
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
-#include <rosbag/bag.h>
 #include <std_srvs/Trigger.h>
 #include <topic_tools/shape_shifter.h>
 
@@ -49,6 +54,7 @@
 #include "feedback_error_learning/config/io/summary.hpp"
 #include "feedback_error_learning/config/io/trace_writer.hpp"
 #include "feedback_error_learning/core/sim/engine.hpp"
+#include "feedback_error_learning/ros/bag_writer.hpp"
 
 namespace fel {
 namespace graph {
@@ -63,6 +69,7 @@ class RecorderNode {
   int exitCode() const { return exit_code_; }
 
  private:
+  /// Stores a loop message in every open bag that records `topic` (a resolved name).
   template <typename M>
   void record(const std::string& topic, const M& m, const ros::Time& stamp);
   void onReference(const feedback_error_learning::Reference::ConstPtr& m);
@@ -77,11 +84,19 @@ class RecorderNode {
   bool onStart(feedback_error_learning::StartRecording::Request& req,
                feedback_error_learning::StartRecording::Response& res);
   bool onStop(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
-  /// Opens a bag; @throws std::runtime_error. Caller holds bag_m_.
-  std::string openBag(const std::string& name, const std::vector<std::string>& topics);
-  std::string closeBag();  // caller holds bag_m_; returns the final path ("" if none)
+  // Bags; the caller holds bag_m_.
+  /// Opens <out_dir>/<name> on `topics` (relative or absolute names). @throws std::runtime_error.
+  std::shared_ptr<BagWriter> openBag(const std::string& name, const std::vector<std::string>& topics,
+                                     const std::string& started_by);
+  /// Closes `b` (if open); returns the generic subscriptions no open bag needs any more, to be
+  /// destroyed after bag_m_ is released (a running callback may be waiting for it).
+  std::vector<ros::Subscriber> closeBag(const std::shared_ptr<BagWriter>& b);
+  nlohmann::json bagsJson() const;  // every bag of the run, in start order
+
   void assemble(bool give_up);  // trace rows in step order
   void finalize();
+  /// summary_ plus the bags as they are now to <out_dir>/summary.json; caller holds bag_m_.
+  void writeSummary();
 
   ros::NodeHandle nh_, pnh_;
   SimulationParams sim_;
@@ -107,14 +122,14 @@ class RecorderNode {
   bool done_ = false;
   ros::WallTime finished_seen_;
 
-  // bag (data thread writes, service thread opens/closes)
+  // bags (the data thread writes, the service thread opens and closes; all under bag_m_)
   std::mutex bag_m_;
-  rosbag::Bag bag_;
-  bool recording_ = false;
-  std::string bag_path_, last_bag_;
-  std::set<std::string> bag_topics_;  // resolved names
-  std::map<std::string, unsigned long long> bag_counts_;
-  std::vector<ros::Subscriber> generic_subs_;
+  std::shared_ptr<BagWriter> main_bag_;   // `bag: true`: the whole run
+  std::shared_ptr<BagWriter> extra_bag_;  // recorder/start .. recorder/stop, one at a time
+  std::vector<std::shared_ptr<BagWriter>> bags_;  // every bag of the run, in start order
+  std::map<std::string, std::string> typed_;  // loop topic -> resolved name (typed callbacks)
+  std::map<std::string, ros::Subscriber> generic_subs_;  // any other recorded topic
+  nlohmann::json summary_;  // summary.json without "bags", set by finalize (under bag_m_)
 
   std::vector<ros::Subscriber> subs_;
   ros::Publisher done_pub_;
