@@ -7,13 +7,13 @@
 <launch>
   <arg name="exp_a" default="noguchi_5_6_1_car" doc="first experiment (namespace a): VFEL on the model car"/>
   <arg name="exp_b" default="noguchi_3_4_2_car_fb_only" doc="second experiment (namespace b): FB only, for comparison"/>
-  <arg name="out" default="$(env HOME)/.ros/fel/demo" doc="output directory (out/a, out/b)"/>
-  <arg name="horizon" default="60" doc="override simulation.horizon [s] of both (empty: the YAMLs')"/>
-  <arg name="nodelets" default="false"/>
+  <arg name="out" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/fel/demo')" doc="output directory (OUT/a, OUT/b): $ROS_HOME/fel/demo (ROS_HOME defaults to ~/.ros)"/>
+  <arg name="horizon" default="60" doc="simulation.horizon [s] of both; yaml: each YAML's"/>
+  <arg name="nodelets" default="false" doc="run each experiment's five blocks as nodelets in one manager per namespace"/>
   <arg name="timeout" default="0" doc="wall seconds before giving up (0: none)"/>
   <arg name="rviz" default="false" doc="open one rviz for both experiments (scripts/fel_rviz.py a b)"/>
   <arg name="viz" default="$(arg rviz)" doc="start the visualizers and robot_state_publishers"/>
-  <arg name="screenshot" default="" doc="PNG file: a screenshot of the display when both runs are done (needs DISPLAY)"/>
+  <arg name="screenshot" default="none" doc="PNG file: a screenshot of the display when both runs are done (needs DISPLAY); none: no screenshot"/>
 
   <include file="$(find feedback_error_learning)/launch/experiment.launch">
     <arg name="exp" value="$(arg exp_a)"/>

@@ -8,18 +8,19 @@
   <arg name="exp" default="noguchi_3_3_fb_only" doc="experiment name: config/experiments/EXP.yaml"/>
   <arg name="config" default="$(find feedback_error_learning)/config/experiments/$(arg exp).yaml" doc="experiment YAML (overrides exp)"/>
   <arg name="ns" default="fel" doc="namespace of the experiment (two experiments side by side need two)"/>
-  <arg name="mode" default="" doc="lockstep | realtime; empty: simulation.mode of the YAML (default lockstep)"/>
+  <arg name="mode" default="yaml" doc="lockstep | realtime | yaml (simulation.mode of the YAML, itself lockstep by default)"/>
   <arg name="nodelets" default="false" doc="run the five blocks as nodelets in one manager"/>
   <arg name="record" default="false" doc="record a bag from the start"/>
   <arg name="bag_name" default="$(arg exp).bag" doc="bag file name (in out)"/>
-  <arg name="out" default="" doc="output directory; empty: ~/.ros/fel/EXP"/>
-  <arg name="horizon" default="" doc="override simulation.horizon [s]"/>
+  <arg name="out" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/fel/' + arg('exp'))" doc="output directory of trace.csv, summary.json and the bags: $ROS_HOME/fel/EXP (ROS_HOME defaults to ~/.ros)"/>
+  <arg name="horizon" default="yaml" doc="simulation.horizon [s]; yaml: the YAML's"/>
   <arg name="exit_when_done" default="true" doc="the recorder ends the launch once trace, summary and bag are written"/>
   <arg name="clock" default="/clock" doc="topic the plant publishes sim time on (side by side: one experiment keeps /clock)"/>
   <arg name="rviz" default="false" doc="start rviz with the configuration of the experiment's plant (rviz/PLANT.rviz, via scripts/fel_rviz.py)"/>
   <arg name="viz" default="$(arg rviz)" doc="start the visualizer (tf2 frames, joint states, markers) and robot_state_publisher; on with rviz:=true"/>
   <arg name="viz_origin" default="[0.0, 0.0, 0.0]" doc="the experiment's frame NS/world in world [m] (side by side: different origins)"/>
-  <arg name="output" default="screen"/>
+  <arg name="output" default="screen" doc="screen | log: where every node's output goes"/>
+  <arg name="extra_consumers" default="[]" doc="nodes outside the graph (e.g. [bag] for a rosbag record named bag in the namespace) that subscribe to the four loop topics; lockstep starts once they are connected, so they miss nothing"/>
 
   <!-- Every node stamps with t_k = k Ts, published by the plant on /clock. -->
   <param name="/use_sim_time" value="true"/>
@@ -27,8 +28,8 @@
   <group ns="$(arg ns)">
     <remap from="/clock" to="$(arg clock)"/>
     <rosparam command="load" file="$(arg config)"/>
-    <param name="simulation/mode" value="$(arg mode)" if="$(eval arg('mode') != '')"/>
-    <param name="simulation/horizon" value="$(arg horizon)" type="double" if="$(eval arg('horizon') != '')"/>
+    <param name="simulation/mode" value="$(arg mode)" if="$(eval arg('mode') not in ('', 'yaml'))"/>
+    <param name="simulation/horizon" value="$(arg horizon)" type="double" if="$(eval arg('horizon') not in ('', 'yaml'))"/>
     <param name="recorder/out_dir" value="$(arg out)" if="$(eval arg('out') != '')"/>
     <param name="recorder/experiment" value="$(arg exp)"/>
     <param name="recorder/bag" value="$(arg record)"/>
@@ -39,6 +40,7 @@
     <!-- Relative paths in the YAML (e.g. weights_file) are relative to the package directory. -->
     <param name="graph/working_directory" value="$(find feedback_error_learning)"/>
     <rosparam param="graph/nodes">[plant, reference, feedback_controller, compensator, recorder]</rosparam>
+    <rosparam param="graph/extra_consumers" subst_value="true">$(arg extra_consumers)</rosparam>
 
     <group unless="$(arg nodelets)">
       <node name="plant" pkg="feedback_error_learning" type="plant_node" output="$(arg output)"/>

@@ -50,7 +50,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("namespaces", nargs="+")
     ap.add_argument("--timeout", type=float, default=0.0, help="wall seconds; 0 = wait forever")
-    ap.add_argument("--screenshot", default="", help="PNG of the display once the runs are done")
+    ap.add_argument("--screenshot", default="", help="PNG of the display once the runs are done ('' or none: no screenshot)")
     a = ap.parse_args(rospy.myargv()[1:])
     rospy.init_node("wait_for_experiments", anonymous=True, disable_signals=False)
     done = {}
@@ -70,7 +70,7 @@ def main():
                 break
             cv.wait(0.2)
     del subs
-    if a.screenshot and len(done) == len(a.namespaces):
+    if a.screenshot not in ("", "none") and len(done) == len(a.namespaces):
         screenshot(a.namespaces[0], a.screenshot)
     print("", flush=True)
     for ns in a.namespaces:

@@ -39,7 +39,7 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
   opt_ = GraphOptions::parse(r["simulation"], nh_);
   comp_ = std::move(ex.compensator);
   const config::ConfigNode c = r.has("compensator") ? r["compensator"] : config::ConfigNode(YAML::Node(YAML::NodeType::Map), "compensator");
-  parameter_dir_ = config::expandHome(c.get("parameter_dir", "~/.ros/fel_parameters"));
+  parameter_dir_ = config::expandHome(c.get("parameter_dir", (config::rosHome() + "/fel_parameters").c_str()));
   status_decimation_ = c.get("status_decimation", status_decimation_);
   if (status_decimation_ < 1) c["status_decimation"].fail("must be >= 1 [steps]");
   std::stable_sort(sim_.events.begin(), sim_.events.end(),
@@ -47,7 +47,7 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
   n_ = sim_.numSteps();
 
   ff_pub_ = pnh_.advertise<msg::FeedforwardCommand>(
-      "feedforward", 0, gate_.track("compensator/feedforward", nh_.getNamespace(), opt_.nodes),
+      "feedforward", 0, gate_.track("compensator/feedforward", nh_.getNamespace(), opt_.nodes, opt_.extra_consumers),
       ros::SubscriberStatusCallback());
   status_pub_ = pnh_.advertise<msg::LearningStatus>("status", 1, true);
   events_pub_ = pnh_.advertise<msg::LiveEvent>("events", 100, true);
@@ -62,6 +62,7 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
   services_.push_back(srv_nh.advertiseService("reset", &CompensatorNode::onReset, this));
   services_.push_back(srv_nh.advertiseService("save_parameters", &CompensatorNode::onSave, this));
   services_.push_back(srv_nh.advertiseService("load_parameters", &CompensatorNode::onLoad, this));
+  services_.push_back(srv_nh.advertiseService("list_laws", &CompensatorNode::onListLaws, this));
   ros::NodeHandle tune_nh(pnh_, "learning");
   tune_nh.setCallbackQueue(&srv_queue_);
   tuning_ = std::make_unique<ReconfigureServer>(tune_nh, [this](const std::map<std::string, double>& c) { return onTune(c); });
@@ -452,6 +453,37 @@ void CompensatorNode::publishEvent(const std::string& kind, const std::string& l
                                                                    std::to_string(next_)
                                                              : std::string("learning ") + (value != 0.0 ? "on" : "frozen") +
                                                                    " from step " + std::to_string(next_));
+}
+
+bool CompensatorNode::onListLaws(msg::ListLaws::Request&, msg::ListLaws::Response& res) {
+  std::lock_guard<std::mutex> lock(m_);  // a snapshot between two steps
+  res.step = next_;
+  res.active_law = comp_.activeId();
+  res.learning_enabled = comp_.learningEnabled();
+  for (const auto& id : comp_.lawIds()) {
+    const LearningLaw& law = comp_.law(id);
+    const LawStatus st = law.status();
+    msg::LawDescription d;
+    d.id = id;
+    d.active = id == res.active_law;
+    d.gain_type = st.gain_type;
+    d.updates = st.updates;
+    d.num_parameters = static_cast<uint32_t>(st.theta.size());
+    std::string gains;
+    for (const TunableGain& g : law.gains()) {  // the run-time gains of live tuning (core/tunable.hpp)
+      d.gain_keys.push_back(g.name);
+      d.gain_values.push_back(g.value);
+      d.gain_ranges.push_back(g.range.text());
+      d.gain_descriptions.push_back(g.description);
+      gains += (gains.empty() ? "" : ", ") + g.name + " = " + numberText(g.value);
+    }
+    res.message += (res.message.empty() ? "" : "\n") + id + (d.active ? " (active)" : "") +
+                   (st.gain_type.empty() ? "" : ": gain " + st.gain_type) +
+                   (gains.empty() ? "" : (st.gain_type.empty() ? ": " : ", ") + gains) + "; " +
+                   std::to_string(d.num_parameters) + " parameters, " + std::to_string(d.updates) + " updates";
+    res.laws.push_back(d);
+  }
+  return true;
 }
 
 }  // namespace graph

@@ -31,7 +31,7 @@ FeedbackControllerNode::FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHand
                    [](const ScheduledEvent& a, const ScheduledEvent& b) { return a.t < b.t; });
 
   pub_ = pnh_.advertise<msg::FeedbackCommand>(
-      "command", 0, gate_.track("feedback_controller/command", nh_.getNamespace(), opt_.nodes),
+      "command", 0, gate_.track("feedback_controller/command", nh_.getNamespace(), opt_.nodes, opt_.extra_consumers),
       ros::SubscriberStatusCallback());
   const auto hints = ros::TransportHints().tcpNoDelay();
   plant_sub_ = nh_.subscribe("plant/output", 0, &FeedbackControllerNode::onPlant, this, hints);

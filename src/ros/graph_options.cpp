@@ -2,6 +2,9 @@
 #include "feedback_error_learning/ros/graph_options.hpp"
 
 #include <algorithm>
+#include <cmath>
+
+#include "feedback_error_learning/ros/publish_gate.hpp"
 
 namespace fel {
 namespace graph {
@@ -15,7 +18,7 @@ GraphOptions GraphOptions::parse(const config::ConfigNode& sim, const ros::NodeH
   o.mode = sim.has("mode") ? sim["mode"].asEnum({"lockstep", "realtime"}) : "lockstep";
   const config::ConfigNode ls = sim.optional("lockstep");
   if (ls.defined()) {
-    ls.allowKeys({"reference_window", "startup_timeout", "stall_warning"});
+    ls.allowKeys({"reference_window", "startup_timeout", "stall_warning", "max_rate"});
     o.reference_window = ls.get("reference_window", o.reference_window);
     if (o.reference_window < 1 || o.reference_window > 10000)
       ls["reference_window"].fail("must be in [1, 10000] steps");
@@ -23,6 +26,8 @@ GraphOptions GraphOptions::parse(const config::ConfigNode& sim, const ros::NodeH
     if (!(o.startup_timeout > 0)) ls["startup_timeout"].fail("must be > 0 [s]");
     o.stall_warning = ls.get("stall_warning", o.stall_warning);
     if (!(o.stall_warning > 0)) ls["stall_warning"].fail("must be > 0 [s]");
+    o.max_rate = ls.get("max_rate", o.max_rate);
+    if (!(o.max_rate >= 0) || !std::isfinite(o.max_rate)) ls["max_rate"].fail("must be >= 0 [steps/s]; 0: no limit");
   }
   const config::ConfigNode rt = sim.optional("realtime");
   if (rt.defined()) {
@@ -37,6 +42,17 @@ GraphOptions GraphOptions::parse(const config::ConfigNode& sim, const ros::NodeH
   }
   if (!nh.getParam("graph/nodes", o.nodes))
     o.nodes = {"plant", "reference", "feedback_controller", "compensator", "recorder"};
+  XmlRpc::XmlRpcValue extra;
+  if (nh.getParam("graph/extra_consumers", extra)) {
+    const bool list = extra.getType() == XmlRpc::XmlRpcValue::TypeArray;
+    for (int i = 0; list && i < extra.size(); ++i) {
+      if (extra[i].getType() != XmlRpc::XmlRpcValue::TypeString || static_cast<std::string>(extra[i]).empty())
+        throw config::ConfigError("graph/extra_consumers[" + std::to_string(i) + "]", "expected a node name");
+      const std::string name = extra[i];
+      o.extra_consumers.push_back(name.front() == '/' ? name : fullName(nh.getNamespace(), name));
+    }
+    if (!list) throw config::ConfigError("graph/extra_consumers", "expected a list of node names");
+  }
   return o;
 }
 

@@ -9,6 +9,7 @@
 
 #include "feedback_error_learning/LiveEvent.h"
 #include "feedback_error_learning/LoopStatus.h"
+#include "feedback_error_learning/PlantDescription.h"
 #include "feedback_error_learning/PlantOutput.h"
 #include "feedback_error_learning/config/experiment.hpp"
 #include "feedback_error_learning/ros/conversions.hpp"
@@ -36,10 +37,11 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
 
   // 2. Topics, services, diagnostics.
   out_pub_ = pnh_.advertise<msg::PlantOutput>(
-      "output", 0, gate_.track("plant/output", nh_.getNamespace(), opt_.nodes), ros::SubscriberStatusCallback());
+      "output", 0, gate_.track("plant/output", nh_.getNamespace(), opt_.nodes, opt_.extra_consumers), ros::SubscriberStatusCallback());
   clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
   status_pub_ = pnh_.advertise<msg::LoopStatus>("loop_status", 1, true);
   events_pub_ = pnh_.advertise<msg::LiveEvent>("events", 100, true);
+  description_pub_ = pnh_.advertise<msg::PlantDescription>("description", 1, true);
   cmd_sub_ = nh_.subscribe("feedback_controller/command", 0, &PlantNode::onCommand, this,
                            ros::TransportHints().tcpNoDelay());
   ros::NodeHandle srv_nh(pnh_);
@@ -52,6 +54,7 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
   diag_->add("loop", this, &PlantNode::diagnose);
   t_begin_ = ros::WallTime::now();
   publishStatus();
+  publishDescription();
   announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
   timer_ = nh_.createWallTimer(ros::WallDuration(0.05), &PlantNode::onTimer, this);
   ROS_INFO("%s: %s plant, %llu steps of %g s (%s); waiting for the graph", pnh_.getNamespace().c_str(),
@@ -66,10 +69,12 @@ PlantNode::~PlantNode() {
 
 void PlantNode::beginStep() {
   const long long k = static_cast<long long>(k_);
+  bool changed = !pending_.empty();
   while (next_event_ < sim_.events.size() && std::llround(sim_.events[next_event_].t / sim_.Ts) <= k) {
     const auto& e = sim_.events[next_event_++];
     if (e.kind != ScheduledEvent::Kind::kPlantParameter) continue;  // the compensator's
     plant_->setParameter(e.name, e.value);
+    changed = true;
     ROS_INFO("%s: step %lld: event %s = %g", pnh_.getNamespace().c_str(), k, e.name.c_str(), e.value);
   }
   for (const auto& p : pending_) {
@@ -85,6 +90,7 @@ void PlantNode::beginStep() {
     events_pub_.publish(ev);
   }
   pending_.clear();
+  if (changed) publishDescription();
   const ros::Time stamp = stampOf(k_, sim_.Ts);
   rosgraph_msgs::ClockPtr c(new rosgraph_msgs::Clock);
   c->clock = stamp;
@@ -117,6 +123,9 @@ bool PlantNode::endStep(const Vec& e, const Vec& u, const Vec& y) {
     finish(false);
     return false;
   }
+  if (opt_.lockstep() && opt_.max_rate > 0)  // paced lockstep: step k not before t_start + k / max_rate
+    std::this_thread::sleep_until(t_paced_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                 std::chrono::duration<double>(static_cast<double>(k_) / opt_.max_rate)));
   beginStep();
   return true;
 }
@@ -180,6 +189,7 @@ void PlantNode::onTimer(const ros::WallTimerEvent&) {
       if (gate_.open()) {
         started_ = true;
         t_begin_ = now;
+        t_paced_ = std::chrono::steady_clock::now();
         ROS_INFO("%s: graph connected, starting (%s)", pnh_.getNamespace().c_str(), opt_.mode.c_str());
         beginStep();
         if (!opt_.lockstep()) rt_thread_ = std::thread(&PlantNode::realtimeLoop, this);
@@ -197,6 +207,29 @@ void PlantNode::onTimer(const ros::WallTimerEvent&) {
     std::lock_guard<std::mutex> lock(m_);
     if (!finished_) publishStatus();
   }
+}
+
+void PlantNode::publishDescription() {
+  msg::PlantDescriptionPtr d(new msg::PlantDescription);
+  d->header.stamp = stampOf(k_, sim_.Ts);
+  d->step = k_;
+  d->type = plant_->type();
+  d->Ts = sim_.Ts;
+  auto fill = [](const std::vector<Channel>& c, std::vector<std::string>& names, std::vector<std::string>& units) {
+    for (const auto& ch : c) {
+      names.push_back(ch.name);
+      units.push_back(ch.unit);
+    }
+  };
+  fill(plant_->outputChannels(), d->output_names, d->output_units);
+  fill(plant_->outputChannels(), d->reference_names, d->reference_units);
+  fill(plant_->inputChannels(), d->input_names, d->input_units);
+  fill(plant_->stateChannels(), d->state_names, d->state_units);
+  for (const auto& p : plant_->parameterNames()) {
+    d->parameter_names.push_back(p);
+    d->parameter_values.push_back(plant_->parameter(p));
+  }
+  description_pub_.publish(d);
 }
 
 void PlantNode::publishStatus() {
@@ -243,7 +276,7 @@ bool PlantNode::onSetParameter(msg::SetParameter::Request& req, msg::SetParamete
   pending_.emplace_back(req.name, req.value);
   res.effective_step = started_ ? k_ + 1 : k_;
   res.success = true;
-  res.message = "plant parameter " + req.name + " = " + std::to_string(req.value) + " from step " +
+  res.message = "plant parameter " + req.name + " = " + numberText(req.value) + " from step " +
                 std::to_string(res.effective_step);
   return true;
 }

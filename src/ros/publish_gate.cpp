@@ -33,7 +33,8 @@ std::string fullName(const std::string& ns, const std::string& name) {
 }
 
 ros::SubscriberStatusCallback PublishGate::track(const std::string& topic, const std::string& ns,
-                                                 const std::vector<std::string>& nodes) {
+                                                 const std::vector<std::string>& nodes,
+                                                 const std::vector<std::string>& extra) {
   static const std::map<std::string, std::vector<std::string>> kConsumers = {
       {"plant/output", {"feedback_controller", "reference", "recorder"}},
       {"reference/output", {"compensator", "recorder"}},
@@ -44,6 +45,7 @@ ros::SubscriberStatusCallback PublishGate::track(const std::string& topic, const
   p->topic = topic;
   for (const auto& c : kConsumers.at(topic))
     if (std::find(nodes.begin(), nodes.end(), c) != nodes.end()) p->consumers.push_back(fullName(ns, c));
+  for (const auto& c : extra) p->consumers.push_back(c);
   {
     std::lock_guard<std::mutex> lock(m_);
     pubs_.push_back(p);

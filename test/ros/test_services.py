@@ -10,7 +10,9 @@ switch: the compensator switches through every configured law by service mid-run
   freeze / resume and reset requests in between); each request takes effect at the step it
   announces (effective_step): every FeedforwardCommand from that step on carries the new law,
   the one before it the old, and the whole run equals `fel_sim run` of the same YAML with the
-  same changes given as scheduled events at those steps.
+  same changes given as scheduled events at those steps. compensator/list_laws lists exactly
+  the laws of the YAML (plus fb_only) with the gains configured there, and follows each switch
+  and the freeze.
 """
 import json
 import os
@@ -21,8 +23,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import fel_rostest as ft  # noqa: E402
 import rospy  # noqa: E402
 from feedback_error_learning.msg import FeedforwardCommand  # noqa: E402
-from feedback_error_learning.srv import (LoadParameters, SaveParameters, SetLearningLaw,  # noqa: E402
-                                         SetParameter, StartRecording)
+from feedback_error_learning.srv import (ListLaws, LoadParameters, SaveParameters,  # noqa: E402
+                                         SetLearningLaw, SetParameter, StartRecording)
 from std_srvs.srv import SetBool, Trigger  # noqa: E402
 
 TIMEOUT = 300.0
@@ -49,6 +51,7 @@ class Services(unittest.TestCase):
         cls.load = proxy(c + "load_parameters", LoadParameters)
         cls.set_param = proxy(cls.ns + "/plant/set_parameter", SetParameter)
         cls.rec_start = proxy(cls.ns + "/recorder/start", StartRecording)
+        cls.list_laws = proxy(c + "list_laws", ListLaws)
 
     def ff_law_at(self, k):
         m = self.ff.wait(lambda ms: ms[-1].step >= k, TIMEOUT, "feedforward of step %d" % k)
@@ -67,6 +70,29 @@ class Services(unittest.TestCase):
         self.assertEqual(na, nb)
         self.assertLessEqual(d_sel, 1e-9)
 
+
+
+    def check_list_laws(self, active, enabled):
+        """list_laws: the YAML's laws with their configured gains; `active` active."""
+        cfg = rospy.get_param(self.ns + "/compensator/laws")
+        r = self.list_laws()
+        print("list_laws (step %d):\n%s" % (r.step, r.message), flush=True)
+        self.assertEqual(sorted(d.id for d in r.laws), sorted(set(cfg) | {"fb_only"}))
+        self.assertEqual(r.active_law, active)
+        self.assertEqual([d.id for d in r.laws if d.active], [active])
+        self.assertEqual(r.learning_enabled, enabled)
+        for d in r.laws:
+            self.assertEqual(len(d.gain_keys), len(d.gain_values))
+            gains = dict(zip(d.gain_keys, d.gain_values))
+            law_cfg = cfg.get(d.id, {})
+            linear = d.id in ("fel_gradient", "fel_muramatsu", "pit_fel", "pit_fel_improved", "vfel")
+            self.assertEqual(d.gain_type, law_cfg.get("gain", "fixed") if linear else "")
+            for key, value in law_cfg.items():  # every configured gain is reported with its value
+                if key in ("alpha", "sigma", "lambda", "eta", "epsilon", "n_epsilon") and not d.id == "nn_offline":
+                    self.assertIn(key, gains, d)
+                    self.assertEqual(gains[key], float(value), (d.id, key))
+            self.assertIn(d.id, r.message)
+        return r
 
 
 class InvalidRequests(Services):
@@ -119,6 +145,7 @@ class Switching(Services):
             laws = sorted(cfg.keys()) + ["fb_only"]
         self.ff.wait(lambda ms: ms[-1].step >= 200, TIMEOUT, "the run to start")
         first = prev = self.ff.last().law
+        self.check_list_laws(first, True)
         events = []
         # The first law's learned parameters to a versioned file (a snapshot between two steps).
         saved = self.save(first + "_snapshot.json")
@@ -136,6 +163,8 @@ class Switching(Services):
             s = int(r.message.rsplit(" ", 1)[1])
             events.append("{t: %.17g, %s}" % (s * 1e-3, ev))
             self.ff.wait(lambda ms: ms[-1].step >= s + 200, TIMEOUT, "200 steps after %s" % ev)
+            if ev.startswith("learning_enabled"):
+                self.check_list_laws(first, ev.endswith("true"))
         # switch through the laws; "law:reset" starts it afresh, a law met again resumes its state
         for entry in laws:
             law, _, reset = entry.partition(":")
@@ -146,6 +175,7 @@ class Switching(Services):
             self.assertEqual(self.ff_law_at(s), law)
             if s > 0:
                 self.assertEqual(self.ff_law_at(s - 1), prev)
+            self.check_list_laws(law, True)
             events.append("{t: %.17g, law: %s, reset: %s}" % (s * 1e-3, law, "true" if reset == "reset" else "false"))
             prev = law
             self.ff.wait(lambda ms: ms[-1].step >= s + 300, TIMEOUT, "300 steps of %s" % law)

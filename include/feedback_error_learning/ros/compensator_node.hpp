@@ -7,12 +7,12 @@
 /// Parameters: the experiment's `compensator` section (private, ~) plus `simulation`, `plant`,
 /// `reference` and `feedback_controller` (the LawContext a law factory may need), parsed by
 /// loadExperiment exactly as fel_sim parses them. Own keys: `compensator.parameter_dir`
-/// (string, default ~/.ros/fel_parameters) and `compensator.status_decimation` (int, steps,
-/// default 100).
+/// (string, default $ROS_HOME/fel_parameters; ROS_HOME defaults to ~/.ros) and
+/// `compensator.status_decimation` (int, steps, default 100).
 /// Subscribes `reference/output`, `feedback_controller/command`. Publishes `~feedforward`
 /// (FeedforwardCommand), `~status` (LearningStatus, latched). Services `~set_learning_law`,
 /// `~set_learning_enabled` (std_srvs/SetBool), `~reset` (std_srvs/Trigger),
-/// `~save_parameters`, `~load_parameters`.
+/// `~save_parameters`, `~load_parameters`, `~list_laws` (every law, its gains(), the active one).
 /// Live tuning: a dynamic_reconfigure server `~learning` (ReconfigureServer) with the active
 /// law's run-time gains (LearningLaw::gains(): alpha; sigma, lambda; eta, alpha, epsilon,
 /// n_epsilon) and `learning_enabled`; its parameter set follows the active law. Every change
@@ -41,6 +41,7 @@
 #include <mutex>
 
 #include "feedback_error_learning/FeedbackCommand.h"
+#include "feedback_error_learning/ListLaws.h"
 #include "feedback_error_learning/LoadParameters.h"
 #include "feedback_error_learning/Reference.h"
 #include "feedback_error_learning/SaveParameters.h"
@@ -86,6 +87,8 @@ class CompensatorNode {
               feedback_error_learning::SaveParameters::Response& res);
   bool onLoad(feedback_error_learning::LoadParameters::Request& req,
               feedback_error_learning::LoadParameters::Response& res);
+  bool onListLaws(feedback_error_learning::ListLaws::Request& req,
+                  feedback_error_learning::ListLaws::Response& res);
 
   ros::NodeHandle nh_, pnh_;
   PublishGate gate_;  // before the publishers: their connect callbacks use it

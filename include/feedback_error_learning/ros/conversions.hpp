@@ -6,6 +6,8 @@
 
 #include <ros/ros.h>
 
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "feedback_error_learning/core/types.hpp"
@@ -19,6 +21,14 @@ inline Vec toVec(const std::vector<double>& v) {
 inline std::vector<double> toStd(const Vec& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 /// Header stamp of step k: t_k = k Ts (the sim time every node agrees on).
 inline ros::Time stampOf(unsigned long long k, double Ts) { return ros::Time(static_cast<double>(k) * Ts); }
+
+/// A number in a service answer or log line: printf's %g (2.25e-06, 0.5, 30), never
+/// std::to_string's fixed six decimals (which prints 2.25e-6 as 0.000002).
+inline std::string numberText(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
 
 /// True (and `last` := now) when at least `period_s` of wall time has passed since `last`: the
 /// adapters' 1 Hz diagnostics throttle.

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file graph_options.hpp
 /// Options of the node graph (DESIGN §4): the timing mode and its keys simulation.lockstep.* /
-/// simulation.realtime.*, and the launch-level `graph/nodes` parameter.
+/// simulation.realtime.*, and the launch-level `graph/nodes` and `graph/extra_consumers`
+/// parameters.
 #pragma once
 
 #include <ros/ros.h>
@@ -21,9 +22,16 @@ struct GraphOptions {
   int reference_window = 100;      ///< lockstep & realtime: the reference runs this many steps ahead of the plant
   double startup_timeout = 120.0;  ///< [s wall] waiting for the graph's connections before failing
   double stall_warning = 5.0;      ///< [s wall] lockstep: a step waiting longer is reported (WARN)
+  /// [steps per wall s] lockstep: at most this fast (0: as fast as the graph goes), so that a
+  /// subscriber with a bounded queue (rosbag record: 100 messages) keeps up on a loaded machine.
+  double max_rate = 0.0;
   int compensator_timeout = 20;    ///< [steps] realtime: no fresh u_ff for this long -> FB only
   std::vector<std::string> nodes;  ///< graph/nodes: the nodes taking part (for the start-up gate)
-  /// @throws config::ConfigError naming simulation.lockstep.<key> / simulation.realtime.<key>.
+  /// graph/extra_consumers: full names of nodes outside the graph (e.g. a `rosbag record`) that
+  /// subscribe to all four loop topics; the start-up gate waits for them as for the recorder.
+  std::vector<std::string> extra_consumers;
+  /// @throws config::ConfigError naming simulation.lockstep.<key> / simulation.realtime.<key>,
+  ///         or graph/extra_consumers.
   static GraphOptions parse(const config::ConfigNode& simulation, const ros::NodeHandle& nh);
   bool lockstep() const { return mode == "lockstep"; }
   bool has(const std::string& node) const;

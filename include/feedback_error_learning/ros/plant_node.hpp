@@ -5,7 +5,9 @@
 /// Parameters: the experiment's `plant` section (private, ~) and `simulation` (Ts, horizon,
 /// mode, events, lockstep/realtime options), parsed by the same factories as fel_sim.
 /// Publishes `~output` (PlantOutput y_k, y'_k, x_k), `/clock` (t_k = k Ts; remappable),
-/// `~loop_status` (LoopStatus, latched). Subscribes `feedback_controller/command`.
+/// `~loop_status` (LoopStatus, latched), `~description` (PlantDescription, latched: channel
+/// names and units of y, u, r, x, the run-time parameters; again after every parameter change).
+/// Subscribes `feedback_controller/command`.
 /// Service `~set_parameter` (SetParameter); each request is published on `~events` (LiveEvent,
 /// latched) at the step it takes effect, for the recorder's summary.json. Diagnostics on
 /// /diagnostics.
@@ -13,7 +15,8 @@
 /// lockstep, step k (the engine's order, engine.hpp): plant-parameter events of step k, then
 /// pending set_parameter requests, are applied; /clock = t_k and y_k are published; the plant
 /// waits for FeedbackCommand k, checks divergence like the engine, steps with u_k and moves to
-/// k+1. At the horizon it publishes a final LoopStatus (finished) and idles.
+/// k+1 (not before t_start + k / simulation.lockstep.max_rate when that is set). At the horizon
+/// it publishes a final LoopStatus (finished) and idles.
 /// realtime: the same loop driven by a wall-clock thread at Ts; u_k not there at t_k + Ts ->
 /// the previous u is held and the step is counted late.
 #pragma once
@@ -23,6 +26,7 @@
 #include <ros/ros.h>
 
 #include <atomic>
+#include <chrono>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -59,6 +63,7 @@ class PlantNode {
   bool endStep(const Vec& e, const Vec& u, const Vec& y);
   void finish(bool diverged);
   void publishStatus();
+  void publishDescription();
   void realtimeLoop();
 
   ros::NodeHandle nh_, pnh_;
@@ -75,6 +80,7 @@ class PlantNode {
   double diverged_at_ = -1.0;
   std::vector<std::pair<std::string, double>> pending_;
   ros::WallTime t_begin_, t_step_;  // start of the run, publication of y_k
+  std::chrono::steady_clock::time_point t_paced_;  // lockstep max_rate: the run's start
   std::map<unsigned long long, ros::WallTime> published_;  // realtime: when y_k went out (recent steps)
   // realtime statistics
   feedback_error_learning::FeedbackCommand::ConstPtr latest_;
@@ -83,7 +89,7 @@ class PlantNode {
   double delay_sum_ = 0.0, delay_max_ = 0.0;
   int exit_code_ = 0;
 
-  ros::Publisher out_pub_, clock_pub_, status_pub_, events_pub_;
+  ros::Publisher out_pub_, clock_pub_, status_pub_, events_pub_, description_pub_;
   ros::Subscriber cmd_sub_;
   ros::CallbackQueue srv_queue_;
   std::unique_ptr<ros::AsyncSpinner> srv_spinner_;

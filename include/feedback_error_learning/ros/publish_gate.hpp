@@ -23,13 +23,16 @@ namespace graph {
 /// subscriber-status callback names it); a consumer in this process (a nodelet in the same
 /// manager, whose subscriptions roscpp merges into one link) counts once it has announced
 /// itself with announceLocal() and the process has a link. Extra subscribers (rostopic echo, a
-/// test) never open the gate early, because consumers are identified by name.
+/// test) never open the gate early, because consumers are identified by name; a node outside
+/// the graph that must not miss a message (an external `rosbag record`) is named in
+/// graph/extra_consumers and then counts as a consumer of every loop topic.
 class PublishGate {
  public:
   /// The connect callback to pass to advertise() for the publisher of `topic` (a key above)
-  /// in namespace `ns`.
+  /// in namespace `ns`; `extra`: full names of further consumers (GraphOptions::extra_consumers).
   ros::SubscriberStatusCallback track(const std::string& topic, const std::string& ns,
-                                      const std::vector<std::string>& nodes);
+                                      const std::vector<std::string>& nodes,
+                                      const std::vector<std::string>& extra);
   /// True once every tracked publisher can reach all its consumers (latches: stays true).
   bool open();
   /// "plant/output: waiting for /fel/recorder" for what is still missing.

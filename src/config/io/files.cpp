@@ -49,5 +49,11 @@ std::string expandHome(const std::string& path) {
   return path;
 }
 
+std::string rosHome() {
+  const char* ros_home = std::getenv("ROS_HOME");
+  if (ros_home && *ros_home) return ros_home;
+  return expandHome("~/.ros");
+}
+
 }  // namespace config
 }  // namespace fel

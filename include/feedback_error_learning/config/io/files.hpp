@@ -23,5 +23,9 @@ void checkPlainName(const std::string& name, const char* what);
 /// `path` with a leading "~/" expanded to $HOME.
 std::string expandHome(const std::string& path);
 
+/// Where ROS keeps its per-user files: $ROS_HOME when set and not empty, else $HOME/.ros (the
+/// rule of roslaunch and rosbag). Default root of the recorder's outputs and of parameter files.
+std::string rosHome();
+
 }  // namespace config
 }  // namespace fel
