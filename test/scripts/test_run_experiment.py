@@ -2,7 +2,8 @@
 """scripts/run_experiment (doc/ros_api.md, "Scripted runs"): its exit code tells a script how the
 run went, where plain roslaunch exits 0 whatever its nodes did.
 
-- a normal run exits 0, says "finished normally" and where trace, summary and bag are;
+- a normal run exits 0, says "finished normally" and where trace, summary and bag are (under
+  $ROS_HOME/fel/<exp> when no out:= is given);
 - a bad parameter (mode:=bogus makes every node exit 2) exits 2 and names the parameter, as
   nodes and as nodelets (the loaders fail);
 - a run that diverges (divergence_bound 1e-3 on the fb_only loop) exits 1, its summary.json
@@ -43,11 +44,13 @@ def launch(*argv, timeout=600):
 
 
 with s.case("normal_run_exits_0_and_says_where_the_outputs_are"):
-    r = launch("noguchi_3_3_fb_only", "horizon:=1", "record:=true", "out:=%s/ok" % out)
+    # No out:=: the outputs go to $ROS_HOME/fel/<exp>.
+    ok_dir = os.path.join(out, "ros_home", "fel", "noguchi_3_3_fb_only")
+    r = launch("noguchi_3_3_fb_only", "horizon:=1", "record:=true")
     assert r.returncode == 0, r.stdout + r.stderr
     assert "finished normally: 1000 steps" in r.stdout, r.stdout
     for f in ("trace.csv", "summary.json", "noguchi_3_3_fb_only.bag"):
-        assert os.path.join(out, "ok", f) in r.stdout and os.path.isfile(os.path.join(out, "ok", f)), f
+        assert os.path.join(ok_dir, f) in r.stdout and os.path.isfile(os.path.join(ok_dir, f)), f
     assert "REQUIRED process" not in r.stdout + r.stderr
 
 with s.case("bad_parameter_exits_2_nodes"):
