@@ -85,8 +85,10 @@ if(TARGET CLI11::CLI11)
   target_link_libraries(fel_sim PRIVATE CLI11::CLI11)
 endif()
 target_compile_options(fel_sim PRIVATE ${FEL_WARNINGS})
-# The thesis tables (random search) for fel_sim's defaults.
-target_compile_definitions(fel_sim PRIVATE FEL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/noguchi")
+# The thesis tables (random search) for fel_sim's defaults: the source tree's, or the installed
+# copy when the source tree is gone (an install space).
+target_compile_definitions(fel_sim PRIVATE FEL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/noguchi"
+  FEL_INSTALL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/data/noguchi")
 set_target_properties(fel_sim PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 # Also at a stable, short path for scripts and tests.
@@ -153,27 +155,63 @@ else()
 endif()
 
 # ---------------------------------------------------------------------------------------------
-# 5. Benchmarks (not tests: they print ratios against a baseline measured in the same run)
+# 5. Benchmarks (not tests: they print ratios against a baseline measured in the same run; not
+#    installed). -DFEL_BUILD_BENCHMARKS=OFF skips them (the install-space test's workspace).
 # ---------------------------------------------------------------------------------------------
-file(GLOB FEL_BENCH_SRC CONFIGURE_DEPENDS bench/*.cpp)
+option(FEL_BUILD_BENCHMARKS "build the benchmarks in bench/" ON)
+if(FEL_BUILD_BENCHMARKS)
+  file(GLOB FEL_BENCH_SRC CONFIGURE_DEPENDS bench/*.cpp)
+endif()
 foreach(src ${FEL_BENCH_SRC})
   get_filename_component(b ${src} NAME_WE)
   add_executable(${b} ${src})
   target_link_libraries(${b} PRIVATE ${PROJECT_NAME}_config)
   target_compile_options(${b} PRIVATE ${FEL_WARNINGS})
   target_compile_definitions(${b} PRIVATE FEL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  list(APPEND FEL_BENCH_TARGETS ${b})
 endforeach()
 
 # ---------------------------------------------------------------------------------------------
-# Install
+# Install: everything a user runs, so that the install space runs every launch file as the devel
+# space does (doc/installing.md). Generic on purpose: a new node in src/nodes/, a new library
+# target, a new plugin description (*.xml) at the package root, a new Python script in scripts/
+# or one of the share folders below is installed with no change here.
 # ---------------------------------------------------------------------------------------------
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_config fel_sim
+# Every library and executable target defined above this line (define new ones above it; the
+# tests come below and are not installed), except the benchmarks.
+get_property(FEL_TARGETS DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
+foreach(t ${FEL_TARGETS})
+  get_target_property(type ${t} TYPE)
+  if(type MATCHES "^(SHARED|STATIC|MODULE)_LIBRARY$" OR (type STREQUAL "EXECUTABLE" AND NOT t IN_LIST FEL_BENCH_TARGETS))
+    list(APPEND FEL_INSTALL_TARGETS ${t})
+  endif()
+endforeach()
+install(TARGETS ${FEL_INSTALL_TARGETS}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY launch config data urdf rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
-  OPTIONAL)
+# Plugin descriptions exported in package.xml (nodelet_plugins.xml, ...); catkin installs package.xml.
+file(GLOB FEL_PLUGIN_XML CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.xml)
+list(FILTER FEL_PLUGIN_XML EXCLUDE REGEX "/package\\.xml$")
+install(FILES ${FEL_PLUGIN_XML} DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# Launch files, experiment YAMLs, the theses' tables, and the folders of rviz configs, robot
+# descriptions, meshes and dynamic_reconfigure definitions where they exist.
+foreach(dir launch config data rviz urdf meshes cfg)
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir})
+    install(DIRECTORY ${dir} DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+  endif()
+endforeach()
+# Every Python program in scripts/ (wait_for_experiments.py, run_experiment, plotting, ...); the
+# shell scripts are repository tools.
+file(GLOB FEL_SCRIPT_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/*)
+foreach(f ${FEL_SCRIPT_FILES})
+  file(STRINGS ${f} shebang LIMIT_COUNT 1)
+  if(shebang MATCHES "^#!.*python")
+    list(APPEND FEL_PY_SCRIPTS ${f})
+  endif()
+endforeach()
+catkin_install_python(PROGRAMS ${FEL_PY_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------
 # Tests: unit (gtest on the core), reproduction (thesis claims), ros (rostest)

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -24,6 +25,9 @@
 #ifndef FEL_DATA_DIR
 #define FEL_DATA_DIR "data/noguchi"
 #endif
+#ifndef FEL_INSTALL_DATA_DIR
+#define FEL_INSTALL_DATA_DIR FEL_DATA_DIR
+#endif
 
 namespace fel {
 namespace sim {
@@ -37,7 +41,8 @@ struct SearchCli {
   unsigned long long seed = 1;
   std::string write_plants;
   bool no_run = false;
-  std::string data_dir = FEL_DATA_DIR;
+  // The source tree's tables, or the installed copy (share/) once the source tree is gone.
+  std::string data_dir = std::filesystem::is_directory(FEL_DATA_DIR) ? FEL_DATA_DIR : FEL_INSTALL_DATA_DIR;
   int chapter = 0;  // 0 = detect from the plant table
   bool retuned = false;
   std::vector<int> only;
