@@ -12,6 +12,10 @@
 
   <buildtool_depend>catkin</buildtool_depend>
 
+  <!-- Every key is a rosdep key (ROS packages of the noetic distribution; system keys from
+       rosdistro's rosdep/base.yaml and rosdep/python.yaml). doc/installing.md lists each with
+       the Debian package it resolves to; test/scripts/test_package_xml.py checks that nothing
+       the code uses is missing here. -->
   <depend>roscpp</depend>
   <depend>rosbag</depend>
   <depend>std_msgs</depend>
@@ -30,10 +34,12 @@
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <depend>nlohmann-json-dev</depend>
-  <build_depend>libcli11-dev</build_depend>
+  <build_depend>cli11</build_depend>
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>roslaunch</exec_depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
@@ -43,7 +49,14 @@
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
+  <test_depend>roslib</test_depend>
+  <test_depend>rosbash</test_depend>
+  <test_depend>rospack</test_depend>
+  <test_depend>rosnode</test_depend>
+  <test_depend>rosservice</test_depend>
+  <test_depend>rostopic</test_depend>
   <test_depend>python3-scipy</test_depend>
+  <test_depend>python3-yaml</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -11,7 +11,7 @@ PKGS=(
   libdiagnostic-updater-dev libdynamic-reconfigure-config-init-mutex-dev
   libnodelet-dev libnodeletlib-dev libnodeletlib-tools pluginlib-dev libtopic-tools-dev
   python3-rostest python3-roslaunch python3-rosnode python3-rostopic python3-rosservice
-  python3-rosmsg rosbash python3-catkin-pkg
+  python3-rosmsg rosbash rospack-tools python3-rospkg python3-catkin-pkg catkin-tools
   python3-rospy python3-roslib python3-rosunit python3-diagnostic-msgs python3-rosgraph-msgs python3-std-srvs python3-std-msgs
   python3-numpy python3-scipy python3-matplotlib python3-yaml
   # visualisation and live tuning (issue #17): tf2, robot_state_publisher + URDFs, markers, the
