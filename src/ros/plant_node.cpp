@@ -37,7 +37,8 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
 
   // 2. Topics, services, diagnostics.
   out_pub_ = pnh_.advertise<msg::PlantOutput>(
-      "output", 0, gate_.track("plant/output", nh_.getNamespace(), opt_.nodes, opt_.extra_consumers), ros::SubscriberStatusCallback());
+      "output", 0, gate_.track("plant/output", nh_.getNamespace(), opt_.nodes, opt_.extra_consumers),
+      ros::SubscriberStatusCallback());
   clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
   status_pub_ = pnh_.advertise<msg::LoopStatus>("loop_status", 1, true);
   events_pub_ = pnh_.advertise<msg::LiveEvent>("events", 100, true);
@@ -123,9 +124,10 @@ bool PlantNode::endStep(const Vec& e, const Vec& u, const Vec& y) {
     finish(false);
     return false;
   }
-  if (opt_.lockstep() && opt_.max_rate > 0)  // paced lockstep: step k not before t_start + k / max_rate
-    std::this_thread::sleep_until(t_paced_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                 std::chrono::duration<double>(static_cast<double>(k_) / opt_.max_rate)));
+  if (opt_.lockstep() && opt_.max_rate > 0) {  // paced lockstep: step k not before t_start + k / max_rate
+    const std::chrono::duration<double> due(static_cast<double>(k_) / opt_.max_rate);
+    std::this_thread::sleep_until(t_paced_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(due));
+  }
   beginStep();
   return true;
 }

@@ -23,7 +23,8 @@ ReferenceNode::ReferenceNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh),
   n_ = sim_.numSteps();
 
   pub_ = pnh_.advertise<msg::Reference>(
-      "output", 0, gate_.track("reference/output", nh_.getNamespace(), opt_.nodes, opt_.extra_consumers), ros::SubscriberStatusCallback());
+      "output", 0, gate_.track("reference/output", nh_.getNamespace(), opt_.nodes, opt_.extra_consumers),
+      ros::SubscriberStatusCallback());
   plant_sub_ = nh_.subscribe("plant/output", 0, &ReferenceNode::onPlant, this, ros::TransportHints().tcpNoDelay());
   diag_ = std::make_unique<diagnostic_updater::Updater>(nh_, pnh_, pnh_.getNamespace());
   diag_->setHardwareID("reference generator");
