@@ -31,6 +31,9 @@
   <depend>sensor_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>dynamic_reconfigure</depend>
+  <!-- the rviz plugin (built where librviz-dev and Qt 5 are installed) and rviz itself -->
+  <depend>rviz</depend>
+  <build_depend>qtbase5-dev</build_depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <depend>nlohmann-json-dev</depend>
@@ -43,9 +46,8 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
-  <exec_depend>rviz</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <build_depend>rviz</build_depend>
+  <exec_depend>imagemagick</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
@@ -56,7 +58,9 @@
   <test_depend>rosservice</test_depend>
   <test_depend>rostopic</test_depend>
   <test_depend>python3-scipy</test_depend>
-  <test_depend>python3-yaml</test_depend>
+  <test_depend>rosgraph</test_depend>
+  <test_depend>tf2_msgs</test_depend>
+  <test_depend>xvfb</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

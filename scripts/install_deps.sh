@@ -18,7 +18,7 @@ PKGS=(
   # rviz plugin, dynamic_reconfigure; rviz under Xvfb with Mesa's software OpenGL, screenshots
   libgeometry-msgs-dev libsensor-msgs-dev libvisualization-msgs-dev liburdf-dev
   python3-tf2-ros python3-geometry-msgs python3-sensor-msgs python3-visualization-msgs
-  ros-robot-state-publisher rviz librviz-dev python3-dynamic-reconfigure
+  ros-robot-state-publisher rviz librviz-dev qtbase5-dev python3-dynamic-reconfigure python3-tf2-msgs python3-rosgraph
   xvfb x11-apps imagemagick libgl1-mesa-dri
   # studies on Slurm (issue #15): a one-node cluster for scripts/slurm/ and its test
   slurm-wlm munge

@@ -418,7 +418,7 @@ std::pair<std::string, std::vector<ReconfigureServer::Param>> CompensatorNode::o
     try {
       probe->setGain(name, v);
     } catch (const std::exception& e) {
-      say("refused " + name + " = " + std::to_string(v) + ": " + e.what());
+      say("refused " + name + " = " + numberText(v) + ": " + e.what());
       ROS_WARN("%s: learning: refused %s = %g: %s", pnh_.getNamespace().c_str(), name.c_str(), v, e.what());
       continue;
     }

@@ -97,7 +97,7 @@ std::pair<std::string, std::vector<ReconfigureServer::Param>> FeedbackController
     try {
       probe->setGain(kv.first, kv.second);
     } catch (const std::exception& e) {
-      say("refused " + kv.first + " = " + std::to_string(kv.second) + ": " + e.what());
+      say("refused " + kv.first + " = " + numberText(kv.second) + ": " + e.what());
       ROS_WARN("%s: gains: refused %s = %g: %s", pnh_.getNamespace().c_str(), kv.first.c_str(), kv.second, e.what());
       continue;
     }

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """rostest node: the service and topic examples of the documentation work on the experiment
 they name. Every `rosservice call /fel/...` and `rostopic echo ... /fel/...` line of README.md
-and doc/*.md is run (in document order) against the experiment named by the nearest `exp:=NAME`
+and doc/*.md, and every `rosrun dynamic_reconfigure dynparam get|set`, is run (in document order) against the experiment named by the nearest `exp:=NAME`
 before it, in the namespace doc_examples.test runs that experiment in: a service call must
 answer (and with `success: True` where the answer has a success field), a topic must deliver a
 message. An example naming an experiment the .test file does not run fails, so a new example
@@ -25,7 +25,7 @@ import rospy  # noqa: E402
 from feedback_error_learning.msg import LoopStatus, PlantDescription  # noqa: E402
 
 TIMEOUT = 300.0
-EXAMPLE = re.compile(r"^\s*(rosservice call|rostopic echo)\s.*?/fel/\S+.*$")
+EXAMPLE = re.compile(r"^\s*(rosservice call|rostopic echo|rosrun dynamic_reconfigure dynparam (get|set))\s.*?/fel/\S+.*$")
 
 
 def examples():
@@ -39,7 +39,7 @@ def examples():
             # The experiment a passage is about: the last exp:=NAME before the example.
             for m in re.finditer(r"exp:=([A-Za-z0-9_]+)", line):
                 exp = m.group(1)
-            for cmd in re.findall(r"`(rosservice call [^`]*/fel/[^`]*)`", line):
+            for cmd in re.findall(r"`((?:rosservice call|rosrun dynamic_reconfigure dynparam set) [^`]*/fel/[^`]*)`", line):
                 out.append((os.path.relpath(path, root), i, exp, cmd))
             if EXAMPLE.match(line) and "`" not in line.split("#")[0]:
                 out.append((os.path.relpath(path, root), i, exp, line.strip()))
@@ -89,7 +89,13 @@ class DocExamples(unittest.TestCase):
                 failures.append("%s: no answer within 120 s" % label)
                 continue
             text = r.stdout + r.stderr
-            ok = r.returncode == 0 and r.stdout.strip() and "success: False" not in text
+            if argv[:4] == ["rosrun", "dynamic_reconfigure", "dynparam", "set"] and r.returncode == 0:
+                # dynparam set prints nothing; the server's status parameter says whether it was taken
+                g = subprocess.run(argv[:3] + ["get", argv[4]], capture_output=True, text=True, timeout=120)
+                text += g.stdout + g.stderr
+                ok = g.returncode == 0 and "'status'" in g.stdout and "refused" not in g.stdout
+            else:
+                ok = r.returncode == 0 and r.stdout.strip() and "success: False" not in text
             print("%s %s\n    %s" % ("ok  " if ok else "FAIL", label, text.strip().replace("\n", "\n    ")[:600]),
                   flush=True)
             if not ok:

@@ -83,7 +83,15 @@ class Services(unittest.TestCase):
         self.assertEqual(r.learning_enabled, enabled)
         for d in r.laws:
             self.assertEqual(len(d.gain_keys), len(d.gain_values))
+            self.assertEqual(len(d.gain_keys), len(d.gain_ranges))
+            self.assertEqual(len(d.gain_keys), len(d.gain_descriptions))
             gains = dict(zip(d.gain_keys, d.gain_values))
+            ranges = dict(zip(d.gain_keys, d.gain_ranges))
+            # the ranges of live tuning (the laws' own validation): a learning rate > 0, a momentum in [0, 1)
+            if d.gain_type == "fixed":
+                self.assertEqual(ranges["alpha"], "(0, inf)", d)
+            if d.id in ("nn_online", "nn_integrated"):
+                self.assertEqual(ranges["alpha"], "[0, 1)", d)
             law_cfg = cfg.get(d.id, {})
             linear = d.id in ("fel_gradient", "fel_muramatsu", "pit_fel", "pit_fel_improved", "vfel")
             self.assertEqual(d.gain_type, law_cfg.get("gain", "fixed") if linear else "")

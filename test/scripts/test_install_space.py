@@ -17,6 +17,7 @@ The two workspace builds share ccache entries (same relative layout, CCACHE_NOHA
 second one costs little; each phase prints its wall time.
 """
 import csv
+import glob
 import json
 import os
 import shutil
@@ -142,7 +143,13 @@ with s.case("catkin_make_and_install"):
                 "lib/libfeedback_error_learning_nodelets.so", "lib/libfeedback_error_learning_ros.so",
                 "share/%s/nodelet_plugins.xml" % PKG, "share/%s/launch/experiment.launch" % PKG,
                 "share/%s/config/experiments/noguchi_3_3_alpha3.yaml" % PKG,
-                "share/%s/data/morita/trained_weights.json" % PKG):
+                "share/%s/data/morita/trained_weights.json" % PKG, "lib/%s/visualizer_node" % PKG,
+                "lib/%s/fel_urdf.py" % PKG, "lib/%s/fel_rviz.py" % PKG, "share/%s/plugin_description.xml" % PKG,
+                "share/%s/urdf/dc_servo.urdf" % PKG, "share/%s/rviz/model_car.rviz" % PKG) + tuple(
+                    # the rviz plugin, where this machine builds it
+                    ["lib/libfeedback_error_learning_rviz_plugin.so"] if glob.glob(os.path.join(
+                        os.path.dirname(os.path.abspath(a.fel_sim)), "devel", "lib",
+                        "libfeedback_error_learning_rviz_plugin.so")) else []):
         assert os.path.exists(os.path.join(inst, rel)), "not installed: " + rel
     # Out of reach from here on: the workspace's source and build trees.
     for d in ("src", "build", "devel"):
@@ -198,6 +205,13 @@ with s.case("demo_launch_completes"):
     r = installed("rosrun %s bag_to_csv.py %s --out %s/demo/a/bag_trace.csv" % (PKG, bags["a"], out))
     check(r, "bag_to_csv.py")
     assert os.path.getsize(os.path.join(out, "demo", "a", "bag_trace.csv")) > 0
+
+with s.case("viz_launch_resolves_from_the_install_space"):
+    # viz:=true writes robot_description by running scripts/fel_urdf.py: found in lib/ (roslaunch
+    # resolves $(find pkg)/scripts/X to the installed program X), with the installed urdf/.
+    r = installed("roslaunch --dump-params %s experiment.launch exp:=morita_5_2_load_step viz:=true" % PKG)
+    check(r, "roslaunch --dump-params viz:=true")
+    assert "/fel/robot_description" in r.stdout and "<robot" in r.stdout, r.stdout[-2000:]
 
 for d in hidden:
     os.rename(os.path.join(ws, d + ".hidden"), os.path.join(ws, d))

@@ -36,14 +36,17 @@ MODULE_KEYS = {"rospy": "rospy", "rosbag": "rosbag", "roslib": "roslib", "rostes
                "roslaunch": "roslaunch", "rospkg": "python3-rospkg", "yaml": "python3-yaml",
                "numpy": "python3-numpy", "scipy": "python3-scipy", "matplotlib": "python3-matplotlib",
                "std_msgs": "std_msgs", "std_srvs": "std_srvs", "diagnostic_msgs": "diagnostic_msgs",
-               "rosgraph_msgs": "rosgraph_msgs"}
+               "rosgraph_msgs": "rosgraph_msgs", "rosgraph": "rosgraph", "tf2_ros": "tf2_ros", "tf2_msgs": "tf2_msgs",
+               "geometry_msgs": "geometry_msgs", "sensor_msgs": "sensor_msgs",
+               "visualization_msgs": "visualization_msgs", "dynamic_reconfigure": "dynamic_reconfigure"}
 OWN = {"feedback_error_learning", "fel_junit", "fel_rostest", "test_recorder"}
 # find_package name -> rosdep key
 CMAKE_KEYS = {"Eigen3": "eigen", "yaml-cpp": "yaml-cpp", "nlohmann_json": "nlohmann-json-dev", "CLI11": "cli11",
-              "rostest": "rostest"}
+              "rostest": "rostest", "rviz": "rviz", "Qt5": "qtbase5-dev"}
 # command-line tool -> the package that installs it
 TOOL_KEYS = {"rosbag": "rosbag", "rosnode": "rosnode", "rosservice": "rosservice", "rostopic": "rostopic",
-             "roslaunch": "roslaunch", "rosrun": "rosbash", "rospack": "rospack", "catkin_make": "catkin"}
+             "roslaunch": "roslaunch", "rosrun": "rosbash", "rospack": "rospack", "catkin_make": "catkin",
+             "Xvfb": "xvfb", "convert": "imagemagick"}
 
 
 def python_programs():
