@@ -16,6 +16,7 @@ second copy installs the same files.
 The two workspace builds share ccache entries (same relative layout, CCACHE_NOHASHDIR), so the
 second one costs little; each phase prints its wall time.
 """
+import atexit
 import csv
 import glob
 import json
@@ -123,6 +124,7 @@ def install_files(prefix):
 
 hidden = []
 os.makedirs(root, exist_ok=True)
+atexit.register(shutil.rmtree, root, ignore_errors=True)  # also when a case fails (see the end)
 print("workspace %s, %s jobs" % (root, jobs), flush=True)
 
 with s.case("catkin_make_and_install"):
@@ -238,4 +240,8 @@ else:
     print("catkin build: catkin-tools not installed, skipped", flush=True)
 
 print("timings: " + ", ".join("%s %.0f s" % t for t in timings), flush=True)
+# The workspaces hold copies of the package (sources, test nodes, programs) inside the package's
+# own tree (the build directory): roslaunch and rostest, which search the whole package directory
+# for a node or test file by name, would find them too. ccache keeps what the next run reuses.
+shutil.rmtree(root, ignore_errors=True)
 sys.exit(s.finish())
