@@ -1,0 +1,162 @@
+# The comparison of doc/comparison.md (issue: both families on the same plants; the forgetting
+# gain on drifting plants). Read by scripts/compare.py:
+#   python3 scripts/compare.py --doc doc/comparison.md
+# Each experiment names an experiment file of config/experiments/, the window over which the
+# error RMS is taken (one reference period where the reference is periodic), the segment starts
+# (t10 is measured from each; a parameter change starts a segment) and its entries: a law (run
+# with --set compensator.law=LAW), --set overrides of the file (`set`), the error measured
+# (`target`: w - y for the loops that track the prefiltered reference, r - y for those that
+# track r; the FB-only entry with the same target is the baseline), `after` (an entry whose
+# saved parameters this one loads; {out} is the experiment's output directory), `figure: false`
+# (left out of the figure), `theta_from` (freeze the Θ another entry learned), or `na: reason`
+# (a law that cannot run on the plant). An experiment's `set` applies to all its entries;
+# `kind: lane` (the model car) gives the second table (max |x0| over the lane amplitude).
+experiments:
+  - id: servo
+    file: config/experiments/compare_servo_jl_step.yaml
+    plant: "(a) DC servo, J_L ×10 at 15 s"
+    window: 1.0
+    segments: [0.0, 15.0]
+    entries:
+      - {id: fb_w, label: "FB only (tracks w)", law: fb_only}
+      - {id: fb_r, label: "FB only (tracks r)", law: fb_only, target: r,
+         set: {compensator.laws.fb_only.use_prefilter: false}}
+      - {id: pit_fel, label: "PIT-FEL (Ch. 3), fixed α = 1", law: pit_fel}
+      - {id: pfi_fixed, label: "improved PIT-FEL (Ch. 4), fixed α = 1e6", law: pit_fel_improved,
+         set: {compensator.laws.pit_fel_improved.gain: fixed, compensator.laws.pit_fel_improved.alpha: 1.0e6}}
+      - {id: pfi_variable, label: "improved PIT-FEL, variable σ = 1e6", law: pit_fel_improved,
+         set: {compensator.laws.pit_fel_improved.gain: variable, compensator.laws.pit_fel_improved.sigma: 1.0e6}}
+      - {id: pfi_forgetting, label: "improved PIT-FEL, forgetting σ = 1e6, λ = 1", law: pit_fel_improved,
+         set: {compensator.laws.pit_fel_improved.gain: forgetting, compensator.laws.pit_fel_improved.sigma: 1.0e6,
+               compensator.laws.pit_fel_improved.lambda: 1.0}}
+      - {id: pfi_lambda_0p1, label: "  λ sweep: λ = 0.1", law: pit_fel_improved, figure: false,
+         set: {compensator.laws.pit_fel_improved.gain: forgetting, compensator.laws.pit_fel_improved.sigma: 1.0e6,
+               compensator.laws.pit_fel_improved.lambda: 0.1}}
+      - {id: pfi_lambda_0p3, label: "  λ sweep: λ = 0.3", law: pit_fel_improved, figure: false,
+         set: {compensator.laws.pit_fel_improved.gain: forgetting, compensator.laws.pit_fel_improved.sigma: 1.0e6,
+               compensator.laws.pit_fel_improved.lambda: 0.3}}
+      - {id: pfi_lambda_3, label: "  λ sweep: λ = 3", law: pit_fel_improved, figure: false,
+         set: {compensator.laws.pit_fel_improved.gain: forgetting, compensator.laws.pit_fel_improved.sigma: 1.0e6,
+               compensator.laws.pit_fel_improved.lambda: 3.0}}
+      - {id: pfi_lambda_10, label: "  λ sweep: λ = 10", law: pit_fel_improved, figure: false,
+         set: {compensator.laws.pit_fel_improved.gain: forgetting, compensator.laws.pit_fel_improved.sigma: 1.0e6,
+               compensator.laws.pit_fel_improved.lambda: 10.0}}
+      - {id: vfel_variable, label: "VFEL (Ch. 5), variable σ = 100", law: vfel,
+         set: {compensator.laws.vfel.sigma: 100}}
+      - {id: vfel_variable_1e4, label: "VFEL, variable σ = 1e4", law: vfel,
+         set: {compensator.laws.vfel.sigma: 1.0e4}}
+      - {id: nn_online, label: "NN online (Morita Ch. 5)", law: nn_online, target: r}
+      - {id: nn_offline, label: "NN offline (Morita's trained weights)", law: nn_offline, target: r}
+      - {id: nn_integrated, label: "NN online-offline integrated", law: nn_integrated, target: r}
+  - id: random
+    file: config/experiments/compare_random_plant.yaml
+    plant: "(b) random-search plant No. 1 (Noguchi Table 1)"
+    window: 5.0
+    entries:
+      - {id: fb_w, label: "FB only (tracks w)", law: fb_only}
+      - {id: fb_r, label: "FB only (tracks r)", law: fb_only, target: r,
+         set: {compensator.laws.fb_only.use_prefilter: false}}
+      - {id: pit_fel, label: "PIT-FEL (Ch. 3), fixed α = 100", law: pit_fel}
+      - {id: pfi_variable, label: "improved PIT-FEL (Ch. 4), variable σ = 1e4", law: pit_fel_improved}
+      - {id: vfel_variable, label: "VFEL (Ch. 5), variable σ = 1e4", law: vfel}
+      - {id: nn_online, label: "NN online", law: nn_online, target: r}
+      - {id: nn_offline, label: "NN offline (weights of the NN online run)", law: nn_offline, target: r,
+         after: nn_online, set: {compensator.laws.nn_offline: {hidden: 10, input_scaling: normalised,
+                                                              weights_file: "{out}/nn_online/parameters.json"}}}
+      - {id: nn_integrated, label: "NN integrated (weights of the NN online run)", law: nn_integrated, target: r,
+         after: nn_online, set: {compensator.laws.nn_integrated.weights_file: "{out}/nn_online/parameters.json"}}
+  - id: two_link
+    file: config/experiments/compare_two_link.yaml
+    plant: "(c) 2-link arm, joint space"
+    window: 10.0
+    entries:
+      - {id: fb_w, label: "FB only (tracks w)", law: fb_only}
+      - {id: pit_fel, label: "PIT-FEL (Ch. 3), fixed α = 10", law: pit_fel,
+         set: {compensator.laws.pit_fel.alpha: 10}}
+      - {id: pfi_variable, label: "improved PIT-FEL (Ch. 4), variable σ = 1e6", law: pit_fel_improved,
+         set: {compensator.laws.pit_fel_improved.sigma: 1.0e6}}
+      - {id: vfel_variable, label: "VFEL (Ch. 5), variable σ = 1e6", law: vfel,
+         set: {compensator.laws.vfel.sigma: 1.0e6}}
+      - {id: nn, label: "NN online / offline / integrated", na: "the NN laws take one output and one input, the arm has two of each"}
+  - id: carts
+    file: config/experiments/compare_carts_k_step.yaml
+    plant: "(d) coupled carts, k ×2 at 160 s"
+    window: 20.0
+    segments: [0.0, 160.0]
+    entries:
+      - {id: fb_w, label: "FB only (tracks w)", law: fb_only}
+      - {id: pfi_fixed, label: "improved PIT-FEL, fixed α = 100", law: pit_fel_improved,
+         set: {compensator.laws.pit_fel_improved.gain: fixed}}
+      - {id: pfi_variable, label: "improved PIT-FEL, variable σ = 5e4", law: pit_fel_improved,
+         set: {compensator.laws.pit_fel_improved.gain: variable}}
+      - {id: pfi_forgetting, label: "improved PIT-FEL, forgetting σ = 5e4, λ = 0.1", law: pit_fel_improved}
+      - {id: pfi_lambda_0p01, label: "  λ sweep: λ = 0.01", law: pit_fel_improved, figure: false,
+         set: {compensator.laws.pit_fel_improved.lambda: 0.01}}
+      - {id: pfi_lambda_0p03, label: "  λ sweep: λ = 0.03", law: pit_fel_improved, figure: false,
+         set: {compensator.laws.pit_fel_improved.lambda: 0.03}}
+      - {id: pfi_lambda_0p3, label: "  λ sweep: λ = 0.3", law: pit_fel_improved, figure: false,
+         set: {compensator.laws.pit_fel_improved.lambda: 0.3}}
+      - {id: pfi_lambda_1, label: "  λ sweep: λ = 1", law: pit_fel_improved, figure: false,
+         set: {compensator.laws.pit_fel_improved.lambda: 1.0}}
+  - id: ti_motor
+    file: config/experiments/compare_two_inertia.yaml
+    plant: "(f) two-inertia system, motor-side output"
+    window: 2.0
+    entries:
+      - {id: fb_w, label: "FB only (tracks w)", law: fb_only}
+      - {id: fb_r, label: "FB only (tracks r)", law: fb_only, target: r,
+         set: {compensator.laws.fb_only.use_prefilter: false}}
+      - {id: pit_fel, label: "PIT-FEL (Ch. 3), fixed α = 100", law: pit_fel}
+      - {id: pfi_variable, label: "improved PIT-FEL (Ch. 4), variable σ = 1e6", law: pit_fel_improved}
+      - {id: vfel_variable, label: "VFEL (Ch. 5), variable σ = 1e6", law: vfel}
+      - {id: nn_online, label: "NN online", law: nn_online, target: r}
+      - {id: nn_offline, label: "NN offline (weights of the NN online run)", law: nn_offline, target: r,
+         after: nn_online, set: {compensator.laws.nn_offline: {hidden: 10, input_scaling: normalised,
+                                                              weights_file: "{out}/nn_online/parameters.json"}}}
+      - {id: nn_integrated, label: "NN integrated (weights of the NN online run)", law: nn_integrated, target: r,
+         after: nn_online, set: {compensator.laws.nn_integrated.weights_file: "{out}/nn_online/parameters.json"}}
+  - id: ti_load
+    file: config/experiments/compare_two_inertia.yaml
+    plant: "(f) two-inertia system, load-side output"
+    window: 2.0
+    set: {plant.output: load, feedback_controller.Kp: 1.0, feedback_controller.Kd: 0.5}
+    entries:
+      - {id: fb_w, label: "FB only (tracks w)", law: fb_only}
+      - {id: fb_r, label: "FB only (tracks r)", law: fb_only, target: r,
+         set: {compensator.laws.fb_only.use_prefilter: false}}
+      - {id: pit_fel, label: "PIT-FEL (Ch. 3), fixed α = 100", law: pit_fel, set: {compensator.laws.pit_fel.f: [1, 20]}}
+      - {id: pfi_variable, label: "improved PIT-FEL (Ch. 4), variable σ = 1e6", law: pit_fel_improved, set: {compensator.laws.pit_fel_improved.f: [1, 20]}}
+      - {id: vfel_variable, label: "VFEL (Ch. 5), variable σ = 1e6", law: vfel, set: {compensator.laws.vfel.f: [1, 20]}}
+      - {id: nn_online, label: "NN online", law: nn_online, target: r}
+      - {id: nn_offline, label: "NN offline (weights of the NN online run)", law: nn_offline, target: r,
+         after: nn_online, set: {compensator.laws.nn_offline: {hidden: 10, input_scaling: normalised,
+                                                              weights_file: "{out}/nn_online/parameters.json"}}}
+      - {id: nn_integrated, label: "NN integrated (weights of the NN online run)", law: nn_integrated, target: r,
+         after: nn_online, set: {compensator.laws.nn_integrated.weights_file: "{out}/nn_online/parameters.json"}}
+  - id: car
+    kind: lane
+    file: config/experiments/compare_car_lane.yaml
+    plant: "(e) model car: improved PIT-FEL learned on the linear model 9/s², frozen, on the nonlinear kinematics"
+    window: 5.0
+    entries:
+      - {id: train, label: "training: linear model, variable σ = 1e6, 300 s", law: pit_fel_improved}
+      - {id: a0p25, label: "nonlinear, frozen Θ", law: pit_fel_improved, after: train, theta_from: train, amplitude: 0.25,
+         set: {plant.model: nonlinear, simulation.horizon: 20.0, reference: {type: sine, amplitude: 0.25, period: 5.0}}}
+      - {id: a0p5, label: "nonlinear, frozen Θ", law: pit_fel_improved, after: train, theta_from: train, amplitude: 0.5,
+         set: {plant.model: nonlinear, simulation.horizon: 20.0, reference: {type: sine, amplitude: 0.5, period: 5.0}}}
+      - {id: a0p55, label: "nonlinear, frozen Θ", law: pit_fel_improved, after: train, theta_from: train, amplitude: 0.55,
+         set: {plant.model: nonlinear, simulation.horizon: 20.0, reference: {type: sine, amplitude: 0.55, period: 5.0}}}
+      - {id: a0p6, label: "nonlinear, frozen Θ", law: pit_fel_improved, after: train, theta_from: train, amplitude: 0.6,
+         set: {plant.model: nonlinear, simulation.horizon: 20.0, reference: {type: sine, amplitude: 0.6, period: 5.0}}}
+      - {id: a0p62, label: "nonlinear, frozen Θ", law: pit_fel_improved, after: train, theta_from: train, amplitude: 0.62,
+         set: {plant.model: nonlinear, simulation.horizon: 20.0, reference: {type: sine, amplitude: 0.62, period: 5.0}}}
+      - {id: a0p64, label: "nonlinear, frozen Θ", law: pit_fel_improved, after: train, theta_from: train, amplitude: 0.64,
+         set: {plant.model: nonlinear, simulation.horizon: 20.0, reference: {type: sine, amplitude: 0.64, period: 5.0}}}
+      - {id: a0p66, label: "nonlinear, frozen Θ", law: pit_fel_improved, after: train, theta_from: train, amplitude: 0.66,
+         set: {plant.model: nonlinear, simulation.horizon: 20.0, reference: {type: sine, amplitude: 0.66, period: 5.0}}}
+      - {id: a0p7, label: "nonlinear, frozen Θ", law: pit_fel_improved, after: train, theta_from: train, amplitude: 0.7,
+         set: {plant.model: nonlinear, simulation.horizon: 20.0, reference: {type: sine, amplitude: 0.7, period: 5.0}}}
+      - {id: a0p8, label: "nonlinear, frozen Θ", law: pit_fel_improved, after: train, theta_from: train, amplitude: 0.8,
+         set: {plant.model: nonlinear, simulation.horizon: 20.0, reference: {type: sine, amplitude: 0.8, period: 5.0}}}
+      - {id: a1p0, label: "nonlinear, frozen Θ", law: pit_fel_improved, after: train, theta_from: train, amplitude: 1.0,
+         set: {plant.model: nonlinear, simulation.horizon: 20.0, reference: {type: sine, amplitude: 1.0, period: 5.0}}}
