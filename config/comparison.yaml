@@ -48,6 +48,25 @@ experiments:
       - {id: nn_online, label: "NN online (Morita Ch. 5)", law: nn_online, target: r}
       - {id: nn_offline, label: "NN offline (Morita's trained weights)", law: nn_offline, target: r}
       - {id: nn_integrated, label: "NN online-offline integrated", law: nn_integrated, target: r}
+  - id: servo_heat
+    file: config/experiments/compare_servo_jl_step.yaml
+    plant: "(a′) DC servo, winding heated to 80 °C from 15 s"
+    window: 1.0
+    segments: [0.0, 15.0]
+    # the J_L step replaced by the winding temperature drift of Morita Sec. 7.4.2: from 15 s the
+    # winding drifts to 80 °C with tau_h = 1.69 s, R(80 °C) = 1.21 R25
+    set: {simulation.events: [{t: 15.0, plant_parameter: target_temperature, value: 80.0}]}
+    entries:
+      - {id: fb_w, label: "FB only (tracks w)", law: fb_only}
+      - {id: fb_r, label: "FB only (tracks r)", law: fb_only, target: r,
+         set: {compensator.laws.fb_only.use_prefilter: false}}
+      - {id: pfi_variable, label: "improved PIT-FEL, variable σ = 1e6", law: pit_fel_improved,
+         set: {compensator.laws.pit_fel_improved.gain: variable, compensator.laws.pit_fel_improved.sigma: 1.0e6}}
+      - {id: pfi_forgetting, label: "improved PIT-FEL, forgetting σ = 1e6, λ = 1", law: pit_fel_improved,
+         set: {compensator.laws.pit_fel_improved.gain: forgetting, compensator.laws.pit_fel_improved.sigma: 1.0e6,
+               compensator.laws.pit_fel_improved.lambda: 1.0}}
+      - {id: nn_online, label: "NN online", law: nn_online, target: r}
+      - {id: nn_integrated, label: "NN online-offline integrated", law: nn_integrated, target: r}
   - id: random
     file: config/experiments/compare_random_plant.yaml
     plant: "(b) random-search plant No. 1 (Noguchi Table 1)"

@@ -21,10 +21,10 @@ trace it computes, on windows of the experiment's `window` length:
   final        RMS of the error over the last window, and its ratio to the baseline's
   peak_u       max over the run of max_j |u_j|
   params       the learned parameters: the entries of Theta (linear laws) or of W and V (NN)
-  cost         CPU time (user + system, of the whole fel_sim process: parsing, the run, its
-               one-row trace) of the cost run divided by its steps [us], the least of --repeat
-               runs made one after the other, and its ratio to FB only (the same target)
-               measured in the same invocation
+  cost         CPU time (user + system) of the cost run minus that of the same run cut to one
+               step (parsing, set-up, writing), divided by the steps [us]; each the least of
+               --repeat runs made one after the other; and its ratio to FB only (the same
+               target) measured in the same invocation
 Writes OUT/results.json, OUT/table.md and OUT/comparison.png; with --doc, replaces the table
 between the markers of that page and writes the figure beside it (comparison.png).
 """
@@ -386,8 +386,13 @@ def main():
                 for wave in w:
                     for en in wave:
                         cmd = run_cmd(a.fel_sim, root, ex, en, os.path.join(out, ex["id"]), True)
-                        cpu[(ex["id"], en["id"])] = min(cpu_seconds(cmd, root)
-                                                        for _ in range(max(1, a.repeat)))
+                        # the same run cut to one step: parsing, set-up and writing, subtracted
+                        ts = float(yaml.safe_load(open(os.path.join(root, ex["file"])))
+                                   ["simulation"].get("Ts", 0.001))
+                        one = cmd + ["--set", f"simulation.horizon={ts!r}"]
+                        n = max(1, a.repeat)
+                        cpu[(ex["id"], en["id"])] = (min(cpu_seconds(cmd, root) for _ in range(n)),
+                                                     min(cpu_seconds(one, root) for _ in range(n)))
     for ex in spec["experiments"]:
         res = {}
         for en in ex["entries"]:
@@ -396,9 +401,9 @@ def main():
             d = os.path.join(out, ex["id"], en["id"])
             res[en["id"]] = analyse(ex, en, d)
             if not a.no_timing and ex["kind"] == "methods":
-                with open(os.path.join(d, "timing", "summary.json")) as f:
-                    s = json.load(f)
-                res[en["id"]]["us_per_step"] = 1e6 * cpu[(ex["id"], en["id"])] / max(1, s["steps"])
+                full, one = cpu[(ex["id"], en["id"])]
+                steps = res[en["id"]]["steps"]  # of the trace run (a diverged run stops early)
+                res[en["id"]]["us_per_step"] = 1e6 * max(0.0, full - one) / max(1, steps - 1)
         finish(ex, res, float(res[next(iter(res))]["horizon"]))
         if not a.no_timing and ex["kind"] == "methods":
             for r in res.values():
@@ -422,8 +427,10 @@ def main():
             sys.exit(f"--doc: {a.doc} has no '{BEGIN}' ... '{END}' markers")
         head, rest = page.split(BEGIN, 1)
         _, tail = rest.split(END, 1)
-        with open(a.doc, "w") as f:
+        tmp_doc = a.doc + ".tmp"
+        with open(tmp_doc, "w") as f:
             f.write(head + BEGIN + "\n" + tab + END + tail)
+        os.replace(tmp_doc, a.doc)  # atomic: a reader sees the old page or the new one
         if have_fig:
             shutil.copyfile(fig, os.path.join(os.path.dirname(os.path.abspath(a.doc)),
                                               "comparison.png"))

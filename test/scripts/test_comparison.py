@@ -95,6 +95,15 @@ with s.case("carts_k_step_forgetting_reconverges_fixed_and_variable_do_not"):
     assert f["window_rms"][k_before] < 2 * v["window_rms"][k_before], \
         (f["window_rms"][k_before], v["window_rms"][k_before])
 
+with s.case("servo_winding_heating_variable_gain_drifts_forgetting_holds"):
+    v, f = entry("servo_heat", "pfi_variable"), entry("servo_heat", "pfi_forgetting")
+    k_before = 14  # window [14, 15) s
+    drift_v = v["final"] / v["window_rms"][k_before]
+    drift_f = f["final"] / f["window_rms"][k_before]
+    print(f"servo heating: final / before the drift: variable {drift_v:.2f}, forgetting {drift_f:.2f}")
+    assert drift_v > 1.4 and abs(drift_f - 1) < 0.1, (drift_v, drift_f)  # measured 1.7, 1.01
+    assert v["final_ratio"] < 0.1 and f["final_ratio"] < 0.1  # a small drift: both stay under 10 %
+
 with s.case("lambda_trades_reconvergence_speed_against_the_error_floor"):
     lam = {0.1: "pfi_lambda_0p1", 0.3: "pfi_lambda_0p3", 1.0: "pfi_forgetting",
            3.0: "pfi_lambda_3", 10.0: "pfi_lambda_10"}
