@@ -23,6 +23,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 QUIET CONFIG)
 find_package(Threads REQUIRED)
+# Boost.Odeint (header-only; Debian's libboost-dev): the core's continuous-time solver.
+find_package(Boost 1.65 REQUIRED)
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp rosbag std_msgs std_srvs rosgraph_msgs diagnostic_msgs diagnostic_updater
@@ -47,14 +49,17 @@ catkin_package(
   DEPENDS EIGEN3)
 
 # ---------------------------------------------------------------------------------------------
-# 1. The ROS-free core: Eigen + STL only. No catkin include directories reach this target, so a
-#    `#include <ros/...>` under core/ fails to compile (DESIGN.md §2).
+# 1. The ROS-free core: Eigen + STL (+ the header-only Boost.Odeint) only. No catkin include
+#    directories reach this target, so a `#include <ros/...>` under core/ fails to compile
+#    (DESIGN.md §2).
 # ---------------------------------------------------------------------------------------------
 file(GLOB_RECURSE FEL_CORE_SRC CONFIGURE_DEPENDS src/core/*.cpp)
 add_library(${PROJECT_NAME}_core SHARED ${FEL_CORE_SRC})
 target_include_directories(${PROJECT_NAME}_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(${PROJECT_NAME}_core PUBLIC Eigen3::Eigen Threads::Threads)
+# Headers only (Boost.Odeint, used in src/core/sim/continuous_solver.cpp): no library is linked.
+target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${FEL_WARNINGS})
 # Debian's ROS headers live in /usr/include, so the include path cannot keep them out: this
 # check fails the build when a core file includes anything but std, Eigen and core headers.

@@ -5,7 +5,7 @@ set -euo pipefail
 
 PKGS=(
   build-essential cmake ccache pkg-config git
-  libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev
+  libeigen3-dev libboost-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev
   catkin ros-base-dev ros-message-generation ros-std-msgs ros-std-srvs libstd-srvs-dev
   librosbag-dev librosbag-storage-dev python3-rosbag libtf2-ros-dev
   libdiagnostic-updater-dev libdynamic-reconfigure-config-init-mutex-dev

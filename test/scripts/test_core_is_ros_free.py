@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """DESIGN §2: the core library is ROS-free. Checks (1) no ROS, yaml or json include under
 include/feedback_error_learning/core and src/core, (2) the built core library links no ROS
-library (its ELF NEEDED entries), (3) a translation unit that includes <ros/ros.h> does not
-compile with the core's include path alone."""
+library (its ELF NEEDED entries), (3) the build's include check rejects <ros/ros.h> and any Boost
+header but the header-only Boost.Odeint (the continuous-time solver) with the uBLAS vector and
+matrix its stiff stepper needs."""
 import os
 import re
 import subprocess
@@ -50,9 +51,19 @@ with s.case("build_check_rejects_a_ros_include"):
         assert r.returncode != 0, "the include check accepted <ros/ros.h>"
         assert "ros/ros.h" in r.stderr and "bad.cpp" in r.stderr, r.stderr[-500:]
         good = Path(tmp) / "good.cpp"
-        good.write_text('#include <vector>\n#include <Eigen/Dense>\n#include "feedback_error_learning/core/types.hpp"\n')
+        good.write_text('#include <vector>\n#include <Eigen/Dense>\n#include "feedback_error_learning/core/types.hpp"\n'
+                        '#include <boost/numeric/odeint.hpp>\n#include <boost/numeric/ublas/matrix.hpp>\n'
+                        '#include <boost/numeric/ublas/vector.hpp>\n')
         r = subprocess.run(["cmake", f"-DFILES={good}", "-P", str(check)], capture_output=True, text=True)
         assert r.returncode == 0, r.stderr[-500:]
+        # Only Boost.Odeint (and the two uBLAS containers) is let in, and a ROS header stays out
+        # next to it.
+        for header in ("boost/asio.hpp", "boost/numeric/ublas/lu.hpp", "boost/thread.hpp", "ros/ros.h"):
+            other = Path(tmp) / "other.cpp"
+            other.write_text(f'#include <boost/numeric/odeint.hpp>\n#include <{header}>\n')
+            r = subprocess.run(["cmake", f"-DFILES={other}", "-P", str(check)], capture_output=True, text=True)
+            assert r.returncode != 0, f"the include check accepted <{header}>"
+            assert header in r.stderr, r.stderr[-500:]
     r = subprocess.run(["cmake", f"-DROOTS={src / 'include/feedback_error_learning/core'};{src / 'src/core'}",
                         "-P", str(check)], capture_output=True, text=True)
     assert r.returncode == 0, "the core itself fails the include check:\n" + r.stderr[-2000:]
