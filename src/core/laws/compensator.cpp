@@ -120,6 +120,17 @@ void Compensator::inputInto(double t, const ReferenceSample& ref, LawInput& in) 
   prefilter_.stateInto(in.xi_w);
 }
 
+void Compensator::continuousInputInto(double t, const ReferenceSample& ref,
+                                      const Eigen::Ref<const Vec>& xi_w, LawInput& in) const {
+  in.t = t;
+  in.r = ref.r;
+  in.r_dot = ref.r_dot;
+  in.r_ddot = ref.r_ddot;
+  prefilter_.outputAt(xi_w, ref.r, in.w);
+  prefilter_.derivativesAt(xi_w, ref.r, max_order_, in.w_derivs);
+  in.xi_w = xi_w;
+}
+
 LawOutput Compensator::output(const LawInput& in) {
   LawOutput o;
   outputInto(in, o);

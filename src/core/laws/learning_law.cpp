@@ -26,4 +26,24 @@ void LearningLaw::setGain(const std::string& name, double) {
                         (known.empty() ? std::string("it has none") : "gains: " + known) + ")");
 }
 
+namespace {
+[[noreturn]] void noContinuousForm(const std::string& id) {
+  throw Error("integrator", "continuous is not available for law '" + id +
+                                "' (it is discrete-time by definition); use sampled");
+}
+}  // namespace
+
+void LearningLaw::packContinuous(Eigen::Ref<Vec>) const { noContinuousForm(id()); }
+void LearningLaw::unpackContinuous(const Eigen::Ref<const Vec>&) { noContinuousForm(id()); }
+void LearningLaw::continuousOutput(const LawInput&, const Eigen::Ref<const Vec>&, LawOutput&) const {
+  noContinuousForm(id());
+}
+void LearningLaw::continuousDerivative(const LawInput&, const LawOutput&, const LawFeedback&,
+                                       const Eigen::Ref<const Vec>&, Eigen::Ref<Vec>) const {
+  noContinuousForm(id());
+}
+void LearningLaw::continuousSample(const LawInput&, const LawFeedback&, const Eigen::Ref<const Vec>&) {
+  noContinuousForm(id());
+}
+
 }  // namespace fel

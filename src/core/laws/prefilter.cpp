@@ -63,24 +63,78 @@ void Prefilter::derivativesInto(const Vec& r, int max_order, Mat& d) const {
   if (r.size() != size()) throw Error("prefilter: reference has wrong size");
   d.setZero(max_order + 1, size());
   for (int i = 0; i < size(); ++i) {
+    const auto& b = ch_[static_cast<size_t>(i)];
+    channelDerivatives(i, b.numStates() ? b.state().data() : nullptr, r(i), max_order, d);
+  }
+}
+
+void Prefilter::channelDerivatives(int i, const double* x, double r, int max_order, Mat& d) const {
+  const auto ui = static_cast<size_t>(i);
+  const int rho = p_.L[ui].degree();
+  const double c = lead_[ui];
+  if (rho == 0) {
+    d(0, i) = r / c;
+    return;
+  }
+  const std::vector<double>& lm = monic_[ui];
+  for (int j = 0; j <= std::min(max_order, rho); ++j) {
+    if (j < rho) {
+      d(j, i) = x[j] / c;
+    } else {
+      double s = r;
+      for (int k = 0; k < rho; ++k) s -= lm[static_cast<size_t>(k)] * x[k];
+      d(j, i) = s / c;
+    }
+  }
+}
+
+void Prefilter::derivativesAt(const Eigen::Ref<const Vec>& xi, const Vec& r, int max_order, Mat& d) const {
+  d.setZero(max_order + 1, size());
+  int o = 0;
+  for (int i = 0; i < size(); ++i) {
+    channelDerivatives(i, xi.data() + o, r(i), max_order, d);
+    o += degree(i);
+  }
+}
+
+void Prefilter::outputAt(const Eigen::Ref<const Vec>& xi, const Vec& r, Vec& w) const {
+  w.resize(size());
+  int o = 0;
+  for (int i = 0; i < size(); ++i) {
     const auto ui = static_cast<size_t>(i);
-    const int rho = p_.L[ui].degree();
-    const double c = lead_[ui];
-    if (rho == 0) {
-      d(0, i) = r(i) / c;
-      continue;
+    w(i) = p_.L[ui].degree() == 0 ? r(i) / lead_[ui] : xi(o) / lead_[ui];
+    o += degree(i);
+  }
+}
+
+StateSpace Prefilter::continuousModel() const {
+  const int n = numStates();
+  StateSpace ss;
+  ss.A = Mat::Zero(n, n);
+  ss.B = Mat::Zero(n, size());
+  int o = 0;
+  for (int i = 0; i < size(); ++i) {
+    const auto& b = ch_[static_cast<size_t>(i)];
+    const int k = b.numStates();
+    if (k) {
+      ss.A.block(o, o, k, k) = b.continuous().A;
+      ss.B.block(o, i, k, 1) = b.continuous().B;
     }
-    const Vec& x = ch_[ui].state();
-    const std::vector<double>& lm = monic_[ui];
-    for (int j = 0; j <= std::min(max_order, rho); ++j) {
-      if (j < rho) {
-        d(j, i) = x(j) / c;
-      } else {
-        double s = r(i);
-        for (int k = 0; k < rho; ++k) s -= lm[static_cast<size_t>(k)] * x(k);
-        d(j, i) = s / c;
-      }
-    }
+    o += k;
+  }
+  ss.C = Mat::Identity(n, n);
+  ss.D = Mat::Zero(n, size());
+  return ss;
+}
+
+void Prefilter::setState(const Vec& xi) {
+  require(xi.size() == numStates(), "prefilter: state has size " + std::to_string(xi.size()) +
+                                        ", expected " + std::to_string(numStates()));
+  int o = 0;
+  for (auto& b : ch_) {
+    const int k = b.numStates();
+    if (k) b.setState(xi.segment(o, k));
+    o += k;
   }
 }
 

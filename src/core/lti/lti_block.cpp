@@ -72,4 +72,13 @@ void LtiBlock::setState(const Vec& x) {
   fresh_ = false;
 }
 
+void LtiBlock::setContinuousState(const Vec& x, const Vec& u) {
+  if (hold_ == Hold::kFoh) {
+    if (u.size() != numInputs()) badInputSize(u.size(), numInputs());
+    setState(x - g2_ * u);
+  } else {
+    setState(x);
+  }
+}
+
 }  // namespace fel

@@ -41,6 +41,11 @@ void CoupledCartsPlant::outputRateInto(Vec& y_dot) const {
   y_dot << x_(1), x_(3);
 }
 
+void CoupledCartsPlant::outputRateAt(const Eigen::Ref<const Vec>& x, Vec& y_dot) const {
+  y_dot.resize(2);
+  y_dot << x(1), x(3);
+}
+
 void CoupledCartsPlant::setParameter(const std::string& name, double value) {
   p_ = withPairParameter(p_, type(), parameterNames(), name, value);
   setModel(modelOf(p_));

@@ -20,7 +20,7 @@ LtiPlant::LtiPlant(Params p)
   p_.validate();
   // dy/dt = C A x + C B u is known without u when C B = 0 (relative degree >= 2 in every row).
   rate_available_ = (p_.ss.C * p_.ss.B).cwiseAbs().maxCoeff() == 0.0;
-  if (rate_available_) CA_ = p_.ss.C * p_.ss.A;
+  CA_ = p_.ss.C * p_.ss.A;
 }
 
 void LtiPlant::outputRateInto(Vec& y_dot) const {
@@ -34,6 +34,20 @@ void LtiPlant::outputRateInto(Vec& y_dot) const {
 void LtiPlant::derivative(double t, const Vec& x, const Vec& u, Vec& dx) const {
   gemv(p_.ss.A, x, dx);  // = A x + B (u + d), as Eigen's "product + product" assignment
   gemvAdd(p_.ss.B, inputWithDisturbance(u, t), dx);
+}
+
+void LtiPlant::derivativeAt(double t, const Eigen::Ref<const Vec>& x, const Vec& u,
+                            Eigen::Ref<Vec> dx) const {
+  dx.noalias() = p_.ss.A * x;
+  dx.noalias() += p_.ss.B * inputWithDisturbance(u, t);
+}
+
+void LtiPlant::outputRateAt(const Eigen::Ref<const Vec>& x, Vec& y_dot) const {
+  if (!rate_available_) {
+    y_dot.resize(0);
+    return;
+  }
+  y_dot.noalias() = CA_ * x;
 }
 
 void LtiPlant::step(const Vec& u, double Ts) {

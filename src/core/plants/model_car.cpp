@@ -26,6 +26,26 @@ void ModelCarPlant::outputRateInto(Vec& y_dot) const {
   y_dot(0) = p_.linear ? p_.v * x_(0) : p_.v * std::sin(x_(0));
 }
 
+void ModelCarPlant::derivativeAt(double t, const Eigen::Ref<const Vec>& x, const Vec& u_in,
+                                 Eigen::Ref<Vec> dx) const {
+  const double u = inputWithDisturbance(u_in, t)(0);
+  if (p_.linear) {
+    dx << (p_.v / p_.l) * u, p_.v * x(0), p_.v;
+  } else {
+    dx << (p_.v / p_.l) * std::tan(u), p_.v * std::sin(x(0)), p_.v * std::cos(x(0));
+  }
+}
+
+void ModelCarPlant::outputAt(const Eigen::Ref<const Vec>& x, Vec& y) const {
+  y.resize(1);
+  y(0) = x(1);
+}
+
+void ModelCarPlant::outputRateAt(const Eigen::Ref<const Vec>& x, Vec& y_dot) const {
+  y_dot.resize(1);
+  y_dot(0) = p_.linear ? p_.v * x(0) : p_.v * std::sin(x(0));
+}
+
 void ModelCarPlant::derivative(double t, const Vec& x, const Vec& u_in, Vec& dx) const {
   const double u = inputWithDisturbance(u_in, t)(0);
   if (p_.linear) {

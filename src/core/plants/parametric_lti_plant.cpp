@@ -25,6 +25,12 @@ void ParametricLtiPlant::derivative(double t, const Vec& x, const Vec& u, Vec& d
   gemvAdd(ss_.B, inputWithDisturbance(u, t), dx);
 }
 
+void ParametricLtiPlant::derivativeAt(double t, const Eigen::Ref<const Vec>& x, const Vec& u,
+                                      Eigen::Ref<Vec> dx) const {
+  dx.noalias() = ss_.A * x;
+  dx.noalias() += ss_.B * inputWithDisturbance(u, t);
+}
+
 void ParametricLtiPlant::step(const Vec& u, double Ts) {
   if (integrator_ == Integrator::kRk4) {
     OdePlant::step(u, Ts);

@@ -13,6 +13,25 @@ double Plant::parameter(const std::string& name) const {
   throw Error("plant '" + type() + "' has no run-time parameter '" + name + "'");
 }
 
+void Plant::derivativeAt(double, const Eigen::Ref<const Vec>&, const Vec&, Eigen::Ref<Vec>) const {
+  throw Error("plant '" + type() + "' has no continuous-time form (simulation.integrator: continuous)");
+}
+
+void Plant::outputAt(const Eigen::Ref<const Vec>&, Vec&) const {
+  throw Error("plant '" + type() + "' has no continuous-time form (simulation.integrator: continuous)");
+}
+
+void Plant::outputRateAt(const Eigen::Ref<const Vec>&, Vec& y_dot) const { y_dot.resize(0); }
+
+void Plant::assignState(const Vec&) {
+  throw Error("plant '" + type() + "': its state cannot be set");
+}
+
+void Plant::setStateAt(const Vec& x, double t) {
+  assignState(x);
+  t_ = t;
+}
+
 OdePlant::OdePlant(Vec x0, int substeps) : x_(x0), x0_(std::move(x0)), substeps_(substeps) {
   require(substeps >= 1, "substeps must be >= 1");
 }

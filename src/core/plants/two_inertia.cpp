@@ -39,6 +39,11 @@ void TwoInertiaPlant::outputRateInto(Vec& y_dot) const {
   y_dot(0) = x_(p_.load_side ? 3 : 1);
 }
 
+void TwoInertiaPlant::outputRateAt(const Eigen::Ref<const Vec>& x, Vec& y_dot) const {
+  y_dot.resize(1);
+  y_dot(0) = x(p_.load_side ? 3 : 1);
+}
+
 void TwoInertiaPlant::setParameter(const std::string& name, double value) {
   p_ = withPairParameter(p_, type(), parameterNames(), name, value);
   setModel(modelOf(p_));

@@ -85,6 +85,13 @@ void MSequenceReference::sample(double t, double& r, double& r_dot, double& r_dd
   r_dot = r_ddot = 0.0;
 }
 
+double MSequenceReference::nextBreak(double t) const {
+  // Chip j covers [j hold, (j+1) hold) (with sample()'s epsilon); the value may stay the same
+  // across an edge, which costs only a restart.
+  const double j = std::floor(std::max(0.0, t) / p_.hold + 1e-9);
+  return (j + 1.0) * p_.hold;
+}
+
 void MSequenceReference::peaks(double& r, double& r_dot, double& r_ddot) const {
   r = std::abs(p_.offset) + std::abs(p_.amplitude);
   r_dot = r_ddot = 0.0;

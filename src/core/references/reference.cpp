@@ -1,13 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/core/references/reference.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace fel {
 
 void ReferenceChannel::peaks(double& r, double& r_dot, double& r_ddot) const {
   r = r_dot = r_ddot = 0.0;
 }
+
+double ReferenceChannel::nextBreak(double) const { return std::numeric_limits<double>::infinity(); }
 
 Reference::Reference(std::vector<std::unique_ptr<ReferenceChannel>> channels)
     : channels_(std::move(channels)) {
@@ -38,6 +42,12 @@ void Reference::sampleInto(double t, ReferenceSample& s) const {
   s.r_dot.resize(m);
   s.r_ddot.resize(m);
   for (int i = 0; i < m; ++i) channels_[static_cast<size_t>(i)]->sample(t, s.r(i), s.r_dot(i), s.r_ddot(i));
+}
+
+double Reference::nextBreak(double t) const {
+  double b = std::numeric_limits<double>::infinity();
+  for (const auto& c : channels_) b = std::min(b, c->nextBreak(t));
+  return b;
 }
 
 }  // namespace fel

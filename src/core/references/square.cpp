@@ -23,6 +23,20 @@ void SquareReference::sample(double t, double& r, double& r_dot, double& r_ddot)
   r_ddot = 0.0;
 }
 
+double SquareReference::nextBreak(double t) const {
+  // Edges at delay + n period and delay + (n + duty) period; the first one after t (with the
+  // sample()'s tolerance, so that t at an edge gives the following one).
+  const double P = p_.period;
+  const double n = std::floor((t - p_.delay) / P);
+  for (int j = 0; j < 3; ++j) {
+    for (double frac : {0.0, p_.duty}) {
+      const double e = p_.delay + (n + j + frac) * P;
+      if (e > t + 1e-12 * P) return e;
+    }
+  }
+  return p_.delay + (n + 3.0) * P;  // not reached
+}
+
 void SquareReference::peaks(double& r, double& r_dot, double& r_ddot) const {
   r = std::abs(p_.offset) + std::abs(p_.amplitude);
   r_dot = r_ddot = 0.0;

@@ -2,6 +2,7 @@
 #include "feedback_error_learning/core/references/step.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace fel {
 
@@ -20,6 +21,10 @@ StepReference::StepReference(Params p) : p_(p) { p_.validate(); }
 void StepReference::sample(double t, double& r, double& r_dot, double& r_ddot) const {
   r = t >= p_.time ? p_.offset + p_.amplitude : p_.offset;
   r_dot = r_ddot = 0.0;
+}
+
+double StepReference::nextBreak(double t) const {
+  return t < p_.time ? p_.time : std::numeric_limits<double>::infinity();
 }
 
 void StepReference::peaks(double& r, double& r_dot, double& r_ddot) const {

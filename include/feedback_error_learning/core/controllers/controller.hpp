@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "feedback_error_learning/core/tunable.hpp"
+#include "feedback_error_learning/core/lti/state_space.hpp"
 #include "feedback_error_learning/core/types.hpp"
 
 namespace fel {
@@ -46,6 +47,24 @@ class FeedbackController {
   virtual void reset() = 0;
   virtual Vec state() const { return Vec(); }
   virtual std::unique_ptr<FeedbackController> clone() const = 0;
+
+  /// @name Continuous-time form (simulation.integrator: continuous; doc/design.md §3)
+  /// An LTI controller's realization x' = A x + B e, u_fb = C x + D e, plus the derivative
+  /// feedback K_d e_dot where it has one. The default has none (the continuous integrator
+  /// refuses it); the defaults of the other two functions throw.
+  ///@{
+  virtual bool hasContinuousForm() const { return false; }
+  virtual StateSpace continuousModel() const {
+    throw Error("feedback_controller '" + type() + "' has no continuous-time form");
+  }
+  /// K_d (empty: no derivative feedback).
+  virtual Mat continuousRateGain() const { return Mat(); }
+  /// Puts the controller at the continuous-time state x with the error e at that instant (the
+  /// end of a continuous-time run), in its own sampled coordinates.
+  virtual void setContinuousState(const Vec& /*x*/, const Vec& /*e*/) {
+    throw Error("feedback_controller '" + type() + "' has no continuous-time form");
+  }
+  ///@}
 
   /// The gains that may change while the controller runs (pid: Kp, Ki, Kd; parallel_pid: Kp,
   /// Ki, Kd per channel; static_gain: K), with the ranges its validation accepts. The

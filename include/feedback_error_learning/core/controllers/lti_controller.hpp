@@ -43,6 +43,10 @@ class LtiController : public FeedbackController {
   /// static_gain only: K (one channel) or K[i][j]; the others (tf, pd, pi) have none.
   std::vector<TunableGain> gains() const override;
   void setGain(const std::string& name, double value) override;
+  bool hasContinuousForm() const override { return true; }
+  StateSpace continuousModel() const override { return block_.continuous(); }
+  Mat continuousRateGain() const override { return p_.rate_gain; }
+  void setContinuousState(const Vec& x, const Vec& e) override { block_.setContinuousState(x, e); }
 
  private:
   Params p_;

@@ -54,11 +54,16 @@ class Compensator {
   int numChannels() const { return prefilter_.size(); }
   int numInputs() const { return num_inputs_; }
   const Prefilter& prefilter() const { return prefilter_; }
+  /// Sets the prefilter's state (the end of a continuous-time run).
+  void setPrefilterState(const Vec& xi_w) { prefilter_.setState(xi_w); }
 
   /// The law input at step k for reference sample `ref`.
   LawInput input(double t, const ReferenceSample& ref) const;
   /// In-place input() (no allocation once `in` is sized).
   void inputInto(double t, const ReferenceSample& ref, LawInput& in) const;
+  /// inputInto() with the prefilter at the stacked state xi_w (continuous time).
+  void continuousInputInto(double t, const ReferenceSample& ref, const Eigen::Ref<const Vec>& xi_w,
+                           LawInput& in) const;
   LawOutput output(const LawInput& in);
   /// output() into `out` (reused; no allocation once sized: the engine's per-step path).
   void outputInto(const LawInput& in, LawOutput& out);

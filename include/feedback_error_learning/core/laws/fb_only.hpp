@@ -22,6 +22,16 @@ class FbOnlyLaw : public LearningLaw {
   void update(const LawInput&, const LawOutput&, const LawFeedback&, double) override {}
   void reset() override {}
   std::unique_ptr<LearningLaw> clone() const override { return std::make_unique<FbOnlyLaw>(*this); }
+  // Continuous time: no state.
+  bool hasContinuousForm() const override { return true; }
+  void packContinuous(Eigen::Ref<Vec>) const override {}
+  void unpackContinuous(const Eigen::Ref<const Vec>&) override {}
+  void continuousOutput(const LawInput& in, const Eigen::Ref<const Vec>&, LawOutput& out) const override {
+    outputInto(in, out);
+  }
+  void continuousDerivative(const LawInput&, const LawOutput&, const LawFeedback&,
+                            const Eigen::Ref<const Vec>&, Eigen::Ref<Vec>) const override {}
+  void continuousSample(const LawInput&, const LawFeedback&, const Eigen::Ref<const Vec>&) override {}
 
  private:
   int m_, n_;

@@ -101,6 +101,28 @@ class LearningLaw {
 
   virtual std::unique_ptr<LearningLaw> clone() const = 0;
 
+  /// @name Continuous-time form (simulation.integrator: continuous; doc/design.md §3)
+  /// The law as an ODE with state x: its signal filters and its learned parameters, integrated
+  /// with the rest of the loop. At any instant: out = continuousOutput(in, x), the loop forms
+  /// e, u_fb, u, and continuousDerivative(in, out, fb, x) gives x' (the parameters move only
+  /// while learning is enabled). A law without one (the neural laws: discrete-time by
+  /// definition) keeps hasContinuousForm() false and the continuous integrator refuses it.
+  ///@{
+  virtual bool hasContinuousForm() const { return false; }
+  /// Size of x.
+  virtual int continuousStates() const { return 0; }
+  /// x at the law's current filter states and parameters.
+  virtual void packContinuous(Eigen::Ref<Vec> x) const;
+  /// Takes x back (at an event and at the end of a run): parameters, filter states.
+  virtual void unpackContinuous(const Eigen::Ref<const Vec>& x);
+  virtual void continuousOutput(const LawInput& in, const Eigen::Ref<const Vec>& x, LawOutput& out) const;
+  virtual void continuousDerivative(const LawInput& in, const LawOutput& out, const LawFeedback& fb,
+                                    const Eigen::Ref<const Vec>& x, Eigen::Ref<Vec> dx) const;
+  /// Called at every sample of the Ts grid right after continuousOutput() at that sample's
+  /// state, so that status() follows the run (Theta, the learning error, counters).
+  virtual void continuousSample(const LawInput& in, const LawFeedback& fb, const Eigen::Ref<const Vec>& x);
+  ///@}
+
  protected:
   bool learning_enabled_ = true;
   unsigned long long updates_ = 0;

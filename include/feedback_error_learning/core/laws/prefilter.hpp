@@ -48,7 +48,20 @@ class Prefilter {
   void step(const Vec& r);
   void reset();
 
+  /// @name Continuous-time form (simulation.integrator: continuous)
+  ///@{
+  /// The stacked realization xi_w' = A_w xi_w + B_w r (block diagonal over the channels; C = I).
+  StateSpace continuousModel() const;
+  /// output() and derivatives() at the stacked state xi instead of the blocks' own.
+  void outputAt(const Eigen::Ref<const Vec>& xi, const Vec& r, Vec& w) const;
+  void derivativesAt(const Eigen::Ref<const Vec>& xi, const Vec& r, int max_order, Mat& d) const;
+  /// Sets the blocks' states from the stacked xi (the end of a continuous-time run).
+  void setState(const Vec& xi);
+  ///@}
+
  private:
+  /// Rows 0..max_order of channel i of derivatives() from its state x (deg l_i entries).
+  void channelDerivatives(int i, const double* x, double r, int max_order, Mat& d) const;
   Params p_;
   std::vector<LtiBlock> ch_;   // state-only realizations of 1/l_i^monic
   std::vector<double> lead_;   // c_i

@@ -44,6 +44,9 @@ class LtiBlock {
   void stepScalar(double u);
   const Vec& state() const { return x_; }
   void setState(const Vec& x);
+  /// Sets the block to the continuous-time state x of its realization at an instant where the
+  /// input is u (FOH: the stored state is xi = x - G2 u; ZOH: x itself).
+  void setContinuousState(const Vec& x, const Vec& u);
   void reset() { x_.setZero(numStates()); fresh_ = true; }
 
  private:

@@ -34,6 +34,7 @@ class CoupledCartsPlant : public ParametricLtiPlant {
   explicit CoupledCartsPlant(Params p);
   std::string type() const override { return "coupled_carts"; }
   void outputRateInto(Vec& y_dot) const override;
+  void outputRateAt(const Eigen::Ref<const Vec>& x, Vec& y_dot) const override;
   /// Parameters "m1", "m2" [kg], "k" [N/m], "d" [N s/m].
   void setParameter(const std::string& name, double value) override;
   double parameter(const std::string& name) const override;

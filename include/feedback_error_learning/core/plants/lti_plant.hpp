@@ -30,6 +30,10 @@ class LtiPlant : public OdePlant {
   void outputInto(Vec& y) const override { gemv(p_.ss.C, x_, y); }
   void outputRateInto(Vec& y_dot) const override;
   void step(const Vec& u, double Ts) override;
+  bool hasContinuousForm() const override { return true; }
+  void derivativeAt(double t, const Eigen::Ref<const Vec>& x, const Vec& u, Eigen::Ref<Vec> dx) const override;
+  void outputAt(const Eigen::Ref<const Vec>& x, Vec& y) const override { y.noalias() = p_.ss.C * x; }
+  void outputRateAt(const Eigen::Ref<const Vec>& x, Vec& y_dot) const override;
   std::unique_ptr<Plant> clone() const override { return std::make_unique<LtiPlant>(*this); }
   const Params& params() const { return p_; }
 
@@ -41,7 +45,7 @@ class LtiPlant : public OdePlant {
   DiscreteStateSpace zoh_;  // cached for the last Ts
   Vec tmp_;                 // scratch for the allocation-free ZOH step
   bool rate_available_ = false;
-  Mat CA_;                  // C A, for the output rate
+  Mat CA_;                  // C A: y' = C A x when C B = 0
 };
 
 }  // namespace fel

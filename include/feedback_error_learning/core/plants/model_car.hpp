@@ -35,6 +35,10 @@ class ModelCarPlant : public OdePlant {
   int numOutputs() const override { return 1; }
   void outputInto(Vec& y) const override { y = x_.segment(1, 1); }
   void outputRateInto(Vec& y_dot) const override;
+  bool hasContinuousForm() const override { return true; }
+  void derivativeAt(double t, const Eigen::Ref<const Vec>& x, const Vec& u, Eigen::Ref<Vec> dx) const override;
+  void outputAt(const Eigen::Ref<const Vec>& x, Vec& y) const override;
+  void outputRateAt(const Eigen::Ref<const Vec>& x, Vec& y_dot) const override;
   /// Parameters "v" [m/s] and "l" [m].
   void setParameter(const std::string& name, double value) override;
   double parameter(const std::string& name) const override;

@@ -22,6 +22,9 @@ class ParametricLtiPlant : public OdePlant {
   int numOutputs() const override { return ss_.numOutputs(); }
   void outputInto(Vec& y) const override { gemv(ss_.C, x_, y); }
   void step(const Vec& u, double Ts) override;
+  bool hasContinuousForm() const override { return true; }
+  void derivativeAt(double t, const Eigen::Ref<const Vec>& x, const Vec& u, Eigen::Ref<Vec> dx) const override;
+  void outputAt(const Eigen::Ref<const Vec>& x, Vec& y) const override { y.noalias() = ss_.C * x; }
   /// The current continuous-time model.
   const StateSpace& model() const { return ss_; }
   Integrator integrator() const { return integrator_; }

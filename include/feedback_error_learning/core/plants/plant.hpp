@@ -60,6 +60,24 @@ class Plant {
   virtual double parameter(const std::string& name) const;
   virtual std::vector<std::string> parameterNames() const { return {}; }
 
+  /// @name Continuous-time form (simulation.integrator: continuous; doc/design.md §3)
+  /// x' = f(t, x, u) (u plus the input disturbance at t), y = h(x), at the current parameters,
+  /// for any state x. A plant that has one returns true from hasContinuousForm() and overrides
+  /// the three functions below; the defaults throw. The plants given by ODEs other than the
+  /// LTI models and the model car do not have one (the continuous integrator refuses them).
+  ///@{
+  virtual bool hasContinuousForm() const { return false; }
+  /// dx = f(t, x, u). @pre dx has numStates() entries.
+  virtual void derivativeAt(double t, const Eigen::Ref<const Vec>& x, const Vec& u,
+                            Eigen::Ref<Vec> dx) const;
+  /// y = h(x).
+  virtual void outputAt(const Eigen::Ref<const Vec>& x, Vec& y) const;
+  /// y' at x where outputRate() gives it (relative degree >= 2); y_dot is emptied otherwise.
+  virtual void outputRateAt(const Eigen::Ref<const Vec>& x, Vec& y_dot) const;
+  /// Puts the plant at state x and its clock at t (the end of a continuous-time run).
+  void setStateAt(const Vec& x, double t);
+  ///@}
+
   void setInputDisturbance(InputDisturbanceInto d) { disturbance_ = std::move(d); }
   void setInputDisturbance(InputDisturbance d) {
     disturbance_ = [d](double t, Vec& v) { v = d(t); };
@@ -88,6 +106,8 @@ class Plant {
     ud_ = u + d;
     return ud_;
   }
+  /// setStateAt's state part (ODE plants: OdePlant::setState).
+  virtual void assignState(const Vec& x);
   /// t_ += Ts, counted so that t_ = t_base + n Ts: after k equal steps from 0, t_ == k Ts
   /// exactly (the engine's t_k), instead of drifting by repeated addition (1e-10 after 1e5
   /// steps of 1 ms), which would shift a disturbance step or edge by a period. Rebases when Ts
@@ -126,6 +146,7 @@ class OdePlant : public Plant {
   int substeps() const { return substeps_; }
 
  protected:
+  void assignState(const Vec& x) override { setState(x); }
   /// dx = f(t, x, u) (dx has x's size; write every entry, allocate nothing).
   virtual void derivative(double t, const Vec& x, const Vec& u, Vec& dx) const = 0;
   Vec x_, x0_;

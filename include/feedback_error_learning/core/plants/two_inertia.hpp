@@ -36,6 +36,7 @@ class TwoInertiaPlant : public ParametricLtiPlant {
   explicit TwoInertiaPlant(Params p);
   std::string type() const override { return "two_inertia"; }
   void outputRateInto(Vec& y_dot) const override;
+  void outputRateAt(const Eigen::Ref<const Vec>& x, Vec& y_dot) const override;
   /// Parameters "m1", "m2" [kg], "k" [N/m], "d" [N s/m].
   void setParameter(const std::string& name, double value) override;
   double parameter(const std::string& name) const override;

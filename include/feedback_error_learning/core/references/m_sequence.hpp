@@ -35,6 +35,7 @@ class MSequenceReference : public ReferenceChannel {
   std::string type() const override { return "m_sequence"; }
   void sample(double t, double& r, double& r_dot, double& r_ddot) const override;
   void peaks(double& r, double& r_dot, double& r_ddot) const override;
+  double nextBreak(double t) const override;
   std::unique_ptr<ReferenceChannel> clone() const override { return std::make_unique<MSequenceReference>(*this); }
 
   /// One period of bits x_1..x_N (0/1).

@@ -26,6 +26,10 @@ class ReferenceChannel {
   virtual void sample(double t, double& r, double& r_dot, double& r_ddot) const = 0;
   /// Peak |r|, |r'|, |r''| (used e.g. to normalise NN inputs); 0 when unknown.
   virtual void peaks(double& r, double& r_dot, double& r_ddot) const;
+  /// The first time > t at which r jumps (+infinity for a continuous signal, the default). The
+  /// continuous-time integrator stops there and restarts with the new value, so that no solver
+  /// step straddles a jump; sample() at a jump time gives the value after the jump.
+  virtual double nextBreak(double t) const;
   virtual std::unique_ptr<ReferenceChannel> clone() const = 0;
 };
 
@@ -44,6 +48,8 @@ class Reference {
   /// In-place sample (no allocation once `s` is sized).
   void sampleInto(double t, ReferenceSample& s) const;
   const ReferenceChannel& channel(int i) const { return *channels_.at(static_cast<size_t>(i)); }
+  /// The earliest nextBreak(t) of the channels.
+  double nextBreak(double t) const;
 
  private:
   std::vector<std::unique_ptr<ReferenceChannel>> channels_;

@@ -23,6 +23,7 @@ class SquareReference : public ReferenceChannel {
   std::string type() const override { return "square"; }
   void sample(double t, double& r, double& r_dot, double& r_ddot) const override;
   void peaks(double& r, double& r_dot, double& r_ddot) const override;
+  double nextBreak(double t) const override;
   std::unique_ptr<ReferenceChannel> clone() const override { return std::make_unique<SquareReference>(*this); }
 
  private:

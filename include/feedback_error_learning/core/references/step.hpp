@@ -22,6 +22,7 @@ class StepReference : public ReferenceChannel {
   std::string type() const override { return "step"; }
   void sample(double t, double& r, double& r_dot, double& r_ddot) const override;
   void peaks(double& r, double& r_dot, double& r_ddot) const override;
+  double nextBreak(double t) const override;
   std::unique_ptr<ReferenceChannel> clone() const override { return std::make_unique<StepReference>(*this); }
 
  private:

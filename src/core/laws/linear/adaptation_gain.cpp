@@ -30,6 +30,81 @@ const GainRange kSigmaRange{0.0, kInf, true, false};
 const GainRange kLambdaRange{0.0, kInf, false, false};
 }  // namespace
 
+// ---------------------------------------------------------------------------------------------
+// ThetaStructure
+// ---------------------------------------------------------------------------------------------
+ThetaStructure ThetaStructure::full(int m, int k) {
+  ThetaStructure s;
+  s.rows = m;
+  s.cols = k;
+  s.params = m * k;
+  s.index.resize(static_cast<size_t>(m * k));
+  for (int i = 0; i < m * k; ++i) s.index[static_cast<size_t>(i)] = i;
+  return s;
+}
+
+ThetaStructure ThetaStructure::kroneckerTied(int m, int k, int c0, int nu) {
+  require(m > 0 && nu >= 0 && c0 >= 0 && c0 + m * nu <= k, "theta structure: G block out of range");
+  ThetaStructure s;
+  s.rows = m;
+  s.cols = k;
+  s.index.assign(static_cast<size_t>(m * k), -1);
+  int p = 0;
+  for (int j = 0; j < k; ++j) {
+    const bool in_g = j >= c0 && j < c0 + m * nu;
+    if (in_g) continue;
+    for (int i = 0; i < m; ++i) s.index[static_cast<size_t>(j * m + i)] = p++;
+  }
+  // G = I_m ⊗ Ḡ: row i, column c0 + i nu + l is Ḡ_l; the other entries of the block are zero.
+  for (int l = 0; l < nu; ++l) {
+    for (int i = 0; i < m; ++i) s.index[static_cast<size_t>((c0 + i * nu + l) * m + i)] = p;
+    ++p;
+  }
+  s.params = p;
+  return s;
+}
+
+Vec ThetaStructure::toParams(const Mat& theta) const {
+  require(theta.rows() == rows && theta.cols() == cols, "theta structure: wrong size");
+  Vec ps = Vec::Zero(params);
+  std::vector<bool> seen(static_cast<size_t>(params), false);
+  const double tol = 1e-12 * std::max(1.0, theta.cwiseAbs().maxCoeff());
+  for (int j = 0; j < cols; ++j) {
+    for (int i = 0; i < rows; ++i) {
+      const int q = index[static_cast<size_t>(j * rows + i)];
+      const double v = theta(i, j);
+      if (q < 0) {
+        requireKey(std::abs(v) <= tol, "theta0",
+                   "entry (" + std::to_string(i) + ", " + std::to_string(j) +
+                       ") must be 0 in the tied structure G = I_m ⊗ Ḡ (g_structure: tied)");
+        continue;
+      }
+      const auto uq = static_cast<size_t>(q);
+      if (seen[uq]) {
+        requireKey(std::abs(v - ps(q)) <= tol, "theta0",
+                   "entry (" + std::to_string(i) + ", " + std::to_string(j) +
+                       ") must equal the other diagonal blocks of G = I_m ⊗ Ḡ (g_structure: tied)");
+        continue;
+      }
+      seen[uq] = true;
+      ps(q) = v;
+    }
+  }
+  return ps;
+}
+
+void ThetaStructure::toTheta(const Eigen::Ref<const Vec>& ps, Mat& theta) const {
+  theta.resize(rows, cols);
+  for (int j = 0; j < cols; ++j)
+    for (int i = 0; i < rows; ++i) {
+      const int q = index[static_cast<size_t>(j * rows + i)];
+      theta(i, j) = q < 0 ? 0.0 : ps(q);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// AdaptationGain: sampled time
+// ---------------------------------------------------------------------------------------------
 void AdaptationGain::Params::validate() const {
   switch (type) {
     case GainType::kFixed:
@@ -83,21 +158,42 @@ void AdaptationGain::setParams(const Params& p) {
 
 AdaptationGain::AdaptationGain(Params p) : p_(p) { p_.validate(); }
 
+void AdaptationGain::setStructure(ThetaStructure s) {
+  structured_ = !s.isFull();
+  s_ = std::move(s);
+}
+
 void AdaptationGain::reset(const Mat& theta0) {
-  const auto k = theta0.cols();
+  const int m = static_cast<int>(theta0.rows()), k = static_cast<int>(theta0.cols());
+  if (!structured_ || s_.rows != m || s_.cols != k) {
+    structured_ = false;
+    s_ = ThetaStructure::full(m, k);
+  }
+  if (structured_) ps_ = s_.toParams(theta0);
+  since_resync_ = 0;
   if (!hasInformation()) {
     A_.resize(0, 0);
     B_.resize(0, 0);
     return;
   }
+  if (structured_) {
+    A_ = Mat::Identity(s_.params, s_.params) / p_.sigma;
+    B_ = ps_.transpose() / p_.sigma;
+    return;
+  }
   A_ = Mat::Identity(k, k) / p_.sigma;
   B_ = theta0 / p_.sigma;
   P_ = Mat::Identity(k, k) * p_.sigma;
-  since_resync_ = 0;
 }
 
 void AdaptationGain::resync(Mat& theta) {
   const Eigen::LDLT<Mat> ldlt(A_);
+  if (structured_) {
+    ps_ = ldlt.solve(B_.transpose());
+    s_.toTheta(ps_, theta);
+    since_resync_ = 0;
+    return;
+  }
   P_ = ldlt.solve(Mat::Identity(A_.rows(), A_.cols()));
   theta = ldlt.solve(B_.transpose()).transpose();
   since_resync_ = 0;
@@ -107,8 +203,47 @@ void AdaptationGain::gradientStep(Mat& theta, const Vec& teach, const Vec& xi, d
   theta.noalias() += (p_.alpha * Ts) * teach * xi.transpose();
 }
 
+void AdaptationGain::structuredRegressor(const Eigen::Ref<const Vec>& xit) const {
+  // Phi(q, i) = d (Theta xi~)_i / d theta_q = sum of xi~_j over the entries (i, j) of q.
+  phi_.setZero(s_.params, s_.rows);
+  for (int j = 0; j < s_.cols; ++j)
+    for (int i = 0; i < s_.rows; ++i) {
+      const int q = s_.index[static_cast<size_t>(j * s_.rows + i)];
+      if (q >= 0) phi_(q, i) += xit(j);
+    }
+}
+
 void AdaptationGain::errorModelStep(Mat& theta, const Vec& eps, const Eigen::Ref<const Vec>& target,
                                     const Eigen::Ref<const Vec>& xit, double Ts) {
+  if (structured_) {
+    structuredRegressor(xit);
+    if (p_.type == GainType::kFixed) {
+      // theta_s' = alpha Phi (t - Phi^T theta_s) with Phi held: exactly
+      // theta_s += Phi M^-1 (I - exp(-alpha M Ts)) eps, M = Phi^T Phi (m x m, eigen-decomposed).
+      const Mat M = phi_.transpose() * phi_;
+      const Eigen::SelfAdjointEigenSolver<Mat> es(M);
+      Vec g(M.rows());
+      for (int i = 0; i < M.rows(); ++i) {
+        const double l = es.eigenvalues()(i);
+        g(i) = l > 1e-300 ? -std::expm1(-p_.alpha * l * Ts) / l : p_.alpha * Ts;
+      }
+      ps_ += phi_ * (es.eigenvectors() * (g.asDiagonal() * (es.eigenvectors().transpose() * eps)));
+      s_.toTheta(ps_, theta);
+      return;
+    }
+    double a = 1.0, wgt = Ts;
+    if (p_.type == GainType::kForgetting && p_.lambda > 0.0) {
+      a = std::exp(-p_.lambda * Ts);
+      wgt = -std::expm1(-p_.lambda * Ts) / p_.lambda;
+    }
+    // The information form in theta_s (Theta tied, so no shared-row shortcut): solve each step.
+    A_ *= a;
+    B_ *= a;
+    A_.noalias() += (wgt * phi_) * phi_.transpose();
+    B_.noalias() += (wgt * target.transpose()) * phi_.transpose();
+    resync(theta);
+    return;
+  }
   if (p_.type == GainType::kFixed) {
     // Exact over the period with xi~ held: along xi~, eps decays as exp(-alpha |xi~|^2 t).
     const double n2 = xit.squaredNorm();
@@ -150,9 +285,154 @@ void AdaptationGain::setInformation(const Mat& A, const Mat& B, Mat& theta) {
 }
 
 void AdaptationGain::followTheta(Mat& theta) {
+  if (structured_) {
+    try {
+      ps_ = s_.toParams(theta);
+    } catch (const Error& e) {
+      throw Error("theta", e.detail());
+    }
+    if (hasInformation()) B_ = ps_.transpose() * A_;
+    s_.toTheta(ps_, theta);
+    return;
+  }
   if (!hasInformation()) return;
   B_ = theta * A_;  // keep Theta = B A^{-1}
   resync(theta);
+}
+
+// ---------------------------------------------------------------------------------------------
+// AdaptationGain: continuous time
+// ---------------------------------------------------------------------------------------------
+namespace {
+// Packed upper triangle of a symmetric n x n matrix, column by column: (0,0), (0,1), (1,1), ...
+int triSize(int n) { return n * (n + 1) / 2; }
+}  // namespace
+
+int AdaptationGain::continuousSize(int m, int k) const {
+  const int p = structured_ ? s_.params : m * k;
+  if (!hasInformation()) return p;
+  const int n = structured_ ? s_.params : k;
+  return triSize(n) + p;
+}
+
+void AdaptationGain::packContinuous(const Mat& theta, Eigen::Ref<Vec> q) const {
+  if (!hasInformation()) {
+    if (structured_) q = s_.toParams(theta);
+    else q = Eigen::Map<const Vec>(theta.data(), theta.size());
+    return;
+  }
+  const int n = static_cast<int>(A_.rows());
+  int o = 0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i <= j; ++i) q(o++) = p_.sigma * A_(i, j);
+  q.tail(B_.size()) = p_.sigma * Eigen::Map<const Vec>(B_.data(), B_.size());
+}
+
+void AdaptationGain::thetaAt(const Eigen::Ref<const Vec>& q, Mat& theta) const {
+  if (!hasInformation()) {
+    if (structured_) {
+      s_.toTheta(q, theta);
+    } else {
+      theta.resize(m(), k());
+      Eigen::Map<Vec>(theta.data(), theta.size()) = q;
+    }
+    return;
+  }
+  // Theta = B A^{-1} with A symmetric positive definite, packed as its upper triangle: a plain
+  // Cholesky A = L L^T and two triangular solves per row of B (this runs at every evaluation of
+  // the loop's right-hand side; n is small, so loops beat Eigen's blocked routines here).
+  const int n = static_cast<int>(A_.rows());
+  const int brows = static_cast<int>(B_.rows());
+  const double* a = q.data();
+  const double* b = q.data() + n * (n + 1) / 2;
+  ahat_.resize(n, n);
+  double* L = ahat_.data();  // L row by row: L[i n + k], k <= i (contiguous inner loops)
+  for (int i = 0; i < n; ++i) {
+    double* Li = L + i * n;
+    const double* ai = a + i * (i + 1) / 2;  // packed column i: A(0..i, i) = A(i, 0..i)
+    for (int j = 0; j <= i; ++j) {
+      const double* Lj = L + j * n;
+      double v = ai[j];
+      for (int k = 0; k < j; ++k) v -= Li[k] * Lj[k];
+      if (j < i) {
+        Li[j] = v / Lj[j];
+      } else {
+        // (v <= 0 cannot happen for A = I + sigma int xi~ xi~^T; a blown-up state gives NaN,
+        // which the solver reports as a divergence.)
+        Li[i] = v > 0.0 ? std::sqrt(v) : std::numeric_limits<double>::quiet_NaN();
+      }
+    }
+  }
+  const int rows = structured_ ? 1 : brows;
+  bhat_.resize(n, rows);  // solutions, one column per row of B (structured: b = B^T)
+  for (int r = 0; r < rows; ++r) {
+    double* z = bhat_.data() + r * n;
+    for (int i = 0; i < n; ++i) {  // L z = b
+      const double* Li = L + i * n;
+      double v = b[i * brows + r];  // B(r, i), B column-major m x n
+      for (int k = 0; k < i; ++k) v -= Li[k] * z[k];
+      z[i] = v / Li[i];
+    }
+    for (int i = n - 1; i >= 0; --i) {  // L^T x = z, by columns of L^T (rows of L)
+      const double* Li = L + i * n;
+      z[i] /= Li[i];
+      const double zi = z[i];
+      for (int k = 0; k < i; ++k) z[k] -= Li[k] * zi;
+    }
+  }
+  if (structured_) {
+    s_.toTheta(bhat_.col(0), theta);
+    return;
+  }
+  theta.resize(brows, n);
+  theta = bhat_.transpose();
+}
+
+void AdaptationGain::unpackContinuous(const Eigen::Ref<const Vec>& q, Mat& theta) {
+  if (!hasInformation()) {
+    thetaAt(q, theta);
+    if (structured_) ps_ = s_.toParams(theta);
+    return;
+  }
+  const int n = static_cast<int>(A_.rows());
+  int o = 0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i <= j; ++i) {
+      A_(i, j) = A_(j, i) = q(o) / p_.sigma;
+      ++o;
+    }
+  B_ = Eigen::Map<const Mat>(q.data() + o, B_.rows(), B_.cols()) / p_.sigma;
+  resync(theta);
+}
+
+void AdaptationGain::gradientDerivative(const Vec& teach, const Vec& xi, Eigen::Ref<Vec> dq) const {
+  Eigen::Map<Mat>(dq.data(), teach.size(), xi.size()).noalias() = (p_.alpha * teach) * xi.transpose();
+}
+
+void AdaptationGain::errorModelDerivative(const Eigen::Ref<const Vec>& q, const Vec& eps,
+                                          const Eigen::Ref<const Vec>& target,
+                                          const Eigen::Ref<const Vec>& xit, Eigen::Ref<Vec> dq) const {
+  if (structured_) structuredRegressor(xit);
+  if (!hasInformation()) {
+    if (structured_) dq.noalias() = (p_.alpha * phi_) * eps;
+    else Eigen::Map<Mat>(dq.data(), eps.size(), xit.size()).noalias() = (p_.alpha * eps) * xit.transpose();
+    return;
+  }
+  // sigma A' = sigma v v^T (- lambda sigma A), sigma B' = sigma t v^T (- lambda sigma B), with
+  // v = xi~ (or the columns of Phi with a structure).
+  const double s = p_.sigma;
+  const int n = static_cast<int>(A_.rows());
+  int o = 0;
+  if (structured_) {
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i <= j; ++i) dq(o++) = s * phi_.row(i).dot(phi_.row(j));
+    dq.segment(o, n).noalias() = s * (phi_ * target);
+  } else {
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i <= j; ++i) dq(o++) = s * xit(i) * xit(j);
+    Eigen::Map<Mat>(dq.data() + o, target.size(), n).noalias() = (s * target) * xit.transpose();
+  }
+  if (p_.type == GainType::kForgetting && p_.lambda > 0.0) dq.noalias() -= p_.lambda * q;
 }
 
 }  // namespace fel

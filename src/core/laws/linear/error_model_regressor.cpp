@@ -7,7 +7,8 @@ namespace fel {
 ErrorModelRegressor::ErrorModelRegressor(const TfMatrix& tf, int y_inputs, double Ts, Hold y_hold) {
   // Inputs [y (first-order hold); u (ZOH)]: exp([[A, B, 0], [0, 0, I], [0, 0, 0]] Ts) gives
   // Phi, Gamma1 = int_0^Ts e^{A s} ds B and Gamma2 = int_0^Ts e^{A s} (Ts - s) ds B.
-  const StateSpace ss = tf.realizeByColumn();
+  ss_ = tf.realizeByColumn();
+  const StateSpace& ss = ss_;
   const int n = ss.numStates(), p = ss.numInputs();
   Mat M = Mat::Zero(n + 2 * p, n + 2 * p);
   M.topLeftCorner(n, n) = ss.A;
@@ -28,6 +29,12 @@ ErrorModelRegressor::ErrorModelRegressor(const TfMatrix& tf, int y_inputs, doubl
 
 void ErrorModelRegressor::reset() {
   x_.setZero(Ad_.rows());
+  has_prev_ = false;
+}
+
+void ErrorModelRegressor::setState(const Vec& x) {
+  require(x.size() == numStates(), "regressor: state has the wrong size");
+  x_ = x;
   has_prev_ = false;
 }
 

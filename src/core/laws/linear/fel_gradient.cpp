@@ -16,8 +16,14 @@ FelGradientLaw::FelGradientLaw(LinearFelParams p, const Prefilter::Params& pre, 
   initTheta(Mat::Zero(m_, 2 * m_ * nu_ + m_));
 }
 
-void FelGradientLaw::fillRegressor(const LawInput& in, Vec& xi) const {
-  xi << v1State(), v2State(), in.r;
+void FelGradientLaw::fillRegressor(const LawInput& in, const Eigen::Ref<const Vec>& v1,
+                                  const Eigen::Ref<const Vec>& v2, Vec& xi) const {
+  xi << v1, v2, in.r;
+}
+
+void FelGradientLaw::v2Input(const LawOutput& out, const LawFeedback&, const Mat&, const Vec&,
+                             Vec& v) const {
+  v = out.u_ff;
 }
 
 

@@ -32,8 +32,14 @@ FelMuramatsuLaw::FelMuramatsuLaw(LinearFelParams p, const Prefilter::Params& pre
   initTheta(Mat::Zero(1, k));
 }
 
-void FelMuramatsuLaw::fillRegressor(const LawInput& in, Vec& xi) const {
-  xi << v1State(), v2State(), in.r;
+void FelMuramatsuLaw::fillRegressor(const LawInput& in, const Eigen::Ref<const Vec>& v1,
+                                   const Eigen::Ref<const Vec>& v2, Vec& xi) const {
+  xi << v1, v2, in.r;
+}
+
+void FelMuramatsuLaw::v2Input(const LawOutput&, const LawFeedback& fb, const Mat&, const Vec&,
+                              Vec& v) const {
+  v = fb.u;
 }
 
 

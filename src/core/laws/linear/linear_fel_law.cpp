@@ -62,6 +62,11 @@ void LinearFelLaw::initTheta(const Mat& default_theta0) {
   gain_.reset(theta_init_);
 }
 
+void LinearFelLaw::tieG(int c0, int k) {
+  if (!p_.g_tied || m_ == 1 || nu_ == 0) return;  // I_1 ⊗ Ḡ = Ḡ: nothing to tie
+  gain_.setStructure(ThetaStructure::kroneckerTied(m_, k, c0, nu_));
+}
+
 void LinearFelLaw::setRegressor(const TfMatrix& tf) {
   reg_ = ErrorModelRegressor(tf, m_, Ts_, p_.regressor_hold);
 }
@@ -182,10 +187,11 @@ void LinearFelLaw::setParameters(const std::map<std::string, Mat>& p) {
       require(v.rows() == m_ && v.cols() == k, "law '" + id() + "': block 'theta' must be " +
                                                    std::to_string(m_) + "x" + std::to_string(k));
     } else if ((kv.first == "A" || kv.first == "B") && gain_.hasInformation()) {
-      const int rows = kv.first == "A" ? k : m_;
-      require(v.rows() == rows && v.cols() == k, "law '" + id() + "': block '" + kv.first +
-                                                     "' must be " + std::to_string(rows) + "x" +
-                                                     std::to_string(k));
+      // k x k and m x k; with a tied structure p x p and 1 x p (AdaptationGain).
+      const Mat& ref = kv.first == "A" ? gain_.information() : gain_.informationTarget();
+      require(v.rows() == ref.rows() && v.cols() == ref.cols(),
+              "law '" + id() + "': block '" + kv.first + "' must be " + std::to_string(ref.rows()) +
+                  "x" + std::to_string(ref.cols()));
     } else {
       throw Error("law '" + id() + "' has no parameter block '" + kv.first + "' (blocks: theta" +
                   (gain_.hasInformation() ? ", A, B" : "") + ")");
@@ -202,8 +208,121 @@ void LinearFelLaw::setParameters(const std::map<std::string, Mat>& p) {
   }
   if (hasA) gain_.setInformation(p.at("A"), p.at("B"), theta_);
   if (p.count("theta")) {
-    theta_ = p.at("theta");
-    gain_.followTheta(theta_);  // keep Theta = B A^{-1}
+    Mat th = p.at("theta");
+    try {
+      gain_.followTheta(th);  // keep Theta = B A^{-1} (and the structure)
+    } catch (const Error& e) {
+      throw Error("law '" + id() + "': block 'theta': " + e.detail());
+    }
+    theta_ = th;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Continuous time
+// ---------------------------------------------------------------------------------------------
+void LinearFelLaw::regressorInput(const LawOutput&, const LawFeedback& fb, Vec& yu) const {
+  yu.resize(2 * m_);
+  yu << fb.y, fb.u;
+}
+
+int LinearFelLaw::continuousStates() const {
+  return offGain() + gain_.continuousSize(m_, static_cast<int>(theta_.cols()));
+}
+
+void LinearFelLaw::packContinuous(Eigen::Ref<Vec> x) const {
+  x.head(v1_.numStates()) = v1_.state();
+  x.segment(offV2(), v2_.numStates()) = v2_.state();
+  if (!reg_.empty()) x.segment(offReg(), reg_.numStates()) = reg_.state();
+  packExtra(x.segment(offExtra(), extraStates()));
+  gain_.packContinuous(theta_, x.tail(x.size() - offGain()));
+}
+
+void LinearFelLaw::unpackContinuous(const Eigen::Ref<const Vec>& x) {
+  if (v1_.numStates()) v1_.setState(x.head(v1_.numStates()));
+  if (v2_.numStates()) v2_.setState(x.segment(offV2(), v2_.numStates()));
+  if (!reg_.empty()) reg_.setState(x.segment(offReg(), reg_.numStates()));
+  unpackExtra(x.segment(offExtra(), extraStates()));
+  gain_.unpackContinuous(x.tail(x.size() - offGain()), theta_);
+}
+
+void LinearFelLaw::continuousOutput(const LawInput& in, const Eigen::Ref<const Vec>& x,
+                                    LawOutput& out) const {
+  gain_.thetaAt(x.tail(x.size() - offGain()), th_c_);
+  xi_c_.resize(th_c_.cols());
+  const int n1 = v1_states_ > 0 ? v1_states_ : v1_.numStates();
+  fillRegressor(in, x.head(n1), x.segment(offV2(), v2_.numStates()), xi_c_);
+  thxi_c_.noalias() = th_c_ * xi_c_;
+  if (seriesOutput()) {
+    out.fb_reference = thxi_c_;
+    out.fb_reference_dot.resize(0);
+    out.u_ff.setZero(inputs_);
+    return;
+  }
+  out.fb_reference = in.w;
+  if (in.w_derivs.rows() > 1) out.fb_reference_dot = in.w_derivs.row(1).transpose();
+  else out.fb_reference_dot.resize(0);
+  out.u_ff = thxi_c_;
+}
+
+void LinearFelLaw::continuousErrorModel(const LawOutput& out, const LawFeedback& fb,
+                                        const Eigen::Ref<const Vec>& x) const {
+  // [xi~; (1/ell) u] = C x_reg + D [y; u_learn]; eps = (1/ell) u - Theta xi~.
+  regressorInput(out, fb, yu_c_);
+  const StateSpace& ss = reg_.continuousModel();
+  ro_c_.noalias() = ss.C * x.segment(offReg(), reg_.numStates());
+  ro_c_.noalias() += ss.D * yu_c_;
+  eps_c_ = ro_c_.tail(m_);
+  eps_c_.noalias() -= th_c_ * ro_c_.head(th_c_.cols());
+}
+
+void LinearFelLaw::continuousDerivative(const LawInput& in, const LawOutput& out, const LawFeedback& fb,
+                                        const Eigen::Ref<const Vec>& x, Eigen::Ref<Vec> dx) const {
+  // th_c_, xi_c_ are those of continuousOutput() at this x.
+  if (nu_ > 0) {
+    const StateSpace& s1 = v1_.continuous();
+    dx.head(v1_.numStates()).noalias() = s1.A * x.head(v1_.numStates());
+    dx.head(v1_.numStates()).noalias() += s1.B * in.r;
+    v2Input(out, fb, th_c_, xi_c_, v2in_c_);
+    const StateSpace& s2 = v2_.continuous();
+    const int n2 = v2_.numStates();
+    dx.segment(offV2(), n2).noalias() = s2.A * x.segment(offV2(), n2);
+    dx.segment(offV2(), n2).noalias() += s2.B * v2in_c_;
+  }
+  if (!reg_.empty()) {
+    continuousErrorModel(out, fb, x);
+    const StateSpace& ss = reg_.continuousModel();
+    const int nr = reg_.numStates();
+    dx.segment(offReg(), nr).noalias() = ss.A * x.segment(offReg(), nr);
+    dx.segment(offReg(), nr).noalias() += ss.B * yu_c_;
+  }
+  if (extraStates() > 0)
+    extraDerivative(in, th_c_, x.segment(offExtra(), extraStates()), dx.segment(offExtra(), extraStates()));
+  auto dq = dx.tail(dx.size() - offGain());
+  if (!learning_enabled_) {
+    dq.setZero();
+    return;
+  }
+  if (reg_.empty()) {
+    gain_.gradientDerivative(fb.u_fb, xi_c_, dq);
+  } else {
+    const auto k = th_c_.cols();
+    gain_.errorModelDerivative(x.tail(x.size() - offGain()), eps_c_, ro_c_.tail(m_), ro_c_.head(k), dq);
+  }
+}
+
+void LinearFelLaw::continuousSample(const LawInput& in, const LawFeedback& fb, const Eigen::Ref<const Vec>& x) {
+  theta_ = th_c_;
+  if (extraStates() > 0) extraSample(in, x.segment(offExtra(), extraStates()));
+  if (!learning_enabled_) return;
+  ++updates_;
+  if (reg_.empty()) {
+    last_eps_ = fb.u_fb.norm();
+  } else {
+    LawOutput out;
+    if (seriesOutput()) out.fb_reference = thxi_c_;
+    continuousErrorModel(out, fb, x);
+    last_eps_ = eps_c_.norm();
   }
 }
 
@@ -276,6 +395,52 @@ TrueValues LinearFelLaw::solveIdentity(int m, int kappa, const std::function<CMa
   const Mat res = tv.theta * X - T;
   tv.residual = res.cwiseAbs().maxCoeff() / std::max(1.0, T.cwiseAbs().maxCoeff());
   // Tidy exact zeros / integers printed from round-off.
+  for (int i = 0; i < tv.theta.size(); ++i)
+    if (std::abs(tv.theta(i)) < 1e-11) tv.theta(i) = 0.0;
+  return tv;
+}
+
+TrueValues LinearFelLaw::solveIdentity(const ThetaStructure& st, const std::function<CMat(cd)>& basis,
+                                       const std::function<CMat(cd)>& target) {
+  // Theta X = T over the sample points, vec(Theta) = S theta_s: every equation
+  // sum_j Theta(i, j) X(j, c) = T(i, c) is one row in theta_s.
+  const int m = st.rows, kappa = st.cols, p = st.params;
+  const auto pts = LinearFelLaw::samplePoints();
+  const int cols = static_cast<int>(pts.size()) * 2 * m;
+  Mat X(kappa, cols), T(m, cols);
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const CMat b = basis(pts[i]);
+    const CMat t = target(pts[i]);
+    require(b.rows() == kappa && b.cols() == m && t.rows() == m && t.cols() == m,
+            "true values: inconsistent basis size");
+    const double w = 1.0 / std::max(1.0, t.cwiseAbs().maxCoeff());
+    const int c0 = static_cast<int>(i) * 2 * m;
+    X.block(0, c0, kappa, m) = w * b.real();
+    X.block(0, c0 + m, kappa, m) = w * b.imag();
+    T.block(0, c0, m, m) = w * t.real();
+    T.block(0, c0 + m, m, m) = w * t.imag();
+  }
+  Mat E = Mat::Zero(m * cols, p);
+  Vec rhs(m * cols);
+  for (int c = 0; c < cols; ++c)
+    for (int i = 0; i < m; ++i) {
+      rhs(c * m + i) = T(i, c);
+      for (int j = 0; j < kappa; ++j) {
+        const int q = st.index[static_cast<size_t>(j * m + i)];
+        if (q >= 0) E(c * m + i, q) += X(j, c);
+      }
+    }
+  Vec scale(p);
+  for (int q = 0; q < p; ++q) scale(q) = std::max(E.col(q).norm(), 1e-300);
+  const Mat Es = E * scale.cwiseInverse().asDiagonal();
+  Eigen::JacobiSVD<Mat> svd(Es, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  svd.setThreshold(1e-9);
+  const Vec ps = scale.cwiseInverse().asDiagonal() * Vec(svd.solve(rhs));
+  TrueValues tv;
+  st.toTheta(ps, tv.theta);
+  tv.nullity = p - static_cast<int>(svd.rank());
+  const Mat res = tv.theta * X - T;
+  tv.residual = res.cwiseAbs().maxCoeff() / std::max(1.0, T.cwiseAbs().maxCoeff());
   for (int i = 0; i < tv.theta.size(); ++i)
     if (std::abs(tv.theta(i)) < 1e-11) tv.theta(i) = 0.0;
   return tv;

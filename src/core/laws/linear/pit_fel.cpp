@@ -18,8 +18,15 @@ PitFelLaw::PitFelLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs
   driveV1ThroughPrefilter();
 }
 
-void PitFelLaw::fillRegressor(const LawInput& in, Vec& xi) const {
-  xi << v1State(), v2State(), in.r, in.xi_w;
+void PitFelLaw::fillRegressor(const LawInput& in, const Eigen::Ref<const Vec>& v1,
+                             const Eigen::Ref<const Vec>& v2, Vec& xi) const {
+  xi << v1, v2, in.r, in.xi_w;
+}
+
+void PitFelLaw::v2Input(const LawOutput&, const LawFeedback&, const Mat& theta, const Vec& xi,
+                        Vec& v) const {
+  const int a = m_ * nu_;
+  v.noalias() = theta.leftCols(2 * a) * xi.head(2 * a);  // u_g = F xi_f + G xi_g
 }
 
 

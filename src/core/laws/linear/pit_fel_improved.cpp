@@ -45,6 +45,7 @@ PitFelImprovedLaw::PitFelImprovedLaw(LinearFelParams p, const Prefilter::Params&
     tf(k + j, m_ + j) = TransferFunction(Polynomial::constant(1.0), ell);  // (1/ell) u_j
   }
   setRegressor(tf);
+  tieG(a + rho_, k);  // G = I_m ⊗ Ḡ (Sec. 4.2) unless g_structure: full
   initTheta(Mat::Zero(m_, k));
   driveV1ThroughPrefilter();
   if (p_.block_b) {
@@ -57,6 +58,7 @@ PitFelImprovedLaw::PitFelImprovedLaw(LinearFelParams p, const Prefilter::Params&
     bb_ctrl_->reset();
     bb_g_ = v2Block();
     bb_g_.reset();
+    if (bb_ctrl_->hasContinuousForm()) bb_K_ = bb_ctrl_->continuousModel();
   }
 }
 
@@ -65,10 +67,17 @@ PitFelImprovedLaw::PitFelImprovedLaw(const PitFelImprovedLaw& o)
       bb_plant_(o.bb_plant_ ? o.bb_plant_->clone() : nullptr),
       bb_ctrl_(o.bb_ctrl_ ? o.bb_ctrl_->clone() : nullptr),
       bb_g_(o.bb_g_),
-      bb_peak_(o.bb_peak_) {}
+      bb_peak_(o.bb_peak_),
+      bb_K_(o.bb_K_) {}
 
-void PitFelImprovedLaw::fillRegressor(const LawInput& in, Vec& xi) const {
-  xi << v1State(), in.xi_w, v2State(), in.r;
+void PitFelImprovedLaw::fillRegressor(const LawInput& in, const Eigen::Ref<const Vec>& v1,
+                                     const Eigen::Ref<const Vec>& v2, Vec& xi) const {
+  xi << v1, in.xi_w, v2, in.r;
+}
+
+void PitFelImprovedLaw::v2Input(const LawOutput&, const LawFeedback& fb, const Mat&, const Vec&,
+                                Vec& v) const {
+  v = fb.u;
 }
 
 
@@ -122,6 +131,55 @@ LawStatus PitFelImprovedLaw::status() const {
   return s;
 }
 
+bool PitFelImprovedLaw::hasContinuousForm() const {
+  return !bb_plant_ || (bb_plant_->hasContinuousForm() && bb_ctrl_->hasContinuousForm());
+}
+
+int PitFelImprovedLaw::extraStates() const {
+  return bb_plant_ ? bb_plant_->numStates() + bb_K_.numStates() + bb_g_.numStates() : 0;
+}
+
+void PitFelImprovedLaw::packExtra(Eigen::Ref<Vec> x) const {
+  if (!bb_plant_) return;
+  const int np = bb_plant_->numStates(), nk = bb_K_.numStates();
+  x.head(np) = bb_plant_->state();
+  // The controller starts at rest with the law (start() and reset() reset Block B).
+  x.segment(np, nk).setZero();
+  x.tail(bb_g_.numStates()) = bb_g_.state();
+}
+
+void PitFelImprovedLaw::unpackExtra(const Eigen::Ref<const Vec>& x) {
+  if (!bb_plant_) return;
+  const int np = bb_plant_->numStates();
+  bb_plant_->setStateAt(x.head(np), bb_plant_->time());
+  bb_g_.setState(x.tail(bb_g_.numStates()));
+  // (Block B's controller keeps its sampled state: only y_2 and G's filter are reported.)
+}
+
+void PitFelImprovedLaw::extraDerivative(const LawInput& in, const Mat& theta,
+                                        const Eigen::Ref<const Vec>& x, Eigen::Ref<Vec> dx) const {
+  // u_2 = K_fb (w - y_2) + G(t) xi_g2, xi_g2' = A_f xi_g2 + B_f u_2, y_2 = P u_2 (Fig. 82).
+  const int a = m_ * nu_, np = bb_plant_->numStates(), nk = bb_K_.numStates(), ng = bb_g_.numStates();
+  bb_plant_->outputAt(x.head(np), bb_y_);
+  bb_e_ = in.w - bb_y_;
+  bb_u_.noalias() = bb_K_.D * bb_e_;
+  if (nk) bb_u_.noalias() += bb_K_.C * x.segment(np, nk);
+  bb_u_.noalias() += theta.middleCols(a + rho_, a) * x.tail(ng);
+  bb_plant_->derivativeAt(in.t, x.head(np), bb_u_, dx.head(np));
+  if (nk) {
+    dx.segment(np, nk).noalias() = bb_K_.A * x.segment(np, nk);
+    dx.segment(np, nk).noalias() += bb_K_.B * bb_e_;
+  }
+  const StateSpace& g = bb_g_.continuous();
+  dx.tail(ng).noalias() = g.A * x.tail(ng);
+  dx.tail(ng).noalias() += g.B * bb_u_;
+}
+
+void PitFelImprovedLaw::extraSample(const LawInput&, const Eigen::Ref<const Vec>& x) {
+  bb_plant_->outputAt(x.head(bb_plant_->numStates()), bb_y_);
+  bb_peak_ = std::max(bb_peak_, bb_y_.allFinite() ? bb_y_.cwiseAbs().maxCoeff() : INFINITY);
+}
+
 std::vector<std::string> PitFelImprovedLaw::columnLabels() const {
   std::vector<std::string> v;
   addLabels(v, "F", m_ * nu_ + rho_);
@@ -143,16 +201,18 @@ CMat PitFelImprovedLaw::feedforwardAt(const Mat& th, cd s) const {
 TrueValues PitFelImprovedLaw::trueValues(const InverseModel& inv) const {
   const int a = m_ * nu_;
   const int k = 2 * a + rho_ + m_;
-  return solveIdentity(m_, k,
-                       [&](cd s) {
-                         const CMat W = prefilterAt(s);
-                         const CMat T = inv.inverse(s) * W;
-                         const CMat V = vAt(s);
-                         CMat b(k, m_);
-                         b << V * W, xwAt(s), V * T, CMat::Identity(m_, m_);
-                         return b;
-                       },
-                       [&](cd s) { return CMat(inv.inverse(s) * prefilterAt(s)); });
+  const auto basis = [&](cd s) {
+    const CMat W = prefilterAt(s);
+    const CMat T = inv.inverse(s) * W;
+    const CMat V = vAt(s);
+    CMat b(k, m_);
+    b << V * W, xwAt(s), V * T, CMat::Identity(m_, m_);
+    return b;
+  };
+  const auto target = [&](cd s) { return CMat(inv.inverse(s) * prefilterAt(s)); };
+  // With G = I_m ⊗ Ḡ the true values are those of the tied parameterisation (Sec. 4.2).
+  if (gain().structured()) return solveIdentity(gain().structure(), basis, target);
+  return solveIdentity(m_, k, basis, target);
 }
 
 }  // namespace fel

@@ -50,11 +50,22 @@ VfelLaw::VfelLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs, do
   driveV1ThroughPrefilter();
 }
 
-void VfelLaw::fillRegressor(const LawInput& in, Vec& xi) const {
+void VfelLaw::fillRegressor(const LawInput& in, const Eigen::Ref<const Vec>& v1,
+                           const Eigen::Ref<const Vec>& v2, Vec& xi) const {
   const int a = m_ * nu_;
-  xi.head(a) = v1State();
-  xi.segment(a, a) = v2State();
+  xi.head(a) = v1;
+  xi.segment(a, a) = v2;
   for (int d = 0; d <= rho_bar_; ++d) xi.segment(2 * a + d * m_, m_) = in.w_derivs.row(d).transpose();
+}
+
+void VfelLaw::v2Input(const LawOutput& out, const LawFeedback&, const Mat&, const Vec&,
+                      Vec& v) const {
+  v = out.fb_reference;
+}
+
+void VfelLaw::regressorInput(const LawOutput& out, const LawFeedback& fb, Vec& yu) const {
+  yu.resize(2 * m_);
+  yu << fb.y, out.fb_reference;
 }
 
 void VfelLaw::outputInto(const LawInput& in, LawOutput& o) const {

@@ -35,7 +35,16 @@ class ErrorModelRegressor {
   /// input v_k = [y_k; u_k] (a member buffer: no allocation).
   const Vec& advance(const Vec& v);
 
+  /// Continuous time: the realization [y; u] -> [xi~; (1/ell) u] (states as in state()).
+  const StateSpace& continuousModel() const { return ss_; }
+  int numStates() const { return static_cast<int>(Ad_.rows()); }
+  /// The state at the last advance() (the realization's state at t_k).
+  const Vec& state() const { return x_; }
+  /// Sets it; the next advance() then starts from x (no previous input).
+  void setState(const Vec& x);
+
  private:
+  StateSpace ss_;
   // x_{k} = Ad x_{k-1} + B0 v_{k-1} + B1 (v_k - v_{k-1}), out = C x + D v, stored as
   // Bp = B0 - B1 and B1 (B1 = 0 for zoh).
   Mat Ad_, B1_, Bp_, C_, D_;

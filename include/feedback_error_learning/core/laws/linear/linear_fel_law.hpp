@@ -17,6 +17,11 @@
 ///
 /// Per-step order: output(in_k) = Theta_k xi_k (const); update(in_k, out_k, fb_k) learns
 /// with the step-k signals (Theta_k -> Theta_{k+1}) and then steps every filter to k+1.
+///
+/// Continuous time (LearningLaw's continuous form): the state is [V1 | V2 | regressor block |
+/// law extras (Block B) | the gain's q], the filters' continuous realizations driven as in the
+/// sampled update(), the parameters by AdaptationGain::gradientDerivative /
+/// errorModelDerivative.
 #pragma once
 
 #include <complex>
@@ -47,6 +52,10 @@ struct LinearFelParams {
   /// Error-model laws: how the measured y is held between samples in the regressor block
   /// (YAML regressor_hold: foh | zoh; see ErrorModelRegressor).
   Hold regressor_hold = Hold::kFoh;
+  /// pit_fel_improved: G = I_m ⊗ Ḡ, nu parameters shared by the m channels, as Ch. 4 defines it
+  /// (Sec. 4.2, (61)-(62); YAML g_structure: tied), or a full m x m nu block (g_structure: full).
+  /// The two differ only for MIMO plants with nu > 0.
+  bool g_tied = true;
 };
 
 /// Result of a true-value computation.
@@ -81,17 +90,29 @@ class LinearFelLaw : public LearningLaw {
   std::vector<TunableGain> gains() const override { return gain_.params().gains(); }
   void setGain(const std::string& name, double value) override;
 
+  bool hasContinuousForm() const override { return true; }
+  int continuousStates() const override;
+  void packContinuous(Eigen::Ref<Vec> x) const override;
+  void unpackContinuous(const Eigen::Ref<const Vec>& x) override;
+  void continuousOutput(const LawInput& in, const Eigen::Ref<const Vec>& x, LawOutput& out) const override;
+  void continuousDerivative(const LawInput& in, const LawOutput& out, const LawFeedback& fb,
+                            const Eigen::Ref<const Vec>& x, Eigen::Ref<Vec> dx) const override;
+  void continuousSample(const LawInput& in, const LawFeedback& fb, const Eigen::Ref<const Vec>& x) override;
+
   /// The configured parameters (p.gain as configured; the current gains: gains()).
   const LinearFelParams& params() const { return p_; }
   GainType gainType() const { return gain_.type(); }
   int nu() const { return nu_; }
   /// Number of learned parameters (Noguchi's parameter counts, e.g. Sec. 3.3: 3 against 5).
-  virtual int numParameters() const { return static_cast<int>(theta_.size()); }
+  /// With G = I_m ⊗ Ḡ tied (pit_fel_improved, MIMO), the free ones.
+  virtual int numParameters() const {
+    return gain_.structured() ? gain_.structure().params : static_cast<int>(theta_.size());
+  }
   const Mat& theta() const { return theta_; }
   /// The FF regressor xi_k at the law input (size theta().cols()).
   Vec regressor(const LawInput& in) const {
     Vec xi(theta_.cols());
-    fillRegressor(in, xi);
+    fillRegressor(in, v1State(), v2State(), xi);
     return xi;
   }
   /// Column labels of Theta (e.g. "F[0,0]", "H[0]", "J[1]"), for logs and true-param output.
@@ -114,14 +135,39 @@ class LinearFelLaw : public LearningLaw {
  protected:
   /// @throws Error naming the key (relative to compensator.laws.<id>) on a bad parameter.
   LinearFelLaw(std::string id, LinearFelParams p, const Prefilter::Params& pre, int inputs, double Ts);
-  /// Writes xi_k into xi (sized theta().cols() by the caller; no allocation).
-  virtual void fillRegressor(const LawInput& in, Vec& xi) const = 0;
+  /// Writes xi into xi (sized theta().cols() by the caller; no allocation) from the law input
+  /// and the states of the V1 filter (its xi_v part) and the V2 filter.
+  virtual void fillRegressor(const LawInput& in, const Eigen::Ref<const Vec>& v1,
+                             const Eigen::Ref<const Vec>& v2, Vec& xi) const = 0;
   /// xi_k in a reused member buffer (the per-step path allocates nothing).
   const Vec& regressorBuffer(const LawInput& in) const {
     xi_buf_.resize(theta_.cols());
-    fillRegressor(in, xi_buf_);
+    fillRegressor(in, v1State(), v2State(), xi_buf_);
     return xi_buf_;
   }
+  /// @name What the continuous form needs to know of a law (the sampled update() does the same)
+  ///@{
+  /// The V2 filter's input: u_ff (fel_gradient), u (fel_muramatsu, pit_fel_improved), u_g
+  /// (pit_fel), u~ (vfel); theta and xi at this instant.
+  virtual void v2Input(const LawOutput& out, const LawFeedback& fb, const Mat& theta, const Vec& xi,
+                       Vec& v) const = 0;
+  /// The regressor block's input [y; u_learn] (default [y; u]; vfel: [y; u~]).
+  virtual void regressorInput(const LawOutput& out, const LawFeedback& fb, Vec& yu) const;
+  /// True for VFEL: Theta xi is the controller's reference, u_ff = 0.
+  virtual bool seriesOutput() const { return false; }
+  /// Extra states of the law (pit_fel_improved's Block B), after the regressor block's.
+  virtual int extraStates() const { return 0; }
+  virtual void packExtra(Eigen::Ref<Vec>) const {}
+  virtual void unpackExtra(const Eigen::Ref<const Vec>&) {}
+  virtual void extraDerivative(const LawInput&, const Mat& /*theta*/, const Eigen::Ref<const Vec>&,
+                               Eigen::Ref<Vec>) const {}
+  virtual void extraSample(const LawInput&, const Eigen::Ref<const Vec>&) {}
+  ///@}
+  /// Ties G = I_m ⊗ Ḡ in the columns [c0, c0 + m nu) of the m x k Theta when p_.g_tied (before
+  /// initTheta; nothing to tie in SISO or with nu = 0).
+  void tieG(int c0, int k);
+  /// The gain's structure (full unless tieG tied it).
+  const AdaptationGain& gain() const { return gain_; }
   /// Builds the regressor block from the TF matrix [y; u_learn] -> [xi~; (1/ell) u_learn].
   void setRegressor(const TfMatrix& tf);
   /// Sets the default Theta(0) unless p_.theta0 is given (checked against the size).
@@ -149,6 +195,10 @@ class LinearFelLaw : public LearningLaw {
   static TrueValues solveIdentity(int m, int kappa,
                                   const std::function<CMat(std::complex<double>)>& basis,
                                   const std::function<CMat(std::complex<double>)>& target);
+  /// solveIdentity with Theta restricted to a structure (tied entries share a parameter).
+  static TrueValues solveIdentity(const ThetaStructure& st,
+                                  const std::function<CMat(std::complex<double>)>& basis,
+                                  const std::function<CMat(std::complex<double>)>& target);
   /// A^{-1} B by LU.
   static CMat solveLeft(const CMat& A, const CMat& B) { return A.partialPivLu().solve(B); }
 
@@ -171,6 +221,17 @@ class LinearFelLaw : public LearningLaw {
   Vec eps_;
   mutable Vec xi_buf_;
   double last_eps_ = 0.0;
+  // Continuous-time scratch: Theta, xi at the state of the last continuousOutput().
+  mutable Mat th_c_;
+  mutable Vec xi_c_, thxi_c_, v2in_c_, yu_c_, ro_c_, eps_c_;
+  /// State layout of the continuous form: offsets of V2, the regressor, the extras and q.
+  int offV2() const { return v1_.numStates(); }
+  int offReg() const { return offV2() + v2_.numStates(); }
+  int offExtra() const { return offReg() + (reg_.empty() ? 0 : reg_.numStates()); }
+  int offGain() const { return offExtra() + extraStates(); }
+  /// The error-model signals at the continuous state (into ro_c_, eps_c_).
+  void continuousErrorModel(const LawOutput& out, const LawFeedback& fb,
+                            const Eigen::Ref<const Vec>& x) const;
 };
 
 }  // namespace fel

@@ -21,7 +21,10 @@ class PitFelImprovedLaw : public LinearFelLaw {
   PitFelImprovedLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs, double Ts,
                     const Plant* plant = nullptr, const FeedbackController* controller = nullptr);
   PitFelImprovedLaw(const PitFelImprovedLaw& o);
-  void fillRegressor(const LawInput& in, Vec& xi) const override;
+  void fillRegressor(const LawInput& in, const Eigen::Ref<const Vec>& v1, const Eigen::Ref<const Vec>& v2,
+                     Vec& xi) const override;
+  void v2Input(const LawOutput& out, const LawFeedback& fb, const Mat& theta, const Vec& xi,
+               Vec& v) const override;
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) override;
   void reset() override;
   void start() override;
@@ -31,6 +34,8 @@ class PitFelImprovedLaw : public LinearFelLaw {
   TrueValues trueValues(const InverseModel& inv) const override;
   std::unique_ptr<LearningLaw> clone() const override { return std::make_unique<PitFelImprovedLaw>(*this); }
   bool hasBlockB() const { return bb_plant_ != nullptr; }
+  /// The base's, and Block B's plant and controller need one too.
+  bool hasContinuousForm() const override;
   /// Block B output y_2 at the current step (empty without Block B).
   Vec blockBOutput() const;
   /// max |y_2| so far.
@@ -42,6 +47,15 @@ class PitFelImprovedLaw : public LinearFelLaw {
   LtiBlock bb_g_;
   double bb_peak_ = 0.0;
   void resetBlockB();
+  // Continuous time: Block B's states [plant | controller | G filter] (Fig. 82).
+  int extraStates() const override;
+  void packExtra(Eigen::Ref<Vec> x) const override;
+  void unpackExtra(const Eigen::Ref<const Vec>& x) override;
+  void extraDerivative(const LawInput& in, const Mat& theta, const Eigen::Ref<const Vec>& x,
+                       Eigen::Ref<Vec> dx) const override;
+  void extraSample(const LawInput& in, const Eigen::Ref<const Vec>& x) override;
+  StateSpace bb_K_;               // Block B controller's realization (continuous time)
+  mutable Vec bb_y_, bb_e_, bb_u_;  // scratch
 };
 
 }  // namespace fel

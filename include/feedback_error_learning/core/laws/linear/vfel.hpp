@@ -16,7 +16,12 @@ namespace fel {
 class VfelLaw : public LinearFelLaw {
  public:
   VfelLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs, double Ts);
-  void fillRegressor(const LawInput& in, Vec& xi) const override;
+  void fillRegressor(const LawInput& in, const Eigen::Ref<const Vec>& v1, const Eigen::Ref<const Vec>& v2,
+                     Vec& xi) const override;
+  void v2Input(const LawOutput& out, const LawFeedback& fb, const Mat& theta, const Vec& xi,
+               Vec& v) const override;
+  void regressorInput(const LawOutput& out, const LawFeedback& fb, Vec& yu) const override;
+  bool seriesOutput() const override { return true; }
   void outputInto(const LawInput& in, LawOutput& out) const override;
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) override;
   std::vector<std::string> columnLabels() const override;
