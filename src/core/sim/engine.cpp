@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/core/sim/engine.hpp"
 
+#include "feedback_error_learning/core/sim/continuous_loop.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace fel {
 
@@ -11,8 +14,23 @@ const char* const kSignals[] = {"r", "w", "fb_reference", "u_ff", "e", "u_fb", "
 enum SignalIndex { kR, kW, kFbRef, kUff, kE, kUfb, kU, kY };
 }
 
+SimulationParams::Integrator SimulationParams::parseIntegrator(const std::string& s) {
+  if (s == "sampled") return Integrator::kSampled;
+  if (s == "continuous") return Integrator::kContinuous;
+  throw Error("integrator", "unknown integrator '" + s + "' (expected sampled or continuous)");
+}
+
+std::string SimulationParams::integratorName(Integrator i) {
+  return i == Integrator::kContinuous ? "continuous" : "sampled";
+}
+
 void SimulationParams::validate() const {
   require(Ts > 0.0 && std::isfinite(Ts), "simulation.Ts: must be > 0 [s]");
+  try {
+    continuous.validate();
+  } catch (const Error& e) {
+    throw Error("simulation.continuous." + e.key() + ": " + e.detail());
+  }
   require(horizon > 0.0 && std::isfinite(horizon), "simulation.horizon: must be > 0 [s]");
   require(horizon >= Ts, "simulation.horizon: must be at least one period Ts");
   require(divergence_bound > 0.0, "simulation.divergence_bound: must be > 0");
@@ -60,10 +78,19 @@ Simulation::Simulation(SimulationParams p, std::unique_ptr<Plant> plant, Referen
   std::stable_sort(p_.events.begin(), p_.events.end(),
                    [](const ScheduledEvent& a, const ScheduledEvent& b) { return a.t < b.t; });
   const size_t n = static_cast<size_t>(p_.numSteps());
+  const bool continuous = p_.integrator == SimulationParams::Integrator::kContinuous;
+  if (continuous) {
+    try {
+      ContinuousLoop::checkSupport(*plant_, *controller_, compensator_, p_.events);
+    } catch (const Error& e) {
+      throw Error("simulation." + e.key() + ": " + e.detail());
+    }
+  }
   for (const char* s : kSignals) {
     const std::string name(s);
     const int width = (name == "u_ff" || name == "u_fb" || name == "u") ? plant_->numInputs() : m;
-    hist_.emplace_back(width, p_.Ts, p_.record_history ? n : 0);
+    hist_.emplace_back(width, p_.Ts, p_.record_history ? n : 0,
+                       continuous ? SignalHistory::Samples::kPoints : SignalHistory::Samples::kHeld);
   }
 }
 
@@ -151,6 +178,7 @@ bool Simulation::stepOnce() {
 }
 
 SimulationResult Simulation::run(const std::function<void(const StepSignals&)>& observer) {
+  if (p_.integrator == SimulationParams::Integrator::kContinuous) return runContinuous(observer);
   const unsigned long long n = p_.numSteps();
   while (k_ < n) {
     const bool ok = stepOnce();
@@ -171,7 +199,94 @@ SimulationResult Simulation::result() const {
     r.metrics.emplace_back(m.name, v);
   }
   r.final_status = compensator_.active().status();
+  r.solver = solver_;
   return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// simulation.integrator: continuous (the loop: continuous_loop.hpp, the solver:
+// continuous_solver.hpp). Kept apart from stepOnce(): the sampled path does not see it.
+// ---------------------------------------------------------------------------------------------
+void Simulation::record(const StepSignals& s) {
+  if (!p_.record_history) return;
+  hist_[kR].push(s.ref.r);
+  hist_[kW].push(s.w);
+  hist_[kFbRef].push(s.fb_reference);
+  hist_[kUff].push(s.u_ff);
+  hist_[kE].push(s.e);
+  hist_[kUfb].push(s.u_fb);
+  hist_[kU].push(s.u);
+  hist_[kY].push(s.y);
+}
+
+SimulationResult Simulation::runContinuous(const std::function<void(const StepSignals&)>& observer) {
+  require(k_ == 0, "simulation.integrator: a continuous-time run starts at t = 0 (run() once)");
+  ContinuousLoop loop(*plant_, reference_, *controller_, compensator_);
+  ContinuousSolver solver(p_.continuous);
+  const double Ts = p_.Ts;
+  const unsigned long long N = p_.numSteps();
+  const double T = static_cast<double>(N) * Ts;
+  Vec x = loop.initialState();
+  unsigned long long k = 0;  // the next sample
+  double t = 0.0;            // the time of x
+  auto eventStep = [&](size_t i) {
+    return static_cast<unsigned long long>(std::max(0LL, std::llround(p_.events[i].t / Ts)));
+  };
+  const auto onSample = [&](unsigned long long kk, double tk, const Vec& xk) {
+    loop.sample(tk, xk, last_);
+    last_.k = kk;
+    record(last_);
+    k_ = std::min(kk + 1, N);  // periods covered (the sample at T closes the last one)
+    const bool bad = p_.diverged(last_.e, last_.u, last_.y);
+    if (bad) {
+      diverged_ = true;
+      diverged_at_ = tk;
+    }
+    if (observer) observer(last_);
+    return !bad;
+  };
+  while (k <= N && !diverged_) {
+    // Events due at sample k act before it (as in stepOnce()); the law part is re-packed.
+    if (next_event_ < p_.events.size() && eventStep(next_event_) <= k) {
+      loop.unpackLaw(x);
+      while (next_event_ < p_.events.size() && eventStep(next_event_) <= k) applyEvent(p_.events[next_event_++]);
+      compensator_.applyPending();
+      loop.repackLaw(x);
+    }
+    // The segment ends at the next event, the next jump of r, or the horizon.
+    double t1 = T;
+    unsigned long long k1 = N + 1;  // samples [k, k1) in this segment; the last one at T
+    if (next_event_ < p_.events.size()) {
+      k1 = std::min(k1, eventStep(next_event_));
+      t1 = std::min(t1, static_cast<double>(k1) * Ts);
+    }
+    const double jump = reference_.nextBreak(t);
+    const bool at_jump = jump < t1;
+    if (at_jump) {
+      t1 = jump;
+      // Samples before the jump belong here (one within 1e-6 Ts of it goes to the next segment).
+      k1 = std::min(k1, static_cast<unsigned long long>(std::ceil(jump / Ts - 1e-6)));
+    }
+    loop.setReferenceLimit(at_jump ? t1 - 1e-9 * std::max(1.0, std::abs(t1))
+                                   : std::numeric_limits<double>::infinity());
+    const auto out = solver.segment(loop.system(), x, t, t1, k, k1, Ts, onSample);
+    if (out == ContinuousSolver::Outcome::kFailed) {  // x stays at t
+      diverged_ = true;
+      diverged_at_ = solver.failedAt();
+      break;
+    }
+    if (out == ContinuousSolver::Outcome::kStopped) {  // x at the sample that diverged
+      t = last_.t;
+      break;
+    }
+    k = std::max(k, k1);
+    t = t1;
+    if (t1 >= T && k > N) break;
+  }
+  loop.setReferenceLimit(std::numeric_limits<double>::infinity());
+  loop.unpackAll(x, t);
+  solver_ = solver.stats();
+  return result();
 }
 
 const SignalHistory& Simulation::history(const std::string& signal) const {

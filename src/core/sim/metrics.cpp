@@ -41,8 +41,9 @@ std::string MetricSpec::kindName(Kind k) {
   return "?";
 }
 
-SignalHistory::SignalHistory(int channels, double Ts, size_t reserve) : m_(channels), Ts_(Ts) {
-  data_.reserve(reserve * static_cast<size_t>(channels));
+SignalHistory::SignalHistory(int channels, double Ts, size_t reserve, Samples kind)
+    : m_(channels), Ts_(Ts), kind_(kind) {
+  data_.reserve((reserve + (kind == Samples::kPoints ? 1 : 0)) * static_cast<size_t>(channels));
 }
 
 void SignalHistory::push(const Vec& v) {
@@ -59,14 +60,26 @@ double SignalHistory::magnitude(size_t k, int channel) const {
 
 void SignalHistory::window(double from, double to, size_t& k0, size_t& k1) const {
   // Sample k covers [k Ts, (k+1) Ts); a small epsilon makes window edges exact multiples of Ts.
+  // Point samples: k Ts in [from, to], i.e. [k0, k1) with k1 = floor(to / Ts) + 1.
   k0 = static_cast<size_t>(std::max(0.0, std::ceil(from / Ts_ - 1e-9)));
-  k1 = to < 0 ? n_ : std::min(n_, static_cast<size_t>(std::max(0.0, std::ceil(to / Ts_ - 1e-9))));
+  const double end = kind_ == Samples::kPoints ? std::floor(to / Ts_ + 1e-9) + 1.0 : std::ceil(to / Ts_ - 1e-9);
+  k1 = to < 0 ? n_ : std::min(n_, static_cast<size_t>(std::max(0.0, end)));
   if (k0 > k1) k0 = k1;
 }
 
 double SignalHistory::l2(double from, double to, int channel) const {
   size_t k0, k1;
   window(from, to, k0, k1);
+  if (kind_ == Samples::kPoints) {
+    // Trapezoidal rule over the samples in [from, to] (the window's ends on the grid).
+    if (k1 < k0 + 2) return 0.0;
+    double s = 0.0;
+    for (size_t k = k0; k < k1; ++k) {
+      const double v = magnitude(k, channel);
+      s += (k == k0 || k + 1 == k1 ? 0.5 : 1.0) * v * v;
+    }
+    return std::sqrt(s * Ts_);
+  }
   double s = 0.0;
   for (size_t k = k0; k < k1; ++k) {
     const double v = magnitude(k, channel);
@@ -80,6 +93,7 @@ double SignalHistory::rms(double from, double to, int channel) const {
   window(from, to, k0, k1);
   if (k1 == k0) return 0.0;
   const double l = l2(from, to, channel);
+  if (kind_ == Samples::kPoints) return k1 < k0 + 2 ? magnitude(k0, channel) : l / std::sqrt(static_cast<double>(k1 - k0 - 1) * Ts_);
   return l / std::sqrt(static_cast<double>(k1 - k0) * Ts_);
 }
 

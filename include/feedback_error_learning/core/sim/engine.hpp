@@ -23,6 +23,7 @@
 
 #include "feedback_error_learning/core/laws/compensator.hpp"
 #include "feedback_error_learning/core/controllers/controller.hpp"
+#include "feedback_error_learning/core/sim/continuous_solver.hpp"
 #include "feedback_error_learning/core/sim/metrics.hpp"
 #include "feedback_error_learning/core/plants/plant.hpp"
 #include "feedback_error_learning/core/references/reference.hpp"
@@ -52,6 +53,15 @@ struct StepSignals {
 };
 
 struct SimulationParams {
+  /// sampled: every block a discrete-time system at Ts (what the ROS graph runs); continuous:
+  /// the whole loop as one ODE (plant, controller, prefilter, the law's filters and its learning
+  /// ODEs) integrated by an adaptive, error-controlled solver and sampled on the Ts grid from its
+  /// dense output (the theses' own, continuous-time setting).
+  enum class Integrator { kSampled, kContinuous };
+  Integrator integrator = Integrator::kSampled;
+  ContinuousParams continuous;
+  static Integrator parseIntegrator(const std::string& s);
+  static std::string integratorName(Integrator i);
   double Ts = 1e-3;        ///< control period [s]
   double horizon = 10.0;   ///< [s]
   double divergence_bound = 1e8;  ///< |e|, |u| or |y| above this (or NaN/Inf) stops the run
@@ -74,6 +84,7 @@ struct SimulationResult {
   bool diverged = false;
   double diverged_at = -1.0;  ///< [s]
   unsigned long long steps = 0;
+  SolverStats solver;
   std::vector<std::pair<std::string, double>> metrics;
   LawStatus final_status;
 };
@@ -86,6 +97,9 @@ class Simulation {
   /// Runs one step (k -> k+1). Returns false once the run diverged.
   bool stepOnce();
   /// Runs to the horizon (or divergence). `observer` is called with every step's signals.
+  /// With simulation.integrator: continuous the whole run is integrated in continuous time
+  /// (ContinuousLoop); the observer then sees the samples t_k = k Ts, k = 0..N, of the
+  /// continuous signals (N + 1 of them: the end point included).
   SimulationResult run(const std::function<void(const StepSignals&)>& observer = {});
   /// Metrics so far.
   SimulationResult result() const;
@@ -102,6 +116,10 @@ class Simulation {
   void applyEvent(const ScheduledEvent& ev);
 
  private:
+  /// run() with simulation.integrator: continuous (continuous_loop.hpp).
+  SimulationResult runContinuous(const std::function<void(const StepSignals&)>& observer);
+  void record(const StepSignals& s);
+  SolverStats solver_;
   SimulationParams p_;
   std::unique_ptr<Plant> plant_;
   Reference reference_;

@@ -30,10 +30,16 @@ struct MetricSpec {
 };
 
 /// A per-step history of one vector signal.
+///
+/// What a sample stands for decides the integrals: a sampled run's signals are held over the
+/// period (sample k covers [k Ts, (k+1) Ts): left sums), a continuous run's samples are point
+/// values v(k Ts) of continuous signals, the end point included (the L2 and RMS integrals
+/// by the trapezoidal rule over [from, to], samples k Ts in [from, to] for the others).
 class SignalHistory {
  public:
+  enum class Samples { kHeld, kPoints };
   SignalHistory() = default;
-  SignalHistory(int channels, double Ts, size_t reserve = 0);
+  SignalHistory(int channels, double Ts, size_t reserve = 0, Samples kind = Samples::kHeld);
   void push(const Vec& v);
   size_t size() const { return n_; }
   int channels() const { return m_; }
@@ -42,7 +48,9 @@ class SignalHistory {
   /// |v_k| in the metric's sense: |v_k[channel]| or the Euclidean norm over channels.
   double magnitude(size_t k, int channel) const;
 
-  /// sqrt(sum |v_k|^2 Ts) over the window [from, to) (Noguchi's ||e||_{L2,[0,T]}).
+  Samples samples() const { return kind_; }
+  /// sqrt(sum |v_k|^2 Ts) over the window [from, to) (Noguchi's ||e||_{L2,[0,T]}); for point
+  /// samples the trapezoidal rule over [from, to].
   double l2(double from, double to, int channel = -1) const;
   double rms(double from, double to, int channel = -1) const;
   double maxAbs(double from, double to, int channel = -1) const;
@@ -60,6 +68,7 @@ class SignalHistory {
   void window(double from, double to, size_t& k0, size_t& k1) const;
   int m_ = 0;
   double Ts_ = 0.0;
+  Samples kind_ = Samples::kHeld;
   size_t n_ = 0;
   std::vector<double> data_;
 };
