@@ -6,6 +6,7 @@
 #include "feedback_error_learning/config/parsers.hpp"
 #include "feedback_error_learning/core/controllers/parallel_pid.hpp"
 #include "feedback_error_learning/core/controllers/disturbance_observer.hpp"
+#include "feedback_error_learning/core/sim/continuous_loop.hpp"
 
 namespace fel {
 namespace config {
@@ -195,8 +196,23 @@ Compensator makeCompensator(const ConfigNode& n, const LawContext& ctx_in) {
 
 SimulationParams makeSimulationParams(const ConfigNode& n) {
   n.allowKeys({"Ts", "horizon", "mode", "decimation", "divergence_bound", "events", "metrics",
-               "realtime", "lockstep", "description", "thesis", "save_parameters", "record_history"});
+               "realtime", "lockstep", "description", "thesis", "save_parameters", "record_history",
+               "integrator", "continuous"});
   SimulationParams p;
+  if (n.has("integrator"))
+    p.integrator = n.wrap([&] { return SimulationParams::parseIntegrator(n["integrator"].asString()); });
+  const ConfigNode cn = n.optional("continuous");
+  if (cn.defined()) {
+    cn.allowKeys({"stepper", "rel_tol", "abs_tol", "stiff_above", "max_step", "max_steps_per_sample"});
+    ContinuousParams& c = p.continuous;
+    if (cn.has("stepper")) c.stepper = cn.wrap([&] { return ContinuousParams::parseStepper(cn["stepper"].asString()); });
+    c.rel_tol = cn.get("rel_tol", c.rel_tol);
+    c.abs_tol = cn.get("abs_tol", c.abs_tol);
+    c.stiff_above = cn.get("stiff_above", c.stiff_above);
+    c.max_step = cn.get("max_step", c.max_step);
+    c.max_steps_per_sample = cn.get("max_steps_per_sample", c.max_steps_per_sample);
+    cn.wrap([&] { c.validate(); return 0; });
+  }
   p.Ts = n.get("Ts", p.Ts);
   p.horizon = n["horizon"].asDouble();
   p.divergence_bound = n.get("divergence_bound", p.divergence_bound);
@@ -303,6 +319,11 @@ Experiment loadExperiment(const YAML::Node& root_yaml, const std::string& name) 
   ctx.reference = &ex.reference;
   ex.compensator = makeCompensator(root.has("compensator") ? root["compensator"] : ConfigNode(YAML::Node(YAML::NodeType::Map), "compensator"), ctx);
   checkEvents(sim, ex.sim, *ex.plant, &ex.compensator, ex.controller.get());
+  if (ex.sim.integrator == SimulationParams::Integrator::kContinuous)
+    sim.wrap([&] {
+      ContinuousLoop::checkSupport(*ex.plant, *ex.controller, ex.compensator, ex.sim.events);
+      return 0;
+    });
   return ex;
 }
 

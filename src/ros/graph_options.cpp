@@ -12,6 +12,10 @@ bool GraphOptions::has(const std::string& node) const {
 
 GraphOptions GraphOptions::parse(const config::ConfigNode& sim, const ros::NodeHandle& nh) {
   GraphOptions o;
+  // The ROS graph is the sampled-data loop (one message per period): continuous time is an
+  // offline mode (fel_sim run / random-search --integrator continuous).
+  if (sim.has("integrator") && sim["integrator"].asEnum({"sampled", "continuous"}) == "continuous")
+    sim["integrator"].fail("continuous runs offline only (fel_sim); the ROS graph runs sampled");
   o.mode = sim.has("mode") ? sim["mode"].asEnum({"lockstep", "realtime"}) : "lockstep";
   const config::ConfigNode ls = sim.optional("lockstep");
   if (ls.defined()) {

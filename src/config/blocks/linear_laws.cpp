@@ -17,6 +17,7 @@
 //   regressor_hold: foh | zoh (error-model laws: how y is held in the regressor; default foh)
 //   resync_steps: variable / forgetting gain: recompute Theta = B A^-1 by LDLT every N steps
 //            (rank-one updates in between; default 1000, 1 = solve every step)
+//   g_structure: pit_fel_improved: tied (G = I_m ⊗ Ḡ, Sec. 4.2; default) | full (m x m nu)
 #include <vector>
 
 #include "feedback_error_learning/config/parsers.hpp"
@@ -60,6 +61,7 @@ LinearFelParams parseCommon(const ConfigNode& n, const std::vector<std::string>&
   }
   p.block_b = n.get("block_b", p.block_b);
   p.regressor_hold = parseHold(n.optional("regressor_hold"), p.regressor_hold);
+  if (n.has("g_structure")) p.g_tied = n["g_structure"].asEnum({"tied", "full"}) == "tied";
   return p;
 }
 
@@ -88,7 +90,8 @@ std::unique_ptr<LearningLaw> makePit(const ConfigNode& n, const LawContext& c) {
 }
 
 std::unique_ptr<LearningLaw> makePitImproved(const ConfigNode& n, const LawContext& c) {
-  const auto p = parseCommon(n, {"gain", "alpha", "sigma", "lambda", "f", "nu", "ell", "theta0", "block_b", "regressor_hold", "resync_steps"});
+  const auto p = parseCommon(n, {"gain", "alpha", "sigma", "lambda", "f", "nu", "ell", "theta0", "block_b",
+                                  "regressor_hold", "resync_steps", "g_structure"});
   if (p.gain.type == GainType::kFixed && !n.has("alpha")) n.fail("missing 'alpha' (gain: fixed)");
   return std::make_unique<PitFelImprovedLaw>(p, pre(c), c.inputs, c.Ts, c.plant, c.controller);
 }

@@ -24,6 +24,17 @@ nlohmann::json summaryJson(const std::string& experiment, const SimulationResult
   st["updates"] = r.final_status.updates;
   st["theta"] = matrixJson(r.final_status.theta);
   j["final_status"] = st;
+  if (!r.solver.stepper.empty()) {
+    // simulation.integrator: continuous: the solver's work.
+    nlohmann::json so;
+    so["stepper"] = r.solver.stepper;
+    so["steps"] = r.solver.steps;
+    so["rhs_evaluations"] = r.solver.rhs_evaluations;
+    so["jacobians"] = r.solver.jacobians;
+    so["segments"] = r.solver.segments;
+    so["fastest_mode"] = r.solver.fastest_mode;
+    j["solver"] = so;
+  }
   j["config"] = yamlToJson(config);
   return j;
 }

@@ -186,6 +186,9 @@ void SearchOptions::validate() const {
   if (!regressor_hold.empty()) check("--regressor-hold", regressor_hold, parseHoldName);
   check("--kfb-hold", kfb_hold, parseHoldName);
   if (resync_steps < 0) throw ConfigError("--resync-steps", "must be >= 1 (0: the law default)");
+  if (integrator != "sampled" && integrator != "continuous")
+    throw ConfigError("--integrator", "unknown '" + integrator + "' (expected sampled or continuous)");
+  if (!(rel_tol >= 0.0) || !(abs_tol >= 0.0)) throw ConfigError("--rel-tol/--abs-tol", "must be > 0 (0: default)");
   if (!theta0.empty() && theta0 != "zero" && theta0 != "H1")
     throw ConfigError("--theta0", "unknown '" + theta0 + "' (expected zero or H1)");
   try {
@@ -238,6 +241,11 @@ YAML::Node searchExperimentYaml(const search::RandomPlant& plant, const SearchOp
   // The search computes its figures on w - y while it runs (StreamingMetrics), so the engine
   // keeps no histories (64 MB per 1000 s run otherwise).
   sim["record_history"] = false;
+  if (o.integrator == "continuous") {
+    sim["integrator"] = "continuous";
+    if (o.rel_tol > 0.0) sim["continuous"]["rel_tol"] = o.rel_tol;
+    if (o.abs_tol > 0.0) sim["continuous"]["abs_tol"] = o.abs_tol;
+  }
   root["simulation"] = sim;
 
   YAML::Node p;
@@ -300,10 +308,13 @@ YAML::Node searchExperimentYaml(const search::RandomPlant& plant, const SearchOp
 // ---------------------------------------------------------------------------------------------
 namespace {
 
-/// Streaming metrics of the tracking error w - y over the windows of the success rule.
+/// Streaming metrics of the tracking error w - y over the windows of the success rule. Sampled
+/// runs: sample k holds over [k Ts, (k+1) Ts) (sums over [a, b)). Continuous runs: the samples
+/// are point values, the end point included, and the integrals use the trapezoidal rule over
+/// [a, b] (half weight at both ends).
 class StreamingMetrics {
  public:
-  StreamingMetrics(double Ts, double horizon, double window) {
+  StreamingMetrics(double Ts, double horizon, double window, bool points) : points_(points) {
     auto idx = [Ts](double t) {
       return static_cast<unsigned long long>(std::max(0.0, std::ceil(t / Ts - 1e-9)));
     };
@@ -319,11 +330,18 @@ class StreamingMetrics {
       const double d = s.w[i] - s.y[i];
       e2 += d * d;
     }
+    const double a = std::sqrt(e2);
+    if (!(a <= max_)) max_ = a;
+    if (points_) {
+      const auto k = s.k;
+      all_ += (k == 0 || k == end_ ? 0.5 : 1.0) * e2;
+      if (k >= final0_ && k <= end_) fin_ += (k == final0_ || k == end_ ? 0.5 : 1.0) * e2;
+      if (k >= mid0_ && k <= mid1_) mid_ += (k == mid0_ || k == mid1_ ? 0.5 : 1.0) * e2;
+      return;
+    }
     all_ += e2;
     if (s.k >= final0_) fin_ += e2;
     if (s.k >= mid0_ && s.k < mid1_) mid_ += e2;
-    const double a = std::sqrt(e2);
-    if (!(a <= max_)) max_ = a;
   }
   search::RunMetrics result(bool diverged) const {
     search::RunMetrics m;
@@ -336,6 +354,7 @@ class StreamingMetrics {
   }
 
  private:
+  bool points_ = false;
   unsigned long long final0_ = 0, mid0_ = 0, mid1_ = 0, end_ = 0;
   double Ts_ = 0.0, all_ = 0.0, fin_ = 0.0, mid_ = 0.0, max_ = 0.0;
 };
@@ -371,7 +390,7 @@ std::vector<SearchRun> runSearch(const std::vector<SearchJob>& jobs, int threads
         const auto t0 = std::chrono::steady_clock::now();
         const SearchOptions& o = jobs[i].options;
         Simulation sim = ex[i].makeSimulation();
-        StreamingMetrics sm(o.Ts, o.horizon, o.rule.window);
+        StreamingMetrics sm(o.Ts, o.horizon, o.rule.window, o.integrator == "continuous");
         const SimulationResult r = sim.run([&sm](const StepSignals& s) { sm.add(s); });
         SearchRun& run = out[i];
         run.number = jobs[i].number;
@@ -383,6 +402,7 @@ std::vector<SearchRun> runSearch(const std::vector<SearchJob>& jobs, int threads
         run.success = run.cause == search::FailureCause::kNone;
         run.diverged_at = r.diverged ? r.diverged_at : -1.0;
         run.horizon = o.horizon;
+        run.solver = r.solver;
         run.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);

@@ -316,6 +316,10 @@ const bool kRegistered = registerStudy("random-search", [](CLI::App& app, StudyC
                  "laws' own default is foh)");
   app.add_option("--kfb-hold", c->o.kfb_hold, "K_fb discretization: foh (triangle hold) | zoh")
       ->capture_default_str();
+  app.add_option("--integrator", c->o.integrator, "sampled (at --Ts, as on ROS) | continuous (the thesis's "
+                 "continuous-time loop, an adaptive solver sampled on the Ts grid)")->capture_default_str();
+  app.add_option("--rel-tol", c->o.rel_tol, "continuous: the solver's relative tolerance (default 1e-8)");
+  app.add_option("--abs-tol", c->o.abs_tol, "continuous: the solver's absolute tolerance (default 1e-10)");
   app.add_option("--resync-steps", c->o.resync_steps,
                  "variable gain: LDLT resync of Theta = B A^-1 every N steps (0: law default 1000; 1: every step)");
   app.add_option("--theta0", c->o.theta0, "Theta(0): zero | H1 (default: the law's, 0 for FEL, H = 1 for VFEL)");

@@ -21,6 +21,7 @@ struct RunOptions {
   std::string file;
   std::string out = "out";
   std::vector<std::string> sets;
+  std::string integrator;  // empty: the file's simulation.integrator
   int decimation = 0;
   bool theta = false;
   bool quiet = false;
@@ -45,6 +46,7 @@ int runExperiment(const RunOptions& o) {
     root.reset(cfg);
   }
   for (const auto& s : o.sets) config::applyOverride(root, s);
+  if (!o.integrator.empty()) config::applyOverride(root, "simulation.integrator=" + o.integrator);
   // Everything is parsed and validated before anything runs or is written.
   config::Experiment ex = config::loadExperiment(root, name);
   // simulation.save_parameters: [{law, file}] -- a law's parameters written at the end of the
@@ -93,6 +95,10 @@ int runExperiment(const RunOptions& o) {
                 static_cast<double>(r.steps) * ex.sim.Ts, wall,
                 r.diverged ? ", DIVERGED" : "");
     for (const auto& kv : r.metrics) std::printf("  %-24s %.6g\n", kv.first.c_str(), kv.second);
+    if (!r.solver.stepper.empty())
+      std::printf("  continuous time: %s, %llu steps, %llu evaluations, %llu segments, fastest mode %.4g rad/s\n",
+                  r.solver.stepper.c_str(), r.solver.steps, r.solver.rhs_evaluations, r.solver.segments,
+                  r.solver.fastest_mode);
     std::printf("  wrote %s/trace.csv (%zu rows) and %s/summary.json\n", o.out.c_str(), trace.rows(),
                 o.out.c_str());
   }
@@ -105,6 +111,9 @@ const bool kRegistered = registerSubcommand("run", [](CLI::App& app) -> Runner {
   app.add_option("experiment", o->file, "experiment YAML (config/experiments/*.yaml), or a summary.json to replay")->required();
   app.add_option("--out,-o", o->out, "output directory (created if missing)");
   app.add_option("--set,-s", o->sets, "override a key: --set compensator.law=pit_fel (repeatable)");
+  app.add_option("--integrator", o->integrator,
+                 "sampled | continuous: overrides simulation.integrator (continuous: the whole loop as one "
+                 "ODE, sampled on the Ts grid)");
   app.add_option("--decimation,-d", o->decimation, "write every N-th step to trace.csv (default: simulation.decimation)");
   app.add_flag("--theta", o->theta, "also write the active law's parameters to trace.csv");
   app.add_flag("--quiet,-q", o->quiet, "print nothing on success");

@@ -14,6 +14,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "feedback_error_learning/core/studies/plant_features.hpp"
+#include "feedback_error_learning/core/sim/continuous_solver.hpp"
 #include "feedback_error_learning/core/studies/random_search.hpp"
 
 namespace fel {
@@ -89,6 +90,13 @@ struct SearchOptions {
   /// Variable gain: the laws' resync_steps (0 = the law default, 1000; 1 = LDLT solve every
   /// step, the benchmark's baseline).
   int resync_steps = 0;
+  /// simulation.integrator: "sampled" (at Ts, what the ROS graph runs) | "continuous" (the
+  /// thesis's continuous-time loop, sampled on the Ts grid from the solver's dense output; the
+  /// norms are then integrals by the trapezoidal rule). The discretization options above
+  /// (kfb_hold, regressor_hold) do not apply to it.
+  std::string integrator = "sampled";
+  /// continuous: the solver's tolerances (0: the simulation.continuous defaults).
+  double rel_tol = 0.0, abs_tol = 0.0;
   search::SuccessRule rule;
   void validate() const;
   /// The gain type actually used.
@@ -119,6 +127,7 @@ struct SearchRun {
   double diverged_at = -1.0;   ///< [s], < 0 if it did not diverge
   double horizon = 0.0;        ///< [s]
   double wall = 0.0;           ///< [s]
+  SolverStats solver;          ///< the continuous-time solver's work (empty when sampled)
 };
 
 /// Builds and validates every job's experiment first (a bad setting throws ConfigError before
