@@ -87,3 +87,36 @@ TEST(Allocation, TheCounterSeesAnAllocation) {
   EXPECT_EQ(r.size(), 2);
   EXPECT_GE(g_news.load() - before, 1u);
 }
+
+// simulation.integrator: continuous (issue #13): the solver's steps and the samples allocate
+// nothing either. A run allocates a fixed amount when it starts (the loop, the solver, the
+// stepper of each segment); doubling the horizon of an experiment without events or reference
+// jumps must not add a single allocation.
+TEST(Allocation, ContinuousRunsDoNotAllocatePerStepOrSample) {
+  std::string bad;
+  for (const char* f : {"noguchi_3_3_alpha3.yaml", "noguchi_3_4_4_carts.yaml", "noguchi_4_4_1.yaml", "noguchi_4_5_2_carts.yaml",
+                        "noguchi_5_6_1_car.yaml"}) {
+    auto count = [&](double horizon) {
+      YAML::Node y = fel::config::loadYamlFile(src("config/experiments/") + f);
+      y["simulation"].remove("events");
+      y["simulation"].remove("metrics");
+      y["simulation"]["record_history"] = false;
+      y["simulation"]["integrator"] = "continuous";
+      y["simulation"]["horizon"] = horizon;
+      const fel::config::Experiment ex = fel::config::loadExperiment(y, "alloc");
+      Simulation sim = ex.makeSimulation();
+      unsigned long long steps = 0;
+      const unsigned long long before = g_news.load();
+      const fel::SimulationResult r = sim.run();
+      const unsigned long long n = g_news.load() - before;
+      steps = r.solver.steps;
+      return std::make_pair(n, steps);
+    };
+    const auto a = count(2.0), b = count(4.0);
+    std::printf("%-40s continuous: %llu allocations in 2 s (%llu solver steps), %llu in 4 s (%llu steps)\n", f,
+                a.first, a.second, b.first, b.second);
+    EXPECT_GT(b.second, a.second);
+    if (b.first != a.first) bad += std::string(" ") + f;
+  }
+  EXPECT_TRUE(bad.empty()) << "these continuous runs allocate per step:" << bad;
+}

@@ -53,10 +53,15 @@ namespace {
 double fdStep(double v) { return 6e-6 * std::max(std::abs(v), 1e-2); }
 }  // namespace
 
-void ContinuousSolver::jacobian(const OdeSystem& sys, double t, const Vec& x, Mat& J) {
+namespace {
+/// jacobian() with caller-owned buffers (no allocation once they are sized: the stiff
+/// stepper's per-step path).
+void jacobianInto(const OdeSystem& sys, double t, const Vec& x, Mat& J, Vec& xp, Vec& fp, Vec& fm) {
   const int n = sys.n;
   J.resize(n, n);
-  Vec xp = x, fp(n), fm(n);
+  xp = x;
+  fp.resize(n);
+  fm.resize(n);
   for (int j = 0; j < n; ++j) {
     const double h = fdStep(x(j));
     xp(j) = x(j) + h;
@@ -66,6 +71,12 @@ void ContinuousSolver::jacobian(const OdeSystem& sys, double t, const Vec& x, Ma
     xp(j) = x(j);
     J.col(j) = (fp - fm) / (2.0 * h);
   }
+}
+}  // namespace
+
+void ContinuousSolver::jacobian(const OdeSystem& sys, double t, const Vec& x, Mat& J) {
+  Vec xp, fp, fm;
+  jacobianInto(sys, t, x, J, xp, fp, fm);
 }
 
 double ContinuousSolver::fastestMode(const OdeSystem& sys, double t, const Vec& x) {
@@ -107,10 +118,11 @@ struct Jacobi {
   Mat* J;
   Vec* f1;
   Vec* f2;
+  Vec* xp;
   void operator()(const UVec& x, UMat& jac, double t, UVec& dfdt) const {
     const int n = sys->n;
     for (int i = 0; i < n; ++i) (*xe)(i) = x[static_cast<size_t>(i)];
-    ContinuousSolver::jacobian(*sys, t, *xe, *J);
+    jacobianInto(*sys, t, *xe, *J, *xp, *f1, *f2);
     stats->rhs_evaluations += 2ULL * static_cast<unsigned long long>(n);
     ++stats->jacobians;
     for (int i = 0; i < n; ++i)
@@ -145,7 +157,7 @@ struct ContinuousSolver::Impl {
   double dt = 0.0;  ///< the last step size (the next segment starts with it)
   DVec dx0, dx1;
   UVec ux0, ux1;
-  Vec xe, f1, f2;
+  Vec xe, f1, f2, xp;
   Mat J;
 };
 
@@ -261,7 +273,7 @@ ContinuousSolver::Outcome ContinuousSolver::segment(const OdeSystem& sys, Vec& x
     m.f1.resize(sys.n);
     m.f2.resize(sys.n);
     const Counted f{&sys, &stats_};
-    const Jacobi jac{&sys, &stats_, t0, t1, &m.xe, &m.J, &m.f1, &m.f2};
+    const Jacobi jac{&sys, &stats_, t0, t1, &m.xe, &m.J, &m.f1, &m.f2, &m.xp};
     return runSegment(d, m.ux0, m.ux1, x, t0, t1, k0, k1, Ts, m.dt, p_.max_steps_per_sample, stats_,
                       failed_at_, sample, [&f, &jac](RosenDense& s) {
                         s.do_step(std::make_pair(f, jac));

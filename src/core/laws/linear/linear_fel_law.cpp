@@ -319,9 +319,8 @@ void LinearFelLaw::continuousSample(const LawInput& in, const LawFeedback& fb, c
   if (reg_.empty()) {
     last_eps_ = fb.u_fb.norm();
   } else {
-    LawOutput out;
-    if (seriesOutput()) out.fb_reference = thxi_c_;
-    continuousErrorModel(out, fb, x);
+    if (seriesOutput()) out_c_.fb_reference = thxi_c_;  // same size every sample: no allocation
+    continuousErrorModel(out_c_, fb, x);
     last_eps_ = eps_c_.norm();
   }
 }

@@ -224,6 +224,7 @@ class LinearFelLaw : public LearningLaw {
   // Continuous-time scratch: Theta, xi at the state of the last continuousOutput().
   mutable Mat th_c_;
   mutable Vec xi_c_, thxi_c_, v2in_c_, yu_c_, ro_c_, eps_c_;
+  LawOutput out_c_;  // continuousSample()'s output at the sample
   /// State layout of the continuous form: offsets of V2, the regressor, the extras and q.
   int offV2() const { return v1_.numStates(); }
   int offReg() const { return offV2() + v2_.numStates(); }
