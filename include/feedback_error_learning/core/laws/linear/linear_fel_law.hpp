@@ -54,8 +54,9 @@ struct LinearFelParams {
   Hold regressor_hold = Hold::kFoh;
   /// pit_fel_improved: G = I_m ⊗ Ḡ, nu parameters shared by the m channels, as Ch. 4 defines it
   /// (Sec. 4.2, (61)-(62); YAML g_structure: tied), or a full m x m nu block (g_structure: full).
-  /// The two differ only for MIMO plants with nu > 0.
-  bool g_tied = true;
+  /// The two differ only for MIMO plants with nu > 0. Default full: the measured sampled results
+  /// of the MIMO Ch. 4 runs (doc/reproduction/noguchi.md) were taken with it.
+  bool g_tied = false;
 };
 
 /// Result of a true-value computation.
