@@ -25,6 +25,25 @@ std::vector<Channel> Plant::outputChannels() const { return numbered("y", numOut
 std::vector<Channel> Plant::inputChannels() const { return numbered("u", numInputs()); }
 std::vector<Channel> Plant::stateChannels() const { return numbered("x", numStates()); }
 
+void Plant::derivativeAt(double, const Eigen::Ref<const Vec>&, const Vec&, Eigen::Ref<Vec>) const {
+  throw Error("plant '" + type() + "' has no continuous-time form (simulation.integrator: continuous)");
+}
+
+void Plant::outputAt(const Eigen::Ref<const Vec>&, Vec&) const {
+  throw Error("plant '" + type() + "' has no continuous-time form (simulation.integrator: continuous)");
+}
+
+void Plant::outputRateAt(const Eigen::Ref<const Vec>&, Vec& y_dot) const { y_dot.resize(0); }
+
+void Plant::assignState(const Vec&) {
+  throw Error("plant '" + type() + "': its state cannot be set");
+}
+
+void Plant::setStateAt(const Vec& x, double t) {
+  assignState(x);
+  t_ = t;
+}
+
 OdePlant::OdePlant(Vec x0, int substeps) : x_(x0), x0_(std::move(x0)), substeps_(substeps) {
   require(substeps >= 1, "substeps must be >= 1");
 }
