@@ -10,6 +10,7 @@
   <arg name="ns" default="fel" doc="namespace of the experiment (two experiments side by side need two)"/>
   <arg name="mode" default="" doc="lockstep | realtime; empty: simulation.mode of the YAML (default lockstep)"/>
   <arg name="nodelets" default="false" doc="run the five blocks as nodelets in one manager"/>
+  <arg name="manager_threads" default="0" doc="nodelets: worker threads of the manager (1: single-threaded, every callback in order on one thread); 0: the nodelet default (one per CPU)"/>
   <arg name="record" default="false" doc="record a bag from the start"/>
   <arg name="bag_name" default="$(arg exp).bag" doc="bag file name (in out)"/>
   <arg name="out" default="" doc="output directory; empty: ~/.ros/fel/EXP"/>
@@ -48,7 +49,9 @@
     </group>
 
     <group if="$(arg nodelets)">
-      <node name="manager" pkg="nodelet" type="nodelet" args="manager" output="$(arg output)" required="true"/>
+      <node name="manager" pkg="nodelet" type="nodelet" args="manager" output="$(arg output)" required="true">
+        <param name="num_worker_threads" value="$(arg manager_threads)" if="$(eval int(arg('manager_threads')) > 0)"/>
+      </node>
       <node name="plant" pkg="nodelet" type="nodelet" args="load feedback_error_learning/PlantNodelet manager" output="$(arg output)"/>
       <node name="reference" pkg="nodelet" type="nodelet" args="load feedback_error_learning/ReferenceNodelet manager" output="$(arg output)"/>
       <node name="feedback_controller" pkg="nodelet" type="nodelet" args="load feedback_error_learning/FeedbackControllerNodelet manager" output="$(arg output)"/>

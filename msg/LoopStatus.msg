@@ -15,3 +15,8 @@ uint64 late_inputs
 uint64 stale_inputs        # late commands that arrived after their deadline (discarded)
 float64 max_input_delay    # largest wall delay from publishing y_k to receiving u_k [s]
 float64 mean_input_delay   # mean of that delay [s]
+float64 p50_input_delay    # median of that delay [s] (histogram bin's upper edge, <= 12 % above)
+float64 p99_input_delay    # 99th percentile of that delay [s]
+float64 p50_wakeup_latency # the plant's loop thread: median lateness of its wake-up after t_k + Ts [s]
+float64 p99_wakeup_latency # 99th percentile of that lateness [s]
+float64 max_wakeup_latency # largest lateness of a wake-up [s]

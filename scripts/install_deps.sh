@@ -14,6 +14,7 @@ PKGS=(
   python3-rosmsg rosbash python3-catkin-pkg
   python3-rospy python3-roslib python3-rosunit python3-diagnostic-msgs python3-rosgraph-msgs python3-std-srvs python3-std-msgs
   python3-numpy python3-scipy python3-matplotlib python3-yaml
+  libbenchmark-dev rt-tests
 )
 
 missing=()

@@ -84,6 +84,7 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
   });
   publishStatus();
   announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
+  applyRealtimeOptions(opt_, "compensator", pnh_.getNamespace());  // this thread spins the callbacks
   timer_ = nh_.createWallTimer(ros::WallDuration(0.05), &CompensatorNode::onTimer, this);
   ROS_INFO("%s: laws %s, active %s", pnh_.getNamespace().c_str(), join(comp_.lawIds()).c_str(),
            comp_.activeId().c_str());

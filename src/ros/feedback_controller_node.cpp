@@ -46,6 +46,7 @@ FeedbackControllerNode::FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHand
     st.add("FB-only steps (realtime)", fallback_steps_);
   });
   announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
+  applyRealtimeOptions(opt_, "feedback_controller", pnh_.getNamespace());  // this thread spins the callbacks
   timer_ = nh_.createWallTimer(ros::WallDuration(0.05), &FeedbackControllerNode::onTimer, this);
 }
 

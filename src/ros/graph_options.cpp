@@ -2,6 +2,7 @@
 #include "feedback_error_learning/ros/graph_options.hpp"
 
 #include <algorithm>
+#include <thread>
 
 namespace fel {
 namespace graph {
@@ -26,7 +27,7 @@ GraphOptions GraphOptions::parse(const config::ConfigNode& sim, const ros::NodeH
   }
   const config::ConfigNode rt = sim.optional("realtime");
   if (rt.defined()) {
-    rt.allowKeys({"compensator_timeout", "reference_window"});
+    rt.allowKeys({"compensator_timeout", "reference_window", "priority", "lock_memory", "cpu_affinity"});
     o.compensator_timeout = rt.get("compensator_timeout", o.compensator_timeout);
     if (o.compensator_timeout < 1) rt["compensator_timeout"].fail("must be >= 1 [steps]");
     if (o.mode == "realtime") {
@@ -34,10 +35,44 @@ GraphOptions GraphOptions::parse(const config::ConfigNode& sim, const ros::NodeH
       if (o.reference_window < 1 || o.reference_window > 10000)
         rt["reference_window"].fail("must be in [1, 10000] steps");
     }
+    o.realtime.priority = rt.get("priority", o.realtime.priority);
+    if (o.realtime.priority < 0 || o.realtime.priority > 99)
+      rt["priority"].fail("must be in [0, 99] (0: SCHED_OTHER, 1..99: SCHED_FIFO)");
+    o.realtime.lock_memory = rt.get("lock_memory", o.realtime.lock_memory);
+    const config::ConfigNode aff = rt.optional("cpu_affinity");
+    if (aff.defined()) {
+      if (!aff.isMap()) aff.fail("must map node names to lists of CPUs, e.g. {plant: [1]}");
+      aff.allowKeys({"plant", "reference", "feedback_controller", "compensator", "recorder"});
+      const int cpus = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+      for (const auto& node : aff.keys()) {
+        const config::ConfigNode list = aff[node];
+        if (!list.isSequence() || list.size() == 0) list.fail("must be a non-empty list of CPU numbers");
+        std::vector<int> v;
+        for (size_t i = 0; i < list.size(); ++i) {
+          const int c = list.at(i).asInt();
+          if (c < 0 || c >= cpus)
+            list.at(i).fail("CPU " + std::to_string(c) + " does not exist (this machine has " + std::to_string(cpus) + ")");
+          v.push_back(c);
+        }
+        o.realtime.cpu_affinity[node] = v;
+      }
+    }
   }
   if (!nh.getParam("graph/nodes", o.nodes))
     o.nodes = {"plant", "reference", "feedback_controller", "compensator", "recorder"};
   return o;
+}
+
+std::string applyRealtimeOptions(const GraphOptions& o, const std::string& role, const std::string& who) {
+  if (o.lockstep() || !o.realtime.any()) return "";
+  RealtimeSetup s = o.realtime;
+  if (role == "recorder") s.priority = 0;
+  const std::string problem = applyRealtime(s, role, true);
+  if (!problem.empty())
+    ROS_WARN("%s: simulation.realtime: %s; running with %s", who.c_str(), problem.c_str(), describeRealtime().c_str());
+  else
+    ROS_INFO("%s: realtime loop thread: %s", who.c_str(), describeRealtime().c_str());
+  return problem;
 }
 
 }  // namespace graph

@@ -51,6 +51,8 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
   t_begin_ = ros::WallTime::now();
   publishStatus();
   announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
+  rt_problem_ = applyRealtimeOptions(opt_, "plant", pnh_.getNamespace());  // this thread spins the callbacks
+  if (!opt_.lockstep()) published_.assign(kPublishedRing, {~0ULL, ros::WallTime()});
   timer_ = nh_.createWallTimer(ros::WallDuration(0.05), &PlantNode::onTimer, this);
   ROS_INFO("%s: %s plant, %llu steps of %g s (%s); waiting for the graph", pnh_.getNamespace().c_str(),
            plant_->type().c_str(), n_, sim_.Ts, opt_.mode.c_str());
@@ -86,10 +88,7 @@ void PlantNode::beginStep() {
   o->y_dot = toStd(plant_->outputRate());
   o->x = toStd(plant_->state());
   t_step_ = ros::WallTime::now();
-  if (!opt_.lockstep()) {
-    published_[k_] = t_step_;
-    if (published_.size() > 5000) published_.erase(published_.begin());
-  }
+  if (!opt_.lockstep()) published_[k_ % kPublishedRing] = {k_, t_step_};
   out_pub_.publish(o);
 }
 
@@ -122,11 +121,9 @@ void PlantNode::onCommand(const msg::FeedbackCommand::ConstPtr& m) {
   std::lock_guard<std::mutex> lock(m_);
   if (!started_ || finished_) return;
   if (!opt_.lockstep()) {  // realtime: keep the latest; the wall-clock thread decides
-    auto it = published_.find(m->step);  // delay from y_k out to u_k in, on time or not
-    if (it != published_.end()) {
-      const double d = (ros::WallTime::now() - it->second).toSec();
-      delay_sum_ += d;
-      delay_max_ = std::max(delay_max_, d);
+    const auto& sent = published_[m->step % kPublishedRing];  // delay from y_k out to u_k in, on time or not
+    if (sent.first == m->step && !sent.second.isZero()) {
+      delay_.record((ros::WallTime::now() - sent.second).toSec());
       ++received_;
     }
     if (m->step == k_) latest_ = m;
@@ -147,17 +144,21 @@ void PlantNode::realtimeLoop() {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   const auto period = std::chrono::duration<double>(sim_.Ts);
+  Vec y_held(plant_->numOutputs());
   for (unsigned long long i = 1; !stop_; ++i) {
-    std::this_thread::sleep_until(t0 + std::chrono::duration_cast<clock::duration>(period * static_cast<double>(i)));
+    const auto deadline = t0 + std::chrono::duration_cast<clock::duration>(period * static_cast<double>(i));
+    std::this_thread::sleep_until(deadline);
+    const double woke = std::chrono::duration<double>(clock::now() - deadline).count();
     std::lock_guard<std::mutex> lock(m_);
+    wake_.record(woke);
     if (finished_ || stop_ || !ros::ok()) return;
     if (latest_ && latest_->step == k_) {
       u_held_ = toVec(latest_->u);
       if (!endStep(toVec(latest_->e), u_held_, toVec(latest_->y))) return;
     } else {
       ++late_;  // hold the previous input over this period
-      const Vec y = plant_->output();
-      if (!endStep(Vec(), u_held_, y)) return;
+      plant_->outputInto(y_held);
+      if (!endStep(Vec(), u_held_, y_held)) return;
     }
   }
 }
@@ -203,8 +204,13 @@ void PlantNode::publishStatus() {
   s->wall_seconds = started_ ? (ros::WallTime::now() - t_begin_).toSec() : 0.0;
   s->late_inputs = late_;
   s->stale_inputs = stale_;
-  s->max_input_delay = delay_max_;
-  s->mean_input_delay = received_ ? delay_sum_ / static_cast<double>(received_) : 0.0;
+  s->max_input_delay = delay_.max();
+  s->mean_input_delay = delay_.mean();
+  s->p50_input_delay = delay_.quantile(0.5);
+  s->p99_input_delay = delay_.quantile(0.99);
+  s->p50_wakeup_latency = wake_.quantile(0.5);
+  s->p99_wakeup_latency = wake_.quantile(0.99);
+  s->max_wakeup_latency = wake_.max();
   status_pub_.publish(s);
 }
 
@@ -259,7 +265,11 @@ void PlantNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
   st.add("num_steps", n_);
   st.add("late_inputs", late_);
   st.add("stale_inputs", stale_);
-  st.add("max_input_delay [s]", delay_max_);
+  st.add("max_input_delay [s]", delay_.max());
+  st.add("p99_input_delay [s]", delay_.quantile(0.99));
+  st.add("p99_wakeup_latency [s]", wake_.quantile(0.99));
+  st.add("max_wakeup_latency [s]", wake_.max());
+  if (!opt_.lockstep()) st.add("realtime setup", rt_problem_.empty() ? describeRealtime() : rt_problem_);
 }
 
 }  // namespace graph

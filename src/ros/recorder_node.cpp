@@ -39,7 +39,9 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
   const config::ConfigNode r(root_, "");
   const config::ConfigNode simn = r["simulation"];
   sim_ = config::makeSimulationParams(simn);
-  lockstep_ = GraphOptions::parse(simn, nh_).lockstep();
+  const GraphOptions graph_opt = GraphOptions::parse(simn, nh_);
+  lockstep_ = graph_opt.lockstep();
+  applyRealtimeOptions(graph_opt, "recorder", pnh_.getNamespace());  // affinity and lock_memory only
   decimation_ = config::parseDecimation(simn);
   const auto plant = config::makePlant(r["plant"]);
   m_ = plant->numOutputs();
@@ -321,6 +323,15 @@ void RecorderNode::finalize() {
       j["skipped_rows"] = skipped_rows_;
       j["late_inputs"] = loop_->late_inputs;
       j["stale_inputs"] = loop_->stale_inputs;
+      if (!lockstep_) {  // the realtime loop's timing (LoopStatus), in seconds
+        nlohmann::json t;
+        t["late_share"] = loop_->steps ? static_cast<double>(loop_->late_inputs) / static_cast<double>(loop_->steps) : 0.0;
+        t["input_delay"] = {{"mean", loop_->mean_input_delay}, {"p50", loop_->p50_input_delay},
+                            {"p99", loop_->p99_input_delay}, {"max", loop_->max_input_delay}};
+        t["wakeup_latency"] = {{"p50", loop_->p50_wakeup_latency}, {"p99", loop_->p99_wakeup_latency},
+                               {"max", loop_->max_wakeup_latency}};
+        j["realtime"] = t;
+      }
       if (!bag.empty()) j["bag"] = bag;
       config::writeFileAtomic(summary, j.dump(2) + "\n");
     } catch (const std::exception& e) {

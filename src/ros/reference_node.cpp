@@ -38,6 +38,7 @@ ReferenceNode::ReferenceNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh),
     st.add("window [steps]", opt_.reference_window);
   });
   announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
+  applyRealtimeOptions(opt_, "reference", pnh_.getNamespace());  // this thread spins the callbacks
   timer_ = nh_.createWallTimer(ros::WallDuration(0.05), &ReferenceNode::onTimer, this);
 }
 

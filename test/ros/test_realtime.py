@@ -10,9 +10,11 @@ import os
 import subprocess
 import sys
 import unittest
+import xmlrpc.client
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import fel_rostest as ft  # noqa: E402
+import rosnode  # noqa: E402
 import rospy  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from feedback_error_learning.msg import FeedbackCommand, LoopStatus  # noqa: E402
@@ -30,6 +32,7 @@ class Realtime(unittest.TestCase):
         # a loaded machine a single command may fall back for a moment; that is not the event).
         m = fb.wait(lambda ms: ms[-1].step >= 1500 and not ms[-1].fb_only_fallback, TIMEOUT,
                     "1500 realtime steps with the compensator in the loop")
+        self.check_realtime_options(ns)
         self.assertFalse(m.fb_only_fallback)
         subprocess.run(["rosnode", "kill", ns + "/compensator"], check=True, timeout=60, capture_output=True)
         m = fb.wait(lambda ms: ms[-1].fb_only_fallback, TIMEOUT, "the FB-only fallback after the compensator died")
@@ -47,6 +50,17 @@ class Realtime(unittest.TestCase):
         self.assertLessEqual(st.late_inputs, st.steps)
         self.assertGreaterEqual(st.max_input_delay, st.mean_input_delay)
         self.assertEqual(s["mode"], "realtime")
+        t = s["realtime"]
+        print("timing: input delay p50 %.3f ms p99 %.3f ms max %.3f ms; wake-up p50 %.3f ms p99 %.3f ms max %.3f ms"
+              % tuple(1e3 * x for x in (t["input_delay"]["p50"], t["input_delay"]["p99"], t["input_delay"]["max"],
+                                        t["wakeup_latency"]["p50"], t["wakeup_latency"]["p99"],
+                                        t["wakeup_latency"]["max"])), flush=True)
+        self.assertAlmostEqual(t["late_share"], st.late_inputs / st.steps, places=12)
+        for k in ("input_delay", "wakeup_latency"):
+            self.assertLessEqual(t[k]["p50"], t[k]["p99"])
+            self.assertLessEqual(t[k]["p99"], t[k]["max"])
+        self.assertGreater(t["wakeup_latency"]["p50"], 0.0)  # sleep_until never wakes before its deadline
+        self.assertEqual(t["input_delay"]["max"], st.max_input_delay)
         self.assertEqual(s["late_inputs"], st.late_inputs)
         # Wall time of a realtime run cannot be shorter than its simulated time.
         self.assertGreaterEqual(st.wall_seconds, 0.95 * st.num_steps * 1e-3)
@@ -61,6 +75,34 @@ class Realtime(unittest.TestCase):
             return any("FB only" in x.message for a in ms for x in a.status)
 
         diag.wait(fallback_said, TIMEOUT, "the FB-only warning on /diagnostics")
+
+    def check_realtime_options(self, ns):
+        """simulation.realtime {priority: 50, lock_memory: true, cpu_affinity: {plant: [0]}} took
+        effect: every thread of the loop's processes runs SCHED_FIFO 50 (the recorder keeps
+        SCHED_OTHER), their memory is locked, the plant's threads run on CPU 0 only."""
+        def pid_of(node):  # through the node's own XML-RPC API (getPid)
+            uri = rosnode.get_api_uri(rospy.get_master(), ns + "/" + node, skip_cache=True)
+            self.assertTrue(uri, "no API of %s/%s" % (ns, node))
+            return xmlrpc.client.ServerProxy(uri).getPid("/test_realtime")[2]
+
+        def threads(pid):
+            return [int(t) for t in os.listdir("/proc/%d/task" % pid)]
+
+        def locked_kb(pid):
+            with open("/proc/%d/status" % pid) as f:
+                return int(next(line for line in f if line.startswith("VmLck:")).split()[1])
+
+        for node in ("plant", "reference", "feedback_controller", "compensator"):
+            pid = pid_of(node)
+            pol = [(os.sched_getscheduler(t), os.sched_getparam(t).sched_priority) for t in threads(pid)]
+            print("%s: %d threads, %d SCHED_FIFO 50, VmLck %d kB" % (
+                node, len(pol), sum(1 for p in pol if p == (os.SCHED_FIFO, 50)), locked_kb(pid)), flush=True)
+            self.assertTrue(all(p == (os.SCHED_FIFO, 50) for p in pol), "%s: %s" % (node, pol))
+            self.assertGreater(locked_kb(pid), 0, node)
+        plant = pid_of("plant")
+        self.assertTrue(all(os.sched_getaffinity(t) == {0} for t in threads(plant)))
+        rec = pid_of("recorder")
+        self.assertTrue(all(os.sched_getscheduler(t) == os.SCHED_OTHER for t in threads(rec)))
 
 
 if __name__ == "__main__":

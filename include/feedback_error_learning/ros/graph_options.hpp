@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "feedback_error_learning/config/config_node.hpp"
+#include "feedback_error_learning/ros/realtime_setup.hpp"
 
 namespace fel {
 namespace graph {
@@ -22,12 +23,20 @@ struct GraphOptions {
   double startup_timeout = 120.0;  ///< [s wall] waiting for the graph's connections before failing
   double stall_warning = 5.0;      ///< [s wall] lockstep: a step waiting longer is reported (WARN)
   int compensator_timeout = 20;    ///< [steps] realtime: no fresh u_ff for this long -> FB only
+  RealtimeSetup realtime;          ///< realtime: priority, lock_memory, cpu_affinity (applied in realtime mode only)
   std::vector<std::string> nodes;  ///< graph/nodes: the nodes taking part (for the start-up gate)
   /// @throws config::ConfigError naming simulation.lockstep.<key> / simulation.realtime.<key>.
   static GraphOptions parse(const config::ConfigNode& simulation, const ros::NodeHandle& nh);
   bool lockstep() const { return mode == "lockstep"; }
   bool has(const std::string& node) const;
 };
+
+/// In realtime mode, applies simulation.realtime.{priority, lock_memory, cpu_affinity} for node
+/// `role` to the calling thread (the one that will spin the node's callbacks; threads created
+/// later inherit it) and logs what it runs with. The recorder gets affinity and lock_memory but
+/// never a realtime priority (it is slow work off the loop). Nothing in lockstep mode. A refusal
+/// of the OS (not root) is a warning, not an error. Returns the warning text (empty if none).
+std::string applyRealtimeOptions(const GraphOptions& o, const std::string& role, const std::string& who);
 
 }  // namespace graph
 }  // namespace fel

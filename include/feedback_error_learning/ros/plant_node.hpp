@@ -24,11 +24,15 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "feedback_error_learning/FeedbackCommand.h"
 #include "feedback_error_learning/SetParameter.h"
 #include "feedback_error_learning/core/sim/engine.hpp"
+#include "feedback_error_learning/core/sim/latency_stats.hpp"
 #include "feedback_error_learning/ros/graph_options.hpp"
 #include "feedback_error_learning/ros/publish_gate.hpp"
 
@@ -73,12 +77,16 @@ class PlantNode {
   double diverged_at_ = -1.0;
   std::vector<std::pair<std::string, double>> pending_;
   ros::WallTime t_begin_, t_step_;  // start of the run, publication of y_k
-  std::map<unsigned long long, ros::WallTime> published_;  // realtime: when y_k went out (recent steps)
+  // realtime: when y_k went out, for the last kPublishedRing steps (a ring: no allocation per step)
+  static constexpr size_t kPublishedRing = 8192;
+  std::vector<std::pair<unsigned long long, ros::WallTime>> published_;
   // realtime statistics
   feedback_error_learning::FeedbackCommand::ConstPtr latest_;
   Vec u_held_;
   unsigned long long late_ = 0, stale_ = 0, received_ = 0;
-  double delay_sum_ = 0.0, delay_max_ = 0.0;
+  LatencyStats delay_;  // y_k out -> u_k in [s], every command received
+  LatencyStats wake_;   // the loop thread's wake-up after its deadline t0 + i Ts [s]
+  std::string rt_problem_;  // what the OS refused of simulation.realtime (empty: all applied)
   int exit_code_ = 0;
 
   ros::Publisher out_pub_, clock_pub_, status_pub_;
