@@ -22,6 +22,8 @@ PKGS=(
   xvfb x11-apps imagemagick libgl1-mesa-dri
   # studies on Slurm (issue #15): a one-node cluster for scripts/slurm/ and its test
   slurm-wlm munge
+  # benchmarks (issue #12): Google Benchmark for bench_laws, cyclictest for bench/run_all.sh
+  libbenchmark-dev rt-tests
 )
 
 missing=()

@@ -63,6 +63,7 @@ FeedbackControllerNode::FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHand
   srv_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &srv_queue_);
   srv_spinner_->start();
   announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
+  applyRealtimeOptions(opt_, "feedback_controller", pnh_.getNamespace());  // this thread spins the callbacks
   timer_ = nh_.createWallTimer(ros::WallDuration(0.05), &FeedbackControllerNode::onTimer, this);
 }
 

@@ -25,6 +25,9 @@ CASES = [
     ("feedback_controller_node", "feedback_controller", "feedback_controller.type", "no_such_type", True),
     ("compensator_node", "compensator", "compensator.law", "no_such_law", True),
     ("compensator_node", "compensator", "compensator.prefilter", "[1, -4, 4]", True),
+    ("plant_node", "plant", "simulation.realtime.priority", "120", False),
+    ("feedback_controller_node", "feedback_controller", "simulation.realtime.cpu_affinity", "{plant: [64]}", False),
+    ("compensator_node", "compensator", "simulation.realtime.cpu_affinity", "{no_such_node: [0]}", False),
     ("recorder_node", "recorder", "recorder.bag_name", "../escape.bag", False),
     ("recorder_node", "recorder", "recorder.no_such_key", "1", False),
 ]

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "feedback_error_learning/config/config_node.hpp"
+#include "feedback_error_learning/ros/realtime_setup.hpp"
 
 namespace fel {
 namespace graph {
@@ -26,6 +27,7 @@ struct GraphOptions {
   /// subscriber with a bounded queue (rosbag record: 100 messages) keeps up on a loaded machine.
   double max_rate = 0.0;
   int compensator_timeout = 20;    ///< [steps] realtime: no fresh u_ff for this long -> FB only
+  RealtimeSetup realtime;          ///< realtime: priority, lock_memory, cpu_affinity (applied in realtime mode only)
   std::vector<std::string> nodes;  ///< graph/nodes: the nodes taking part (for the start-up gate)
   /// graph/extra_consumers: full names of nodes outside the graph (e.g. a `rosbag record`) that
   /// subscribe to all four loop topics; the start-up gate waits for them as for the recorder.
@@ -36,6 +38,13 @@ struct GraphOptions {
   bool lockstep() const { return mode == "lockstep"; }
   bool has(const std::string& node) const;
 };
+
+/// In realtime mode, applies simulation.realtime.{priority, lock_memory, cpu_affinity} for node
+/// `role` to the calling thread (the one that will spin the node's callbacks; threads created
+/// later inherit it) and logs what it runs with. The recorder gets affinity and lock_memory but
+/// never a realtime priority (it is slow work off the loop). Nothing in lockstep mode. A refusal
+/// of the OS (not root) is a warning, not an error. Returns the warning text (empty if none).
+std::string applyRealtimeOptions(const GraphOptions& o, const std::string& role, const std::string& who);
 
 }  // namespace graph
 }  // namespace fel
