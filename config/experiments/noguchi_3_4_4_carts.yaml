@@ -34,3 +34,7 @@ compensator:
     fb_only: {}
     fel_gradient: {alpha: 100, f: [1, 10, 25]}
     pit_fel: {alpha: 100, f: [1]}
+  # PIT-FEL diverges on this set-up (doc/reproduction/noguchi.md, "3.4.4"): the divergence guard
+  # is off here so that the run shows what the law does. With the default guard it trips at
+  # 46.38 s (|u_ff| > 1e4) and the carts go on under feedback alone.
+  guard: {enabled: false}

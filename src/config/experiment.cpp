@@ -3,6 +3,7 @@
 
 #include <cstdio>
 
+#include "feedback_error_learning/config/guard.hpp"
 #include "feedback_error_learning/config/parsers.hpp"
 #include "feedback_error_learning/core/controllers/parallel_pid.hpp"
 #include "feedback_error_learning/core/controllers/disturbance_observer.hpp"
@@ -155,7 +156,8 @@ Reference makeReference(const ConfigNode& n) {
 }
 
 Compensator makeCompensator(const ConfigNode& n, const LawContext& ctx_in) {
-  n.allowKeys({"prefilter", "law", "learning_enabled", "laws", "parameter_dir", "status_decimation"});
+  n.allowKeys({"prefilter", "law", "learning_enabled", "laws", "guard", "parameter_dir", "status_decimation",
+               "checkpoint"});
   Prefilter::Params pp;
   if (n.has("prefilter")) {
     const ConfigNode pf = n["prefilter"];
@@ -191,6 +193,7 @@ Compensator makeCompensator(const ConfigNode& n, const LawContext& ctx_in) {
     n["law"].fail("law '" + law + "' is not configured under compensator.laws (configured: " + joinNames(comp.lawIds()) + ")");
   comp.activate(law);
   comp.setLearningEnabled(n.get("learning_enabled", true));
+  comp.setGuard(parseGuard(n.optional("guard")));
   return comp;
 }
 

@@ -42,6 +42,10 @@ nlohmann::json summaryJson(const std::string& experiment, const SimulationResult
     so["fastest_mode"] = r.solver.fastest_mode;
     j["solver"] = so;
   }
+  nlohmann::json trips = nlohmann::json::array();
+  for (const auto& t : r.guard_trips)
+    trips.push_back({{"step", t.step}, {"t", t.t}, {"law", t.law}, {"cause", t.cause}});
+  j["guard_trips"] = trips;
   j["config"] = yamlToJson(config);
   return j;
 }

@@ -299,6 +299,9 @@ YAML::Node searchExperimentYaml(const search::RandomPlant& plant, const SearchOp
     }
     c["laws"][o.method] = law;
   }
+  // The search judges the law itself: a divergence counts as one (the guard would turn it into
+  // an FB-only run).
+  c["guard"]["enabled"] = false;
   root["compensator"] = c;
   return root;
 }

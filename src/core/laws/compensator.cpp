@@ -15,7 +15,7 @@ Compensator::Compensator(Prefilter prefilter, int num_inputs)
 Compensator::Compensator(const Compensator& o)
     : prefilter_(o.prefilter_), num_inputs_(o.num_inputs_), max_order_(o.max_order_),
       active_(o.active_), pending_(o.pending_), pending_reset_(o.pending_reset_),
-      learning_enabled_(o.learning_enabled_) {
+      learning_enabled_(o.learning_enabled_), guard_(o.guard_), steps_(o.steps_) {
   for (const auto& kv : o.laws_) laws_[kv.first] = kv.second->clone();
   if (!active_.empty()) active_law_ = laws_.at(active_).get();
 }
@@ -97,11 +97,42 @@ const LearningLaw& Compensator::law(const std::string& id) const {
 void Compensator::setLearningEnabled(bool on) {
   learning_enabled_ = on;
   for (auto& kv : laws_) kv.second->setLearningEnabled(on);
+  if (on && guard_.tripped()) {
+    guard_.clear();
+    guard_.forgetCheckpoints();
+  }
 }
 
 void Compensator::reset() {
   prefilter_.reset();
   for (auto& kv : laws_) kv.second->reset();
+  guard_.clear();
+  guard_.forgetCheckpoints();
+}
+
+void Compensator::resetLaw(const std::string& id) {
+  law(id).reset();
+  if (id == active_) {
+    guard_.clear();
+    guard_.forgetCheckpoints();
+  }
+}
+
+void Compensator::setGuard(GuardParams p) { guard_ = LearningGuard(std::move(p)); }
+
+void Compensator::tripGuard(double t, const std::string& cause) {
+  LearningLaw& a = active();
+  guard_.trip(steps_, t, active_, cause);
+  // Freeze (every law: the flag is the compensator's) and roll back to the last good checkpoint.
+  learning_enabled_ = false;
+  for (auto& kv : laws_) kv.second->setLearningEnabled(false);
+  if (const auto* good = guard_.lastGood(active_)) {
+    try {
+      a.setParameters(*good);
+    } catch (const std::exception&) {
+      a.reset();  // cannot happen (the blocks came from this law); the initial parameters then
+    }
+  }
 }
 
 LawInput Compensator::input(double t, const ReferenceSample& ref) const {
@@ -139,13 +170,32 @@ LawOutput Compensator::output(const LawInput& in) {
 
 void Compensator::outputInto(const LawInput& in, LawOutput& out) {
   applyPending();
-  active().outputInto(in, out);
+  LearningLaw& a = active();
+  if (guard_.tripped()) {
+    a.safeOutputInto(in, out);
+    return;
+  }
+  a.outputInto(in, out);
+  if (!guard_.enabled()) return;
+  const std::string cause = guard_.checkFeedforward(active_, out.u_ff);
+  if (cause.empty()) return;
+  tripGuard(in.t, cause);
+  a.safeOutputInto(in, out);
 }
 
 void Compensator::update(const LawInput& in, const LawOutput& out, const LawFeedback& fb,
                          double Ts) {
-  active().update(in, out, fb, Ts);
+  LearningLaw& a = active();
+  if (guard_.enabled() && !guard_.tripped() && !guard_.hasCheckpoint(active_) &&
+      a.parameterMaxAbs() <= guard_.params().boundsFor(active_).theta)
+    guard_.checkpoint(active_, a.parameters());  // the parameters the law starts from
+  a.update(in, out, fb, Ts);
   prefilter_.step(in.r);
+  ++steps_;
+  if (!guard_.enabled() || guard_.tripped()) return;
+  const std::string cause = guard_.checkParameters(active_, a.parameterMaxAbs(), a.epsilonNorm());
+  if (!cause.empty()) tripGuard(in.t, cause);
+  else if (guard_.checkpointDue(steps_)) guard_.checkpoint(active_, a.parameters());
 }
 
 }  // namespace fel

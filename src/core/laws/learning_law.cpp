@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/core/laws/learning_law.hpp"
 
+#include <algorithm>
+#include <limits>
 
 namespace fel {
 
@@ -13,6 +15,22 @@ LawStatus LearningLaw::status() const {
   auto it = p.find("theta");
   if (it != p.end()) s.theta = it->second;
   return s;
+}
+
+void LearningLaw::safeOutputInto(const LawInput& in, LawOutput& o) const {
+  o.fb_reference = in.w;
+  if (in.w_derivs.rows() > 1) o.fb_reference_dot = in.w_derivs.row(1).transpose();
+  else o.fb_reference_dot.resize(0);
+  o.u_ff.setZero(numInputs());
+}
+
+double LearningLaw::parameterMaxAbs() const {
+  double m = 0.0;
+  for (const auto& kv : parameters()) {
+    if (!kv.second.allFinite()) return std::numeric_limits<double>::infinity();
+    if (kv.second.size()) m = std::max(m, kv.second.cwiseAbs().maxCoeff());
+  }
+  return m;
 }
 
 void LearningLaw::setParameters(const std::map<std::string, Mat>& p) {

@@ -105,7 +105,7 @@ void Simulation::applyEvent(const ScheduledEvent& ev) {
     case ScheduledEvent::Kind::kPlantParameter: plant_->setParameter(ev.name, ev.value); break;
     case ScheduledEvent::Kind::kSwitchLaw: compensator_.requestLaw(ev.name, ev.reset); break;
     case ScheduledEvent::Kind::kLearningEnabled: compensator_.setLearningEnabled(ev.value != 0.0); break;
-    case ScheduledEvent::Kind::kResetLaw: compensator_.law(ev.name).reset(); break;
+    case ScheduledEvent::Kind::kResetLaw: compensator_.resetLaw(ev.name); break;
     case ScheduledEvent::Kind::kLawParameter: compensator_.law(ev.law).setGain(ev.name, ev.value); break;
     case ScheduledEvent::Kind::kControllerParameter: controller_->setGain(ev.name, ev.value); break;
   }
@@ -200,6 +200,7 @@ SimulationResult Simulation::result() const {
   }
   r.final_status = compensator_.active().status();
   r.solver = solver_;
+  r.guard_trips = compensator_.guard().trips();
   return r;
 }
 

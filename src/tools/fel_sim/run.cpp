@@ -94,6 +94,9 @@ int runExperiment(const RunOptions& o) {
     std::printf("%s: %llu steps (%.3f s simulated) in %.2f s wall%s\n", ex.name.c_str(), r.steps,
                 static_cast<double>(r.steps) * ex.sim.Ts, wall,
                 r.diverged ? ", DIVERGED" : "");
+    for (const auto& t : r.guard_trips)
+      std::printf("  guard tripped at step %llu (t = %.6g s), law %s: %s\n", t.step, t.t, t.law.c_str(),
+                  t.cause.c_str());
     for (const auto& kv : r.metrics) {
       const auto note = r.metric_notes.find(kv.first);
       if (note != r.metric_notes.end()) std::printf("  %-24s %s\n", kv.first.c_str(), note->second.c_str());

@@ -53,6 +53,9 @@ class SweepStudy : public Study {
  public:
   SweepStudy(const SweepOptions& o, const StudyCli& s) : s_(s) {
     YAML::Node base = config::loadYamlFile(o.file);
+    // A sweep measures the law itself: the divergence guard would turn a diverging grid point
+    // into an FB-only run (--set compensator.guard.enabled=true puts it back).
+    config::applyOverride(base, "compensator.guard.enabled=false");
     for (const auto& s : o.sets) config::applyOverride(base, s);
     const Axis ax = parseAxis(o.x, "--x"), ay = parseAxis(o.y, "--y");
     g_.experiment = o.file;

@@ -7,6 +7,13 @@
 ///
 /// Per-step order: in_k = input(ref_k) (prefilter output/state at k), out_k = output(in_k),
 /// then update(in_k, out_k, fb_k, Ts) steps the active law and the prefilter to k+1.
+///
+/// The divergence guard (learning_guard.hpp) sits here, so that every runner (fel_sim's engine,
+/// the compensator node) applies it identically: output() checks u_ff, update() checks Theta
+/// and the learning error; on a trip learning freezes, the parameters roll back to the last
+/// good checkpoint and output() gives the law's safe output until setLearningEnabled(true),
+/// reset() or resetLaw() of the active law resumes. Within its bounds the guard changes no
+/// number.
 #pragma once
 
 #include <map>
@@ -14,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "feedback_error_learning/core/laws/learning_guard.hpp"
 #include "feedback_error_learning/core/laws/learning_law.hpp"
 #include "feedback_error_learning/core/laws/prefilter.hpp"
 #include "feedback_error_learning/core/references/reference.hpp"
@@ -46,10 +54,21 @@ class Compensator {
   LearningLaw& law(const std::string& id);
   const LearningLaw& law(const std::string& id) const;
 
+  /// on = true also resumes after a guard trip.
   void setLearningEnabled(bool on);
   bool learningEnabled() const { return learning_enabled_; }
-  /// Resets the prefilter, every law's filters and parameters.
+  /// Resets the prefilter, every law's filters and parameters (and clears a guard trip).
   void reset();
+  /// Resets one law's parameters (the reset service / reset_law event); clears a guard trip
+  /// when it is the active law. @throws Error if unknown.
+  void resetLaw(const std::string& id);
+
+  /// The divergence guard (on by default with GuardParams' bounds).
+  void setGuard(GuardParams p);
+  const LearningGuard& guard() const { return guard_; }
+  bool guardTripped() const { return guard_.tripped(); }
+  /// Updates so far (= the step k of the next update in a run).
+  unsigned long long steps() const { return steps_; }
 
   int numChannels() const { return prefilter_.size(); }
   int numInputs() const { return num_inputs_; }
@@ -79,6 +98,9 @@ class Compensator {
   std::string pending_;
   bool pending_reset_ = false;
   bool learning_enabled_ = true;
+  LearningGuard guard_;
+  unsigned long long steps_ = 0;
+  void tripGuard(double t, const std::string& cause);
 };
 
 }  // namespace fel

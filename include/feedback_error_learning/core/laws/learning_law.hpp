@@ -76,6 +76,15 @@ class LearningLaw {
   }
   virtual void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb,
                       double Ts) = 0;
+  /// The output that leaves the loop to feedback alone (the divergence guard's fallback): by
+  /// default fb_only's with the prefilter (fb_reference = w and its rate, u_ff = 0); the NN laws
+  /// track r. VFEL's default (w) is its FB-only loop. Allocates nothing once `out` is sized.
+  virtual void safeOutputInto(const LawInput& in, LawOutput& out) const;
+  /// max |entry| of the learned parameters, +inf when one is not finite (the guard's Theta
+  /// test, every step: laws override it without allocating; the default reads parameters()).
+  virtual double parameterMaxAbs() const;
+  /// |learning error| of the last update (the guard's epsilon test); 0 where the law has none.
+  virtual double epsilonNorm() const { return 0.0; }
   /// Back to the initial parameters and zero filter states.
   virtual void reset() = 0;
   virtual void start() {}

@@ -88,6 +88,7 @@ struct SimulationResult {
   std::vector<std::pair<std::string, double>> metrics;  ///< NaN: absent (see metric_notes)
   std::map<std::string, std::string> metric_notes;      ///< why a metric is absent (runMetric)
   LawStatus final_status;
+  std::vector<GuardTrip> guard_trips;  ///< the divergence guard's trips (compensator.guard)
 };
 
 class Simulation {

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/core/laws/linear/linear_fel_law.hpp"
+
+#include <limits>
 #include "feedback_error_learning/core/lti/gemv.hpp"
 
 #include <algorithm>
@@ -168,6 +170,11 @@ LawStatus LinearFelLaw::status() const {
   s.gain_type = gainTypeName(gain_.type());
   s.epsilon_norm = last_eps_;
   return s;
+}
+
+double LinearFelLaw::parameterMaxAbs() const {
+  if (!theta_.allFinite()) return std::numeric_limits<double>::infinity();
+  return theta_.size() ? theta_.cwiseAbs().maxCoeff() : 0.0;
 }
 
 std::map<std::string, Mat> LinearFelLaw::parameters() const {

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/core/laws/neural/nn_cascade.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace fel {
 
@@ -87,6 +89,20 @@ void NnCascadeLaw::reset() {
   last_un_ = last_us_ = 0.0;
   have_prev_ = false;
   updates_ = 0;
+}
+
+double NnCascadeLaw::parameterMaxAbs() const {
+  const Mat& W = net2_.W();
+  const Mat& V = net2_.V();
+  if (!W.allFinite() || !V.allFinite()) return std::numeric_limits<double>::infinity();
+  const double m2 = std::max(W.size() ? W.cwiseAbs().maxCoeff() : 0.0, V.size() ? V.cwiseAbs().maxCoeff() : 0.0);
+  return std::max(nn1_.parameterMaxAbs(), m2);
+}
+
+double NnCascadeLaw::epsilonNorm() const {
+  const double ue = ue_.size() ? std::abs(ue_(0)) : 0.0;
+  if (!std::isfinite(ue)) return ue;
+  return std::max(ue, nn1_.epsilonNorm());
 }
 
 LawStatus NnCascadeLaw::status() const {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/core/laws/neural/nn_fel.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -102,8 +103,23 @@ void NnFelLaw::outputInto(const LawInput& in, LawOutput& o) const {
   net_.outputInto(x_, o.u_ff);
 }
 
+void NnFelLaw::safeOutputInto(const LawInput& in, LawOutput& o) const {
+  o.fb_reference = in.r;
+  o.fb_reference_dot = in.r_dot;
+  o.u_ff.setZero(numInputs());
+}
+
+double NnFelLaw::parameterMaxAbs() const {
+  const Mat& W = net_.W();
+  const Mat& V = net_.V();
+  if (!W.allFinite() || !V.allFinite()) return std::numeric_limits<double>::infinity();
+  return std::max(W.size() ? W.cwiseAbs().maxCoeff() : 0.0, V.size() ? V.cwiseAbs().maxCoeff() : 0.0);
+}
+
 void NnFelLaw::update(const LawInput& in, const LawOutput&, const LawFeedback& fb, double) {
   last_updates_ = 0;
+  last_teach_ = fb.u_fb.size() ? fb.u_fb.cwiseAbs().maxCoeff() : 0.0;
+  if (!fb.u_fb.allFinite()) last_teach_ = std::numeric_limits<double>::infinity();
   if (!learning_enabled_ || p_.mode == Mode::kOffline) return;
   int n = 1;
   if (p_.mode == Mode::kIntegrated) {

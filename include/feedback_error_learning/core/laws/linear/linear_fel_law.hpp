@@ -83,6 +83,8 @@ class LinearFelLaw : public LearningLaw {
   /// (when the prefilter provides it), u_ff = Theta_k xi_k.
   void outputInto(const LawInput& in, LawOutput& out) const override;
   LawStatus status() const override;
+  double parameterMaxAbs() const override;
+  double epsilonNorm() const override { return last_eps_; }
   /// "theta" (always); "A", "B" (information matrix, variable / forgetting gain).
   std::map<std::string, Mat> parameters() const override;
   void setParameters(const std::map<std::string, Mat>& p) override;

@@ -42,6 +42,11 @@ class NnCascadeLaw : public LearningLaw {
   /// learned weights are kept.
   void start() override { have_prev_ = false; }
   LawStatus status() const override;
+  void safeOutputInto(const LawInput& in, LawOutput& out) const override { nn1_.safeOutputInto(in, out); }
+  /// max |entry| of both networks' W and V.
+  double parameterMaxAbs() const override;
+  /// |u_e| of NN2's last update (its teaching signal), or NN1's |u_fb| if larger.
+  double epsilonNorm() const override;
   /// Blocks of NN1 as "nn1.W" ... "nn1.input_scale", NN2 as "nn2.W" ..., plus "nn2.error_scale".
   std::map<std::string, Mat> parameters() const override;
   void setParameters(const std::map<std::string, Mat>& p) override;

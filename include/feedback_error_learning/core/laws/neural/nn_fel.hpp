@@ -74,6 +74,12 @@ class NnFelLaw : public LearningLaw {
   /// Back to the initial weights (the seeded initialisation, or the trained weights as loaded).
   void reset() override;
   LawStatus status() const override;
+  /// Tracks r with u_ff = 0 (the PID loop alone).
+  void safeOutputInto(const LawInput& in, LawOutput& out) const override;
+  /// max |entry| of W and V.
+  double parameterMaxAbs() const override;
+  /// |u_fb| of the last update: the teaching signal is the NN laws' learning error.
+  double epsilonNorm() const override { return last_teach_; }
   std::map<std::string, Mat> parameters() const override;
   void setParameters(const std::map<std::string, Mat>& p) override;
   /// nn_online: eta, alpha (momentum); nn_integrated: also epsilon [rad], n_epsilon;
@@ -99,6 +105,7 @@ class NnFelLaw : public LearningLaw {
   Params p_;
   BipolarNetwork net_, initial_;
   int last_updates_ = 0;
+  double last_teach_ = 0.0;
   mutable Vec x_;  // network input (per-step buffer)
 };
 
