@@ -160,7 +160,9 @@ class Switching(Services):
         if saved.success:
             with open(saved.path) as f:
                 j = json.load(f)
-            self.assertEqual((j["format"], j["version"], j["law"]), ("feedback_error_learning/parameters", 1, first))
+            # version 2 (issue #11): the content carries an FNV-1a checksum
+            self.assertEqual((j["format"], j["version"], j["law"]), ("feedback_error_learning/parameters", 2, first))
+            self.assertTrue(j["checksum"].startswith("fnv1a64:"), j)
             print("saved: %s (%s)" % (saved.path, saved.message), flush=True)
         # freeze / resume learning and reset the active law, each at its announced step
         for req, ev in ((lambda: self.set_enabled(False), "learning_enabled: false"),

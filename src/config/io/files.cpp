@@ -1,7 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/config/io/files.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -18,18 +25,41 @@ void makeDirs(const std::string& dir) {
 }
 
 void writeFileAtomic(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp";
   const std::string parent = std::filesystem::path(path).parent_path().string();
   if (!parent.empty()) makeDirs(parent);
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error(path + ": cannot open for writing");
-    f << content;
-    f.flush();
-    if (!f) throw std::runtime_error(path + ": write failed");
+  // A fresh temporary file, created exclusively and never through a symlink (a planted
+  // <path>.tmp.* link or a stale file is not written through: the next name is taken).
+  static std::atomic<unsigned> counter{0};
+  std::string tmp;
+  int fd = -1;
+  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+    tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd < 0 && errno != EEXIST && errno != ELOOP)
+      throw std::runtime_error(path + ": cannot create the temporary file " + tmp + ": " + std::strerror(errno));
+  }
+  if (fd < 0) throw std::runtime_error(path + ": cannot create a temporary file next to it");
+  const char* p = content.data();
+  size_t left = content.size();
+  bool ok = true;
+  while (ok && left > 0) {
+    const ssize_t w = ::write(fd, p, left);
+    if (w < 0 && errno == EINTR) continue;
+    ok = w > 0;
+    if (ok) {
+      p += w;
+      left -= static_cast<size_t>(w);
+    }
+  }
+  const int err = ok ? 0 : errno;
+  ok = ok && ::fsync(fd) == 0;
+  ok = (::close(fd) == 0) && ok;
+  if (!ok) {
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(path + ": write failed" + (err ? std::string(": ") + std::strerror(err) : std::string()));
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
+    ::unlink(tmp.c_str());
     throw std::runtime_error(path + ": cannot rename the temporary file into place");
   }
 }

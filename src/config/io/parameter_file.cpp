@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/config/io/parameter_file.hpp"
 
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
@@ -10,14 +12,33 @@
 namespace fel {
 namespace config {
 
+namespace {
+constexpr long kMaxDimension = 1L << 20;
+}  // namespace
+
+std::string parameterChecksum(const nlohmann::json& j) {
+  nlohmann::json c = j;
+  if (c.is_object()) c.erase("checksum");
+  const std::string s = c.dump();  // compact, keys sorted: the same text for the same content
+  unsigned long long h = 1469598103934665603ULL;  // FNV-1a, 64 bit
+  for (unsigned char ch : s) {
+    h ^= ch;
+    h *= 1099511628211ULL;
+  }
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", h);
+  return buf;
+}
+
 nlohmann::json parametersToJson(const std::string& law, const std::map<std::string, Mat>& blocks) {
   nlohmann::json j;
   j["format"] = "feedback_error_learning/parameters";
-  j["version"] = 1;
+  j["version"] = 2;
   j["law"] = law;
   nlohmann::json b = nlohmann::json::object();
   for (const auto& kv : blocks) b[kv.first] = matrixJson(kv.second);
   j["blocks"] = b;
+  j["checksum"] = parameterChecksum(j);
   return j;
 }
 
@@ -28,8 +49,17 @@ std::map<std::string, Mat> parametersFromJson(const nlohmann::json& j, std::stri
   if (!j.is_object()) throw bad("(root)", "expected an object");
   if (j.value("format", "") != "feedback_error_learning/parameters")
     throw bad("format", "expected \"feedback_error_learning/parameters\"");
-  if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<int>() != 1)
-    throw bad("version", "unsupported version (this build reads version 1)");
+  if (!j.contains("version") || !j["version"].is_number_integer() ||
+      (j["version"].get<int>() != 1 && j["version"].get<int>() != 2))
+    throw bad("version", "unsupported version (this build reads versions 1 and 2)");
+  if (j["version"].get<int>() == 2) {  // version 2 carries a checksum of its content
+    if (!j.contains("checksum") || !j["checksum"].is_string())
+      throw bad("checksum", "missing (version 2 files carry one; a hand-made file may say version 1)");
+    const std::string want = j["checksum"].get<std::string>(), got = parameterChecksum(j);
+    if (want != got)
+      throw bad("checksum", "the file says " + want + ", its content gives " + got +
+                                ": the file is corrupted or was edited (an edited file may drop checksum and say version 1)");
+  }
   if (law) *law = j.value("law", "");
   if (!j.contains("blocks") || !j["blocks"].is_object()) throw bad("blocks", "expected an object");
   std::map<std::string, Mat> out;
@@ -38,9 +68,11 @@ std::map<std::string, Mat> parametersFromJson(const nlohmann::json& j, std::stri
     const auto& b = it.value();
     if (!b.is_object() || !b.contains("rows") || !b.contains("cols") || !b.contains("data"))
       throw bad(f, "expected {rows, cols, data}");
+    if (!b["rows"].is_number_integer() || !b["cols"].is_number_integer()) throw bad(f, "rows and cols must be integers");
     const long rows = b["rows"].get<long>(), cols = b["cols"].get<long>();
     const auto& d = b["data"];
-    if (rows < 0 || cols < 0 || !d.is_array() || static_cast<long>(d.size()) != rows * cols)
+    if (rows < 0 || cols < 0 || rows > kMaxDimension || cols > kMaxDimension || !d.is_array() ||
+        static_cast<long>(d.size()) != rows * cols)
       throw bad(f, "data must have rows*cols numbers");
     Mat m(rows, cols);
     for (long i = 0; i < rows; ++i)
@@ -59,6 +91,11 @@ void saveParameters(const std::string& path, const std::string& law, const std::
 }
 
 std::map<std::string, Mat> loadParameters(const std::string& path, std::string* law) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxParameterFileBytes)
+    throw std::runtime_error(path + ": " + std::to_string(size) + " bytes, larger than the " +
+                             std::to_string(kMaxParameterFileBytes >> 20) + " MiB a parameter file may have; refused");
   std::ifstream f(path);
   if (!f) throw std::runtime_error(path + ": cannot open");
   nlohmann::json j;
@@ -69,7 +106,7 @@ std::map<std::string, Mat> loadParameters(const std::string& path, std::string* 
   }
   try {
     return parametersFromJson(j, law);
-  } catch (const std::runtime_error& e) {
+  } catch (const std::exception& e) {
     throw std::runtime_error(path + ": " + e.what());
   }
 }

@@ -9,8 +9,10 @@
 namespace fel {
 namespace config {
 
-/// Writes `content` to `path` atomically (a temporary file in the same directory, then a
-/// rename), creating missing parent directories. @throws std::runtime_error naming the path.
+/// Writes `content` to `path` atomically (a temporary file in the same directory, created with
+/// O_EXCL | O_NOFOLLOW so that nothing is written through a planted link, fsync'ed, then
+/// renamed over `path`), creating missing parent directories. @throws std::runtime_error naming
+/// the path.
 void writeFileAtomic(const std::string& path, const std::string& content);
 
 /// mkdir -p. @throws std::runtime_error naming the directory.

@@ -13,14 +13,21 @@
 namespace fel {
 namespace config {
 
-/// Versioned parameter file: {"format": "feedback_error_learning/parameters", "version": 1,
-/// "law": id, "blocks": {name: {"rows", "cols", "data" (row-major)}}}.
+/// Versioned parameter file: {"format": "feedback_error_learning/parameters", "version": 2,
+/// "law": id, "blocks": {name: {"rows", "cols", "data" (row-major)}}, "checksum":
+/// "fnv1a64:<16 hex>"} -- the checksum is FNV-1a over the compact JSON of everything else.
+/// Version 1 files (the same without checksum) are still read.
+constexpr unsigned long long kMaxParameterFileBytes = 256ULL << 20;  ///< larger files are refused
+/// The checksum of a parameter file's JSON (its "checksum" member left out).
+std::string parameterChecksum(const nlohmann::json& j);
 nlohmann::json parametersToJson(const std::string& law, const std::map<std::string, Mat>& blocks);
 /// @throws std::runtime_error naming the field on a bad file (wrong format, version or sizes).
 std::map<std::string, Mat> parametersFromJson(const nlohmann::json& j, std::string* law = nullptr);
 /// Written atomically. @throws std::runtime_error naming the path.
 void saveParameters(const std::string& path, const std::string& law, const std::map<std::string, Mat>& blocks);
-/// @throws std::runtime_error naming the path and the field.
+/// @throws std::runtime_error naming the path and what is wrong (cannot open, larger than
+/// kMaxParameterFileBytes, not JSON / truncated, wrong format or version, checksum mismatch,
+/// bad block sizes).
 std::map<std::string, Mat> loadParameters(const std::string& path, std::string* law = nullptr);
 
 }  // namespace config
