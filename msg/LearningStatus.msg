@@ -14,3 +14,9 @@ float64 epsilon_norm         # |learning error| at the last update (law-specific
 float64 theta_norm           # Frobenius norm of theta (the |Theta| of the theses' figures)
 string[] gain_names          # the active law's run-time gains (alpha, sigma, lambda, eta, ...)
 float64[] gains              # their values in force at this step (live tuning: dynamic_reconfigure)
+# Divergence guard (compensator.guard, doc/failure_behaviour.md)
+bool guard_tripped           # true: learning frozen, parameters rolled back, u_ff at the law's safe value
+string guard_cause           # why it tripped (empty while not tripped)
+uint64 guard_trips           # trips so far
+uint64 guard_trip_step       # step of the last trip
+string guard_trip_law        # law active at the last trip

@@ -42,6 +42,7 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
   parameter_dir_ = config::expandHome(c.get("parameter_dir", (config::rosHome() + "/fel_parameters").c_str()));
   status_decimation_ = c.get("status_decimation", status_decimation_);
   if (status_decimation_ < 1) c["status_decimation"].fail("must be >= 1 [steps]");
+  parseCheckpoint(c.optional("checkpoint"));
   std::stable_sort(sim_.events.begin(), sim_.events.end(),
                    [](const ScheduledEvent& a, const ScheduledEvent& b) { return a.t < b.t; });
   n_ = sim_.numSteps();
@@ -52,6 +53,7 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
   status_pub_ = pnh_.advertise<msg::LearningStatus>("status", 1, true);
   events_pub_ = pnh_.advertise<msg::LiveEvent>("events", 100, true);
   const auto hints = ros::TransportHints().tcpNoDelay();
+  input_.init(nh_, pnh_, "compensator");
   ref_sub_ = nh_.subscribe("reference/output", 0, &CompensatorNode::onReference, this, hints);
   fb_sub_ = nh_.subscribe("feedback_controller/command", 0, &CompensatorNode::onFeedback, this, hints);
 
@@ -78,6 +80,11 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
     const LawStatus s = comp_.active().status();
     if (!started_)
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for subscribers: " + gate_.waiting());
+    else if (comp_.guardTripped())
+      st.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR,
+                  "divergence guard tripped at step %llu (%s): learning frozen, parameters rolled back, u_ff "
+                  "at the safe value; set_learning_enabled or reset resumes",
+                  comp_.guard().trips().back().step, comp_.guard().cause().c_str());
     else if (!allFinite(s.theta))
       st.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "learned parameters are not finite");
     else
@@ -90,6 +97,10 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
     st.add("updates", s.updates);
     st.add("|theta|", s.theta.size() ? s.theta.norm() : 0.0);
     st.add("held updates (realtime)", held_updates_);
+    st.add("guard trips", comp_.guard().trips().size());
+    st.add("checkpoints written", checkpoints_written_);
+    st.add("checkpoint file", checkpoint_path_);
+    input_.diagnose(st);
   });
   publishStatus();
   announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
@@ -101,6 +112,8 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
 
 CompensatorNode::~CompensatorNode() {
   if (srv_spinner_) srv_spinner_->stop();
+  std::lock_guard<std::mutex> lock(m_);
+  if (checkpoint_on_shutdown_ && started_) writeCheckpoint("shutdown");
 }
 
 bool CompensatorNode::computeStep(bool publish) {
@@ -117,7 +130,7 @@ bool CompensatorNode::computeStep(bool publish) {
       case ScheduledEvent::Kind::kLawParameter: comp_.law(e.law).setGain(e.name, e.value); break;
       case ScheduledEvent::Kind::kSwitchLaw: comp_.requestLaw(e.name, e.reset); break;
       case ScheduledEvent::Kind::kLearningEnabled: comp_.setLearningEnabled(e.value != 0.0); break;
-      case ScheduledEvent::Kind::kResetLaw: comp_.law(e.name).reset(); break;
+      case ScheduledEvent::Kind::kResetLaw: comp_.resetLaw(e.name); break;
     }
     ROS_INFO("%s: step %llu: scheduled event (%s)", pnh_.getNamespace().c_str(), k, e.name.c_str());
   }
@@ -136,6 +149,7 @@ bool CompensatorNode::computeStep(bool publish) {
     tuned_law_ = comp_.activeId();
     tuning_->publish(tuningParams(), "law " + tuned_law_ + " from step " + std::to_string(k));
   }
+  reportGuard();
   if (publish) {
     msg::FeedforwardCommandPtr m(new msg::FeedforwardCommand);
     m->header.stamp = stampOf(k, sim_.Ts);
@@ -158,11 +172,24 @@ void CompensatorNode::update(const msg::FeedbackCommand& fb) {
   const LawFeedback f{toVec(fb.e), toVec(fb.u_fb), toVec(fb.u), toVec(fb.y)};
   comp_.update(in_, out_, f, sim_.Ts);
   awaiting_ = false;
+  reportGuard();
   e2_ += f.e.squaredNorm();
   ufb2_ += f.u_fb.squaredNorm();
   ++window_;
   last_update_ = await_k_;
+  if (checkpoint_steps_ && (await_k_ + 1) % checkpoint_steps_ == 0) writeCheckpoint("periodic");
   if (window_ >= static_cast<unsigned long long>(status_decimation_) || await_k_ + 1 >= n_) publishStatus();
+}
+
+void CompensatorNode::reportGuard() {
+  const auto& trips = comp_.guard().trips();
+  if (trips.size() == reported_trips_) return;
+  reported_trips_ = trips.size();
+  const GuardTrip& t = trips.back();
+  ROS_ERROR("%s: step %llu: divergence guard tripped (law %s): %s; learning frozen, parameters rolled back to "
+            "the last good checkpoint, u_ff at the law's safe value", pnh_.getNamespace().c_str(), t.step,
+            t.law.c_str(), t.cause.c_str());
+  publishStatus();  // every trip reaches the recorder's summary
 }
 
 void CompensatorNode::publishStatus() {
@@ -186,6 +213,13 @@ void CompensatorNode::publishStatus() {
     m->gain_names.push_back(g.name);
     m->gains.push_back(g.value);
   }
+  m->guard_tripped = comp_.guardTripped();
+  m->guard_cause = comp_.guard().cause();
+  m->guard_trips = comp_.guard().trips().size();
+  if (!comp_.guard().trips().empty()) {
+    m->guard_trip_step = comp_.guard().trips().back().step;
+    m->guard_trip_law = comp_.guard().trips().back().law;
+  }
   status_pub_.publish(m);
   e2_ = ufb2_ = 0.0;
   window_ = 0;
@@ -205,8 +239,39 @@ void CompensatorNode::process() {
   }
 }
 
-void CompensatorNode::onReference(const msg::Reference::ConstPtr& m) {
+unsigned long long CompensatorNode::highestStep(unsigned long long lowest) const {
+  const unsigned long long last = n_ ? n_ - 1 : 0;
+  if (!opt_.lockstep()) return last;
+  return std::min(last, lowest + static_cast<unsigned long long>(opt_.reference_window) + 1);
+}
+
+InputFault CompensatorNode::checkReference(const msg::Reference& m) const {
+  const int ch = comp_.numChannels();
+  for (const auto* v : {&m.r, &m.r_dot, &m.r_ddot}) {
+    const InputFault f = checkVector(*v, ch);
+    if (f != InputFault::kNone) return f;
+  }
+  return checkStep(m.step, next_, highestStep(next_), refs_.count(m.step) > 0);
+}
+
+InputFault CompensatorNode::checkFeedback(const msg::FeedbackCommand& m) const {
+  const int ch = comp_.numChannels(), in = comp_.numInputs();
+  for (const auto& v : {std::make_pair(&m.e, ch), std::make_pair(&m.u_fb, in), std::make_pair(&m.u, in),
+                        std::make_pair(&m.y, ch)}) {
+    const InputFault f = checkVector(*v.first, v.second);
+    if (f != InputFault::kNone) return f;
+  }
+  if (!opt_.lockstep()) return checkStep(m.step, 0, highestStep(0), false);  // older ones: see onFeedback
+  // lockstep: the feedback of a step already published and not yet learned from
+  const unsigned long long done = comp_.steps();
+  if (next_ == 0 || m.step >= next_) return m.step < done ? InputFault::kOld : InputFault::kFuture;
+  return checkStep(m.step, done, next_ - 1, fbs_.count(m.step) > 0 || (done > 0 && m.step == done - 1));
+}
+
+void CompensatorNode::onReference(const ros::MessageEvent<msg::Reference const>& ev) {
+  const msg::Reference::ConstPtr m = ev.getConstMessage();
   std::lock_guard<std::mutex> lock(m_);
+  if (!input_.admit(ev, "reference/output", "reference", checkReference(*m))) return;
   refs_[m->step] = m;
   if (opt_.lockstep()) {
     process();
@@ -215,8 +280,10 @@ void CompensatorNode::onReference(const msg::Reference::ConstPtr& m) {
   }
 }
 
-void CompensatorNode::onFeedback(const msg::FeedbackCommand::ConstPtr& m) {
+void CompensatorNode::onFeedback(const ros::MessageEvent<msg::FeedbackCommand const>& ev) {
+  const msg::FeedbackCommand::ConstPtr m = ev.getConstMessage();
   std::lock_guard<std::mutex> lock(m_);
+  if (!input_.admit(ev, "feedback_controller/command", "feedback_controller", checkFeedback(*m))) return;
   if (opt_.lockstep()) {
     fbs_[m->step] = m;
     process();
@@ -298,7 +365,7 @@ bool CompensatorNode::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Re
   std::lock_guard<std::mutex> lock(m_);
   const std::string id = comp_.activeId();
   pending_.push_back([this, id] {
-    comp_.law(id).reset();
+    comp_.resetLaw(id);
     publishEvent("reset_law", id, "", 0.0, false, "reset");
   });
   res.success = true;

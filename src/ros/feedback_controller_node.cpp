@@ -25,6 +25,9 @@ FeedbackControllerNode::FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHand
   opt_ = GraphOptions::parse(r["simulation"], nh_);
   const auto plant = config::makePlant(r["plant"]);
   inputs_ = plant->numInputs();
+  channels_ = plant->numOutputs();
+  states_ = plant->numStates();
+  n_ = sim_.numSteps();
   controller_ = config::makeControllerFor(r["feedback_controller"], sim_.Ts, *plant);
   config::checkEvents(r["simulation"], sim_, *plant, nullptr, controller_.get());
   std::stable_sort(sim_.events.begin(), sim_.events.end(),
@@ -34,6 +37,7 @@ FeedbackControllerNode::FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHand
       "command", 0, gate_.track("feedback_controller/command", nh_.getNamespace(), opt_.nodes, opt_.extra_consumers),
       ros::SubscriberStatusCallback());
   const auto hints = ros::TransportHints().tcpNoDelay();
+  input_.init(nh_, pnh_, "feedback_controller");
   plant_sub_ = nh_.subscribe("plant/output", 0, &FeedbackControllerNode::onPlant, this, hints);
   ff_sub_ = nh_.subscribe("compensator/feedforward", 0, &FeedbackControllerNode::onFeedforward, this, hints);
   if (!opt_.lockstep())
@@ -52,6 +56,7 @@ FeedbackControllerNode::FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHand
     st.add("steps computed", computed_);
     st.add("late feedforward (realtime)", ff_late_);
     st.add("FB-only steps (realtime)", fallback_steps_);
+    input_.diagnose(st);
   });
   events_pub_ = pnh_.advertise<msg::LiveEvent>("events", 100, true);
   ros::NodeHandle tune_nh(pnh_, "gains");
@@ -175,8 +180,22 @@ void FeedbackControllerNode::process() {
   }
 }
 
-void FeedbackControllerNode::onPlant(const msg::PlantOutput::ConstPtr& m) {
+InputFault FeedbackControllerNode::checkStepOf(unsigned long long step, bool buffered) const {
+  const unsigned long long last = n_ ? n_ - 1 : 0;
+  if (!opt_.lockstep()) return checkStep(step, 0, last, false);
+  // lockstep: y_k and the feedforward of step k come at most the reference window ahead
+  return checkStep(step, next_, std::min(last, next_ + static_cast<unsigned long long>(opt_.reference_window)),
+                   buffered || (next_ > 0 && step == next_ - 1));
+}
+
+void FeedbackControllerNode::onPlant(const ros::MessageEvent<msg::PlantOutput const>& ev) {
+  const msg::PlantOutput::ConstPtr m = ev.getConstMessage();
   std::lock_guard<std::mutex> lock(m_);
+  InputFault f = checkVector(m->y, channels_);
+  if (f == InputFault::kNone) f = checkVector(m->y_dot, channels_, true);
+  if (f == InputFault::kNone) f = checkVector(m->x, states_, true);
+  if (f == InputFault::kNone) f = checkStepOf(m->step, ys_.count(m->step) > 0);
+  if (!input_.admit(ev, "plant/output", "plant", f)) return;
   if (opt_.lockstep()) {
     ys_[m->step] = m;
     process();
@@ -206,8 +225,15 @@ void FeedbackControllerNode::onPlant(const msg::PlantOutput::ConstPtr& m) {
   refs_.erase(refs_.begin(), refs_.lower_bound(m->step));
 }
 
-void FeedbackControllerNode::onFeedforward(const msg::FeedforwardCommand::ConstPtr& m) {
+void FeedbackControllerNode::onFeedforward(const ros::MessageEvent<msg::FeedforwardCommand const>& ev) {
+  const msg::FeedforwardCommand::ConstPtr m = ev.getConstMessage();
   std::lock_guard<std::mutex> lock(m_);
+  InputFault f = checkVector(m->fb_reference, channels_);
+  if (f == InputFault::kNone) f = checkVector(m->fb_reference_dot, channels_, true);
+  if (f == InputFault::kNone) f = checkVector(m->u_ff, inputs_);
+  if (f == InputFault::kNone) f = checkVector(m->w, channels_, true);
+  if (f == InputFault::kNone) f = checkStepOf(m->step, ffs_.count(m->step) > 0);
+  if (!input_.admit(ev, "compensator/feedforward", "compensator", f)) return;
   if (opt_.lockstep()) {
     ffs_[m->step] = m;
     process();
@@ -216,7 +242,13 @@ void FeedbackControllerNode::onFeedforward(const msg::FeedforwardCommand::ConstP
   }
 }
 
-void FeedbackControllerNode::onReference(const msg::Reference::ConstPtr& m) { refs_[m->step] = m; }
+void FeedbackControllerNode::onReference(const ros::MessageEvent<msg::Reference const>& ev) {
+  const msg::Reference::ConstPtr m = ev.getConstMessage();
+  InputFault f = checkVector(m->r, channels_);
+  if (f == InputFault::kNone) f = checkStep(m->step, 0, n_ ? n_ - 1 : 0, refs_.count(m->step) > 0);
+  if (!input_.admit(ev, "reference/output", "reference", f)) return;
+  refs_[m->step] = m;
+}
 
 void FeedbackControllerNode::onTimer(const ros::WallTimerEvent&) {
   if (!started_ && gate_.open()) {

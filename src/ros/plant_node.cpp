@@ -43,6 +43,7 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
   status_pub_ = pnh_.advertise<msg::LoopStatus>("loop_status", 1, true);
   events_pub_ = pnh_.advertise<msg::LiveEvent>("events", 100, true);
   description_pub_ = pnh_.advertise<msg::PlantDescription>("description", 1, true);
+  input_.init(nh_, pnh_, "plant");
   cmd_sub_ = nh_.subscribe("feedback_controller/command", 0, &PlantNode::onCommand, this,
                            ros::TransportHints().tcpNoDelay());
   ros::NodeHandle srv_nh(pnh_);
@@ -138,9 +139,23 @@ void PlantNode::finish(bool div) {
            div ? "DIVERGED" : "reached the horizon", k_, (ros::WallTime::now() - t_begin_).toSec());
 }
 
-void PlantNode::onCommand(const msg::FeedbackCommand::ConstPtr& m) {
+void PlantNode::onCommand(const ros::MessageEvent<msg::FeedbackCommand const>& ev) {
+  const msg::FeedbackCommand::ConstPtr m = ev.getConstMessage();
   std::lock_guard<std::mutex> lock(m_);
   if (!started_ || finished_) return;
+  {  // input checks (InputGate): lengths, NaN / Inf, the step, the publisher
+    const int ch = plant_->numOutputs(), in = plant_->numInputs();
+    InputFault f = checkVector(m->u, in);
+    if (f == InputFault::kNone) f = checkVector(m->u_fb, in);
+    if (f == InputFault::kNone) f = checkVector(m->e, ch);
+    if (f == InputFault::kNone) f = checkVector(m->y, ch);
+    // lockstep: only the command of step k; realtime: older ones are late, not faults (stale_)
+    const unsigned long long low = opt_.lockstep() ? k_ : 0;
+    const bool dup = (opt_.lockstep() && k_ > 0 && m->step == k_ - 1) ||
+                     (!opt_.lockstep() && latest_ && latest_->step == m->step);
+    if (f == InputFault::kNone) f = checkStep(m->step, low, k_, dup);
+    if (!input_.admit(ev, "feedback_controller/command", "feedback_controller", f)) return;
+  }
   if (!opt_.lockstep()) {  // realtime: keep the latest; the wall-clock thread decides
     const auto& sent = published_[m->step % kPublishedRing];  // delay from y_k out to u_k in, on time or not
     if (sent.first == m->step && !sent.second.isZero()) {
@@ -315,6 +330,7 @@ void PlantNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
   st.add("p99_wakeup_latency [s]", wake_.quantile(0.99));
   st.add("max_wakeup_latency [s]", wake_.max());
   if (!opt_.lockstep()) st.add("realtime setup", rt_problem_.empty() ? describeRealtime() : rt_problem_);
+  input_.diagnose(st);
 }
 
 }  // namespace graph

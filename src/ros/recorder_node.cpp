@@ -96,6 +96,7 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
   subs_.push_back(nh_.subscribe("plant/loop_status", 0, &RecorderNode::onLoop, this, hints));
   for (const char* t : {"compensator/events", "feedback_controller/events", "plant/events"})
     subs_.push_back(nh_.subscribe(t, 0, &RecorderNode::onEvent, this));
+  subscribeInputFaults();
   done_pub_ = pnh_.advertise<std_msgs::String>("done", 1, true);
   ros::NodeHandle srv_nh(pnh_);
   srv_nh.setCallbackQueue(&srv_queue_);
@@ -117,6 +118,7 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
     for (const auto& b : bags_)
       st.add("bag " + b->path(), std::to_string(b->summary()["messages"].get<unsigned long long>()) + " messages" +
                                      (b->isOpen() ? " (recording)" : ""));
+    input_.diagnose(st);
   });
   announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
   timer_ = nh_.createWallTimer(ros::WallDuration(0.1), &RecorderNode::onTimer, this);
@@ -203,33 +205,49 @@ void RecorderNode::onGeneric(const ros::MessageEvent<topic_tools::ShapeShifter c
   if (extra_bag_) extra_bag_->writeGeneric(topic, now, ev);
 }
 
-void RecorderNode::onReference(const msg::Reference::ConstPtr& m) {
-  if (m->step >= next_row_) refs_[m->step] = m;
+// The bag keeps every message as it was published; the trace and the summary only the admitted.
+void RecorderNode::onReference(const Event<msg::Reference>& ev) {
+  const auto m = ev.getConstMessage();
   record("reference/output", *m, m->header.stamp);
+  if (!input_.admit(ev, "reference/output", "reference", check(*m))) return;
+  if (m->step >= next_row_) refs_[m->step] = m;  // realtime: a late one is not needed any more
   assemble(false);
 }
-void RecorderNode::onPlant(const msg::PlantOutput::ConstPtr& m) {
-  if (m->step >= next_row_) ys_[m->step] = m;
+void RecorderNode::onPlant(const Event<msg::PlantOutput>& ev) {
+  const auto m = ev.getConstMessage();
   record("plant/output", *m, m->header.stamp);
+  if (!input_.admit(ev, "plant/output", "plant", check(*m))) return;
+  if (m->step >= next_row_) ys_[m->step] = m;  // realtime: a late one is not needed any more
   assemble(false);
 }
-void RecorderNode::onFeedforward(const msg::FeedforwardCommand::ConstPtr& m) {
-  if (m->step >= next_row_) ffs_[m->step] = m;
+void RecorderNode::onFeedforward(const Event<msg::FeedforwardCommand>& ev) {
+  const auto m = ev.getConstMessage();
   record("compensator/feedforward", *m, m->header.stamp);
+  if (!input_.admit(ev, "compensator/feedforward", "compensator", check(*m))) return;
+  if (m->step >= next_row_) ffs_[m->step] = m;  // realtime: a late one is not needed any more
   assemble(false);
 }
-void RecorderNode::onFeedback(const msg::FeedbackCommand::ConstPtr& m) {
-  if (m->step >= next_row_) fbs_[m->step] = m;
+void RecorderNode::onFeedback(const Event<msg::FeedbackCommand>& ev) {
+  const auto m = ev.getConstMessage();
   record("feedback_controller/command", *m, m->header.stamp);
+  if (!input_.admit(ev, "feedback_controller/command", "feedback_controller", check(*m))) return;
+  if (m->step >= next_row_) fbs_[m->step] = m;  // realtime: a late one is not needed any more
   assemble(false);
 }
-void RecorderNode::onStatus(const msg::LearningStatus::ConstPtr& m) {
-  status_ = m;
+void RecorderNode::onStatus(const Event<msg::LearningStatus>& ev) {
+  const auto m = ev.getConstMessage();
   record("compensator/status", *m, m->header.stamp);
+  if (!input_.admit(ev, "compensator/status", "compensator", check(*m))) return;
+  status_ = m;
+  if (m->guard_trips > guard_trips_.size())  // the compensator publishes its status at every trip
+    guard_trips_.push_back(GuardTrip{m->guard_trip_step, static_cast<double>(m->guard_trip_step) * sim_.Ts,
+                                     m->guard_trip_law, m->guard_cause});
 }
-void RecorderNode::onLoop(const msg::LoopStatus::ConstPtr& m) {
-  loop_ = m;
+void RecorderNode::onLoop(const Event<msg::LoopStatus>& ev) {
+  const auto m = ev.getConstMessage();
   record("plant/loop_status", *m, m->header.stamp);
+  if (!input_.admit(ev, "plant/loop_status", "plant", check(*m))) return;
+  loop_ = m;
   if (m->finished && finished_seen_.isZero()) finished_seen_ = ros::WallTime::now();
   assemble(false);
 }
@@ -352,6 +370,7 @@ void RecorderNode::finalize() {
     r.diverged = loop_->diverged;
     r.diverged_at = loop_->diverged_at;
     r.steps = loop_->steps;
+    r.guard_trips = guard_trips_;
     for (const auto& m : sim_.metrics) {  // as the engine reports them (absent: null + note)
       std::string note;
       r.metrics.emplace_back(m.name, runMetric(hist_.at(m.signal), m, sim_.horizon, r.diverged, note));
@@ -387,6 +406,7 @@ void RecorderNode::finalize() {
       }
       if (!bag.empty()) summary_["bag"] = bag;
       if (!not_replayed_.empty()) summary_["live_events_not_replayed"] = not_replayed_;
+      summary_["input_faults"] = inputFaultsJson();
       writeSummary();
     } catch (const std::exception& e) {
       ROS_ERROR("%s: %s", pnh_.getNamespace().c_str(), e.what());

@@ -25,6 +25,7 @@ ReferenceNode::ReferenceNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh),
   pub_ = pnh_.advertise<msg::Reference>(
       "output", 0, gate_.track("reference/output", nh_.getNamespace(), opt_.nodes, opt_.extra_consumers),
       ros::SubscriberStatusCallback());
+  input_.init(nh_, pnh_, "reference");
   plant_sub_ = nh_.subscribe("plant/output", 0, &ReferenceNode::onPlant, this, ros::TransportHints().tcpNoDelay());
   diag_ = std::make_unique<diagnostic_updater::Updater>(nh_, pnh_, pnh_.getNamespace());
   diag_->setHardwareID("reference generator");
@@ -37,6 +38,7 @@ ReferenceNode::ReferenceNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh),
     st.add("published up to step", next_);
     st.add("plant step", plant_step_);
     st.add("window [steps]", opt_.reference_window);
+    input_.diagnose(st);
   });
   announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
   applyRealtimeOptions(opt_, "reference", pnh_.getNamespace());  // this thread spins the callbacks
@@ -58,7 +60,12 @@ void ReferenceNode::publishUpTo(unsigned long long end) {
   }
 }
 
-void ReferenceNode::onPlant(const msg::PlantOutput::ConstPtr& m) {
+void ReferenceNode::onPlant(const ros::MessageEvent<msg::PlantOutput const>& ev) {
+  const msg::PlantOutput::ConstPtr m = ev.getConstMessage();
+  // The plant's steps come in order, each once, within the horizon.
+  const InputFault f = checkStep(m->step, plant_step_, n_ ? n_ - 1 : 0, have_plant_step_ && m->step == plant_step_);
+  if (!input_.admit(ev, "plant/output", "plant", f)) return;
+  have_plant_step_ = true;
   plant_step_ = m->step;
   if (started_) publishUpTo(m->step + 1 + static_cast<unsigned long long>(opt_.reference_window));
 }

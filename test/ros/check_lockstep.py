@@ -4,8 +4,11 @@ YAML (DESIGN §3: the same blocks in the same per-step order give the same numbe
 difference <= ~tolerance (1e-9) on y, u_fb, u_ff, with the same number of rows.
 
 Private parameters: ns (experiment namespace), experiment (YAML path), horizon (the override
-given to the launch, '' for none), timeout (wall s), tolerance.
+given to the launch, '' for none), timeout (wall s), tolerance, expect_guard_trips (the number
+of divergence-guard trips both runs must report; default 0).
+The divergence guard's trips (summary.json guard_trips: step, law, cause) must be equal too.
 """
+import json
 import os
 import sys
 import unittest
@@ -30,6 +33,14 @@ class LockstepEqualsOffline(unittest.TestCase):
         self.assertGreater(na, 0)
         self.assertEqual(na, nb, "row counts differ")
         self.assertLessEqual(d_sel, tol)
+        with open(done["summary"]) as f:
+            trips_graph = json.load(f).get("guard_trips")
+        with open(os.path.join(off, "summary.json")) as f:
+            trips_off = json.load(f).get("guard_trips")
+        print("%s: guard trips graph %s, fel_sim %s" % (ns, trips_graph, trips_off), flush=True)
+        key = lambda ts: [(t["step"], t["law"], t["cause"]) for t in ts]  # noqa: E731
+        self.assertEqual(key(trips_graph), key(trips_off))
+        self.assertEqual(len(trips_off), int(rospy.get_param("~expect_guard_trips", 0)))
 
 
 if __name__ == "__main__":

@@ -27,6 +27,9 @@
 /// realtime: step k+1 is computed as soon as FeedbackCommand k has come; when commands are
 /// missing the missed steps are caught up with the latest teaching signal held.
 /// Service requests are validated in the service thread and applied between two steps.
+/// Every input message is checked before use (InputGate): lengths against the configured
+/// dimensions, NaN / Inf, its step (lockstep: within the window the graph can produce), and its
+/// publisher; a refused one is counted on ~input_faults and /diagnostics and dropped.
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -48,6 +51,7 @@
 #include "feedback_error_learning/SetLearningLaw.h"
 #include "feedback_error_learning/core/sim/engine.hpp"
 #include "feedback_error_learning/ros/graph_options.hpp"
+#include "feedback_error_learning/ros/input_gate.hpp"
 #include "feedback_error_learning/ros/publish_gate.hpp"
 #include "feedback_error_learning/ros/reconfigure_server.hpp"
 
@@ -64,8 +68,12 @@ class CompensatorNode {
   int exitCode() const { return 0; }
 
  private:
-  void onReference(const feedback_error_learning::Reference::ConstPtr& m);
-  void onFeedback(const feedback_error_learning::FeedbackCommand::ConstPtr& m);
+  void onReference(const ros::MessageEvent<feedback_error_learning::Reference const>& ev);
+  void onFeedback(const ros::MessageEvent<feedback_error_learning::FeedbackCommand const>& ev);
+  // Input checks (input_gate.hpp): lengths, NaN / Inf, the step window.
+  InputFault checkReference(const feedback_error_learning::Reference& m) const;
+  InputFault checkFeedback(const feedback_error_learning::FeedbackCommand& m) const;
+  unsigned long long highestStep(unsigned long long lowest) const;
   void onTimer(const ros::WallTimerEvent&);
   void process();                                    // lockstep: every step whose inputs are there
   bool computeStep(bool publish);                    // output of step next_; false without r_k
@@ -78,6 +86,10 @@ class CompensatorNode {
   /// Publishes a LiveEvent for step next_ (called while the step's requests are applied).
   void publishEvent(const std::string& kind, const std::string& law, const std::string& name, double value,
                     bool reset, const std::string& source);
+  void reportGuard();  // logs and publishes a new divergence-guard trip
+  // Checkpoints (compensator_checkpoint.cpp): compensator.checkpoint.*
+  void parseCheckpoint(const config::ConfigNode& n);
+  void writeCheckpoint(const char* why);  // caller holds m_
 
   bool onSetLaw(feedback_error_learning::SetLearningLaw::Request& req,
                 feedback_error_learning::SetLearningLaw::Response& res);
@@ -96,6 +108,10 @@ class CompensatorNode {
   GraphOptions opt_;
   std::string parameter_dir_;
   int status_decimation_ = 100;
+  unsigned long long checkpoint_steps_ = 0;  // 0: no periodic checkpoint
+  bool checkpoint_on_shutdown_ = true;
+  std::string checkpoint_path_;
+  unsigned long long checkpoints_written_ = 0;
   unsigned long long n_ = 0;
   size_t next_event_ = 0;
 
@@ -116,11 +132,13 @@ class CompensatorNode {
   LawOutput out_;
   bool started_ = false;
   unsigned long long held_updates_ = 0, last_update_ = 0;
+  size_t reported_trips_ = 0;
   double e2_ = 0.0, ufb2_ = 0.0;  // sums of |e|^2, |u_fb|^2 since the last status
   unsigned long long window_ = 0;
   std::map<unsigned long long, feedback_error_learning::Reference::ConstPtr> refs_;
   std::map<unsigned long long, feedback_error_learning::FeedbackCommand::ConstPtr> fbs_;
 
+  InputGate input_;
   ros::Publisher ff_pub_, status_pub_, events_pub_;
   ros::Subscriber ref_sub_, fb_sub_;
   ros::CallbackQueue srv_queue_;

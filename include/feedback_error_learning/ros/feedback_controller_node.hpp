@@ -19,6 +19,8 @@
 /// static_gain K; none for tf, pd, pi); an accepted change holds from the next step computed,
 /// like a controller_parameter event, and is published on `~events` (LiveEvent, latched) when
 /// applied.
+/// Every input message is checked before use (InputGate): lengths against the plant's
+/// dimensions, NaN / Inf, its step and its publisher; a refused one is counted and dropped.
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -35,6 +37,7 @@
 #include "feedback_error_learning/Reference.h"
 #include "feedback_error_learning/core/sim/engine.hpp"
 #include "feedback_error_learning/ros/graph_options.hpp"
+#include "feedback_error_learning/ros/input_gate.hpp"
 #include "feedback_error_learning/ros/publish_gate.hpp"
 #include "feedback_error_learning/ros/reconfigure_server.hpp"
 
@@ -49,9 +52,10 @@ class FeedbackControllerNode {
   int exitCode() const { return 0; }
 
  private:
-  void onPlant(const feedback_error_learning::PlantOutput::ConstPtr& m);
-  void onFeedforward(const feedback_error_learning::FeedforwardCommand::ConstPtr& m);
-  void onReference(const feedback_error_learning::Reference::ConstPtr& m);
+  void onPlant(const ros::MessageEvent<feedback_error_learning::PlantOutput const>& ev);
+  void onFeedforward(const ros::MessageEvent<feedback_error_learning::FeedforwardCommand const>& ev);
+  void onReference(const ros::MessageEvent<feedback_error_learning::Reference const>& ev);
+  InputFault checkStepOf(unsigned long long step, bool buffered) const;
   void onTimer(const ros::WallTimerEvent&);
   void process();  // lockstep: computes every step whose inputs are complete
   std::vector<ReconfigureServer::Param> tuningParams() const;  // caller holds m_
@@ -64,7 +68,9 @@ class FeedbackControllerNode {
   SimulationParams sim_;
   GraphOptions opt_;
   std::unique_ptr<FeedbackController> controller_;
-  int inputs_ = 0;
+  int inputs_ = 0, channels_ = 0, states_ = 0;
+  unsigned long long n_ = 0;
+  InputGate input_;
   size_t next_event_ = 0;
   std::mutex m_;  // the controller and its pending changes: data thread vs tuning (service) thread
   std::vector<std::pair<std::string, double>> pending_;  // accepted gains, applied before the next step

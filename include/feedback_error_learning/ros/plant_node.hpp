@@ -40,6 +40,7 @@
 #include "feedback_error_learning/core/sim/engine.hpp"
 #include "feedback_error_learning/core/sim/latency_stats.hpp"
 #include "feedback_error_learning/ros/graph_options.hpp"
+#include "feedback_error_learning/ros/input_gate.hpp"
 #include "feedback_error_learning/ros/publish_gate.hpp"
 
 namespace fel {
@@ -56,7 +57,7 @@ class PlantNode {
   int exitCode() const { return exit_code_; }
 
  private:
-  void onCommand(const feedback_error_learning::FeedbackCommand::ConstPtr& m);
+  void onCommand(const ros::MessageEvent<feedback_error_learning::FeedbackCommand const>& ev);
   void onTimer(const ros::WallTimerEvent&);
   bool onSetParameter(feedback_error_learning::SetParameter::Request& req,
                       feedback_error_learning::SetParameter::Response& res);
@@ -99,6 +100,7 @@ class PlantNode {
 
   ros::Publisher out_pub_, clock_pub_, status_pub_, events_pub_, description_pub_;
   ros::Subscriber cmd_sub_;
+  InputGate input_;
   ros::CallbackQueue srv_queue_;
   std::unique_ptr<ros::AsyncSpinner> srv_spinner_;
   ros::ServiceServer set_param_srv_;

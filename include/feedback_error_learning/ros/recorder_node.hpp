@@ -45,6 +45,7 @@
 
 #include "feedback_error_learning/FeedbackCommand.h"
 #include "feedback_error_learning/FeedforwardCommand.h"
+#include "feedback_error_learning/InputFaults.h"
 #include "feedback_error_learning/LearningStatus.h"
 #include "feedback_error_learning/LiveEvent.h"
 #include "feedback_error_learning/LoopStatus.h"
@@ -55,6 +56,7 @@
 #include "feedback_error_learning/config/io/trace_writer.hpp"
 #include "feedback_error_learning/core/sim/engine.hpp"
 #include "feedback_error_learning/ros/bag_writer.hpp"
+#include "feedback_error_learning/ros/input_gate.hpp"
 
 namespace fel {
 namespace graph {
@@ -72,12 +74,26 @@ class RecorderNode {
   /// Stores a loop message in every open bag that records `topic` (a resolved name).
   template <typename M>
   void record(const std::string& topic, const M& m, const ros::Time& stamp);
-  void onReference(const feedback_error_learning::Reference::ConstPtr& m);
-  void onPlant(const feedback_error_learning::PlantOutput::ConstPtr& m);
-  void onFeedforward(const feedback_error_learning::FeedforwardCommand::ConstPtr& m);
-  void onFeedback(const feedback_error_learning::FeedbackCommand::ConstPtr& m);
-  void onStatus(const feedback_error_learning::LearningStatus::ConstPtr& m);
-  void onLoop(const feedback_error_learning::LoopStatus::ConstPtr& m);
+  template <class M>
+  using Event = ros::MessageEvent<M const>;
+  void onReference(const Event<feedback_error_learning::Reference>& ev);
+  void onPlant(const Event<feedback_error_learning::PlantOutput>& ev);
+  void onFeedforward(const Event<feedback_error_learning::FeedforwardCommand>& ev);
+  void onFeedback(const Event<feedback_error_learning::FeedbackCommand>& ev);
+  void onStatus(const Event<feedback_error_learning::LearningStatus>& ev);
+  void onLoop(const Event<feedback_error_learning::LoopStatus>& ev);
+  // Input checks (recorder_inputs.cpp): every message is checked (lengths against the plant's
+  // dimensions, NaN / Inf in the data, its step, its publisher) before the trace uses it; the
+  // statuses are taken only from the graph's own compensator and plant.
+  void subscribeInputFaults();
+  InputFault check(const feedback_error_learning::Reference& m) const;
+  InputFault check(const feedback_error_learning::PlantOutput& m) const;
+  InputFault check(const feedback_error_learning::FeedforwardCommand& m) const;
+  InputFault check(const feedback_error_learning::FeedbackCommand& m) const;
+  InputFault check(const feedback_error_learning::LearningStatus& m) const;
+  InputFault check(const feedback_error_learning::LoopStatus& m) const;
+  InputFault checkRowStep(unsigned long long step, bool buffered) const;
+  nlohmann::json inputFaultsJson() const;
   void onEvent(const feedback_error_learning::LiveEvent::ConstPtr& m);
   void onGeneric(const ros::MessageEvent<topic_tools::ShapeShifter const>& ev, const std::string& topic);
   void onTimer(const ros::WallTimerEvent&);
@@ -116,6 +132,7 @@ class RecorderNode {
   std::map<unsigned long long, feedback_error_learning::FeedforwardCommand::ConstPtr> ffs_;
   std::map<unsigned long long, feedback_error_learning::FeedbackCommand::ConstPtr> fbs_;
   feedback_error_learning::LearningStatus::ConstPtr status_;
+  std::vector<GuardTrip> guard_trips_;  // from the compensator status (one message per trip)
   feedback_error_learning::LoopStatus::ConstPtr loop_;
   unsigned long long next_row_ = 0, skipped_rows_ = 0;
   std::vector<std::string> not_replayed_;  // live changes that are no simulation.events entry
@@ -132,6 +149,8 @@ class RecorderNode {
   nlohmann::json summary_;  // summary.json without "bags", set by finalize (under bag_m_)
 
   std::vector<ros::Subscriber> subs_;
+  InputGate input_;
+  std::map<std::string, feedback_error_learning::InputFaults::ConstPtr> node_faults_;  // latest per node
   ros::Publisher done_pub_;
   ros::CallbackQueue srv_queue_;
   std::unique_ptr<ros::AsyncSpinner> srv_spinner_;

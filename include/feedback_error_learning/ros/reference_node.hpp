@@ -17,6 +17,7 @@
 #include "feedback_error_learning/PlantOutput.h"
 #include "feedback_error_learning/core/sim/engine.hpp"
 #include "feedback_error_learning/ros/graph_options.hpp"
+#include "feedback_error_learning/ros/input_gate.hpp"
 #include "feedback_error_learning/ros/publish_gate.hpp"
 
 namespace fel {
@@ -29,7 +30,7 @@ class ReferenceNode {
   int exitCode() const { return 0; }
 
  private:
-  void onPlant(const feedback_error_learning::PlantOutput::ConstPtr& m);
+  void onPlant(const ros::MessageEvent<feedback_error_learning::PlantOutput const>& ev);
   void onTimer(const ros::WallTimerEvent&);
   void publishUpTo(unsigned long long end);  // publishes steps [next_, end)
 
@@ -42,6 +43,8 @@ class ReferenceNode {
   bool started_ = false;
   ros::Publisher pub_;
   ros::Subscriber plant_sub_;
+  InputGate input_;  // plant/output: only its step is used (and checked), and its publisher
+  bool have_plant_step_ = false;
   ros::WallTimer timer_;
   std::unique_ptr<diagnostic_updater::Updater> diag_;
   ros::WallTime last_diag_;

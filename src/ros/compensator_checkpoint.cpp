@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The compensator node's checkpoints (compensator_node.hpp): the active law's learned
+// parameters written to <parameter_dir>/<checkpoint.name> every checkpoint.period of sim time
+// and at shutdown, atomically (parameter_file.hpp: versioned, with a checksum). Not written
+// while the divergence guard is tripped, so the file on disk is the last good one.
+#include <algorithm>
+#include <cmath>
+
+#include "feedback_error_learning/config/io/files.hpp"
+#include "feedback_error_learning/config/io/parameter_file.hpp"
+#include "feedback_error_learning/ros/compensator_node.hpp"
+
+namespace fel {
+namespace graph {
+
+void CompensatorNode::parseCheckpoint(const config::ConfigNode& n) {
+  std::string base = nh_.getNamespace();
+  const auto slash = base.find_last_of('/');
+  if (slash != std::string::npos) base = base.substr(slash + 1);
+  if (base.empty()) base = "fel";
+  double period = 5.0;
+  std::string name = base + "_checkpoint.json";
+  if (n.defined()) {
+    n.allowKeys({"period", "name", "on_shutdown"});
+    period = n.get("period", period);
+    if (!(period >= 0.0) || !std::isfinite(period)) n["period"].fail("must be >= 0 [s of sim time] (0: no periodic checkpoint)");
+    name = n.get("name", name.c_str());
+    n.optional("name").wrap([&] {
+      try {
+        config::checkPlainName(name, "checkpoint.name");
+      } catch (const std::runtime_error& e) {
+        throw Error(e.what());
+      }
+      return 0;
+    });
+    checkpoint_on_shutdown_ = n.get("on_shutdown", checkpoint_on_shutdown_);
+  }
+  checkpoint_steps_ = period > 0.0 ? std::max(1ULL, static_cast<unsigned long long>(std::llround(period / sim_.Ts))) : 0;
+  checkpoint_path_ = parameter_dir_ + "/" + name;
+}
+
+void CompensatorNode::writeCheckpoint(const char* why) {
+  if (comp_.guardTripped()) return;  // the file keeps the last good parameters
+  const std::map<std::string, Mat> blocks = comp_.active().parameters();
+  if (blocks.empty()) return;  // fb_only: nothing learned
+  try {
+    config::makeDirs(parameter_dir_);
+    config::saveParameters(checkpoint_path_, comp_.activeId(), blocks);
+    ++checkpoints_written_;
+    ROS_DEBUG("%s: %s checkpoint of %s at step %llu: %s", pnh_.getNamespace().c_str(), why, comp_.activeId().c_str(),
+              last_update_, checkpoint_path_.c_str());
+  } catch (const std::exception& e) {
+    ROS_ERROR_THROTTLE(10.0, "%s: %s checkpoint not written: %s", pnh_.getNamespace().c_str(), why, e.what());
+  }
+}
+
+}  // namespace graph
+}  // namespace fel

@@ -1,0 +1,181 @@
+#!/usr/bin/env python3
+"""rostest node (issue #11, "every input checked"): malformed messages of every kind published
+into every node's inputs during a lockstep run. Each node must refuse every one (counted per
+topic and cause on ~input_faults and in summary.json), none may crash, and the lockstep trace
+must equal the clean run's (`fel_sim run` of the same YAML).
+
+Kinds, per data topic: wrong_length, nan, inf (non_finite), old_step (step 0), future_step
+(step num_steps + 1000 and 2^64 - 1), duplicate (a copy of a genuine message just received;
+refused as duplicate_step, old_step or foreign_publisher, depending on when it arrives). To
+the recorder also: a spoofed plant/loop_status {finished: true} and a LearningStatus whose
+rows x cols != len(theta).
+
+Private parameters: ns, experiment (YAML path), horizon (the launch's override), per_kind
+(messages per kind and topic), timeout (wall s). Prints the table injected / refused per node / lost.
+"""
+import json
+import math
+import os
+import sys
+import time
+import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import fel_rostest as ft  # noqa: E402
+import rospy  # noqa: E402
+from feedback_error_learning.msg import (FeedbackCommand, FeedforwardCommand, InputFaults,  # noqa: E402
+                                         LearningStatus, LoopStatus, PlantOutput, Reference)
+
+TOPICS = {  # topic: (type, the nodes that consume it in lockstep)
+    "reference/output": (Reference, ["compensator", "recorder"]),
+    "plant/output": (PlantOutput, ["feedback_controller", "reference", "recorder"]),
+    "compensator/feedforward": (FeedforwardCommand, ["feedback_controller", "recorder"]),
+    "feedback_controller/command": (FeedbackCommand, ["plant", "compensator", "recorder"]),
+}
+VECTORS = {  # the fields a node checks; the first one is made malformed
+    "reference/output": ["r", "r_dot", "r_ddot"],
+    "plant/output": ["y", "x"],
+    "compensator/feedforward": ["u_ff", "fb_reference", "w"],
+    "feedback_controller/command": ["u", "e", "u_fb", "y"],
+}
+SIZES = {"r": 1, "r_dot": 1, "r_ddot": 1, "y": 1, "x": 2, "u_ff": 1, "fb_reference": 1, "w": 1, "u": 1, "e": 1,
+         "u_fb": 1}
+KINDS = ["wrong_length", "nan", "inf", "old_step", "future_step", "duplicate"]
+
+
+class Genuine(ft.Latest):
+    """ft.Latest without this node's own messages (rospy hands a node what it publishes too)."""
+
+    def _cb(self, m):
+        if getattr(m, "_connection_header", {}).get("callerid") != rospy.get_name():
+            ft.Latest._cb(self, m)
+
+
+class Injection(unittest.TestCase):
+    def test_every_malformed_message_is_refused_and_the_trace_is_unchanged(self):
+        ns = "/" + rospy.get_param("~ns").strip("/")
+        exp = rospy.get_param("~experiment")
+        per_kind = int(rospy.get_param("~per_kind", 100))
+        timeout = float(rospy.get_param("~timeout", 600))
+        genuine = {}
+        for t, (typ, _) in TOPICS.items():
+            genuine[t] = Genuine(ns + "/" + t, typ)
+        loop = Genuine(ns + "/plant/loop_status", LoopStatus)
+        faults = {n: ft.Latest(ns + "/%s/input_faults" % n, InputFaults)
+                  for n in ("plant", "reference", "feedback_controller", "compensator", "recorder")}
+        pubs = {t: rospy.Publisher(ns + "/" + t, typ, queue_size=100000) for t, (typ, _) in TOPICS.items()}
+        loop_pub = rospy.Publisher(ns + "/plant/loop_status", LoopStatus, queue_size=1000)
+        status_pub = rospy.Publisher(ns + "/compensator/status", LearningStatus, queue_size=1000)
+        # Every consumer has connected to the injector (the graph's nodes subscribe at start).
+        deadline = time.monotonic() + 60
+        while any(p.get_num_connections() < len(TOPICS[t][1]) + 1 for t, p in pubs.items()):  # + this node
+            self.assertLess(time.monotonic(), deadline, "consumers did not connect to the injector")
+            time.sleep(0.05)
+        ls = loop.wait(lambda ms: ms[-1].running and ms[-1].step >= 500, timeout, "the run to pass step 500")
+        n = ls.num_steps
+
+        injected = {t: {k: 0 for k in KINDS} for t in TOPICS}
+        for t, (typ, _) in TOPICS.items():
+            for kind in KINDS:
+                for i in range(per_kind):
+                    base = genuine[t].last()
+                    self.assertIsNotNone(base, "no genuine message on %s" % t)
+                    m = typ()
+                    for f in VECTORS[t]:
+                        setattr(m, f, [0.5] * SIZES[f])
+                    m.step = base.step + 2
+                    f0 = VECTORS[t][0]
+                    if kind == "wrong_length":
+                        setattr(m, f0, [0.5] * (SIZES[f0] + 1 + i % 3))
+                    elif kind == "nan":
+                        setattr(m, f0, [math.nan] * SIZES[f0])
+                    elif kind == "inf":
+                        setattr(m, f0, [(-1) ** i * math.inf] * SIZES[f0])
+                    elif kind == "old_step":
+                        m.step = 0
+                    elif kind == "future_step":
+                        m.step = (2 ** 64 - 1) if i % 2 else n + 1000
+                    elif kind == "duplicate":
+                        m = base
+                    pubs[t].publish(m)
+                    injected[t][kind] += 1
+        # To the recorder: a spoofed end of the run, a status of the wrong size, a foreign horizon.
+        spoof = LoopStatus(step=5683, num_steps=n, mode="lockstep", running=False, finished=True, steps=5683)
+        wrong = LoopStatus(step=5, num_steps=n + 7, finished=True, steps=5)
+        bad_status = LearningStatus(law="pit_fel", theta_rows=3, theta_cols=5, theta=[1.0, 2.0])
+        for i in range(per_kind):
+            loop_pub.publish(spoof)
+            loop_pub.publish(wrong)
+            status_pub.publish(bad_status)
+        still = loop.last()
+        self.assertFalse(still.finished, "the run ended before the injection did: use a longer horizon")
+        print("injected %d messages while the plant went from step %d to %d of %d"
+              % (sum(sum(v.values()) for v in injected.values()) + 3 * per_kind, ls.step, still.step, n), flush=True)
+
+        done = ft.wait_done(ns, timeout)
+        self.assertFalse(done["diverged"], done)
+        with open(done["summary"]) as f:
+            summary = json.load(f)
+        counted = summary["input_faults"]
+        print("summary.json input_faults: %s" % json.dumps(counted, sort_keys=True), flush=True)
+        # 1. Every injected message is refused by every node that consumes its topic.
+        lost = 0
+        print("%-30s %-14s %8s  refused by: node=count (lost)" % ("topic", "kind", "injected"), flush=True)
+        for t, (typ, consumers) in TOPICS.items():
+            total = sum(injected[t].values())
+            row = []
+            for node in consumers:
+                c = counted.get(node, {}).get(t, {})
+                got = sum(c.values())
+                lost += max(0, total - got)
+                row.append("%s=%d (%d)" % (node, got, total - got))
+                self.assertEqual(got, total, "%s refused %d of %d on %s: %s" % (node, got, total, t, c))
+                if node != "reference":  # the reference node uses the step of plant/output only
+                    self.assertEqual(c.get("wrong_length", 0), injected[t]["wrong_length"], (node, t, c))
+                    self.assertEqual(c.get("non_finite", 0), injected[t]["nan"] + injected[t]["inf"], (node, t, c))
+                self.assertEqual(c.get("future_step", 0), injected[t]["future_step"], (node, t, c))
+            for kind in KINDS:
+                print("%-30s %-14s %8d" % (t, kind, injected[t][kind]), flush=True)
+            print("%-30s %-14s %8d  %s" % (t, "all", total, ", ".join(row)), flush=True)
+        rec = counted["recorder"]
+        print("recorder plant/loop_status: %s; compensator/status: %s (each %d spoofed / wrong)"
+              % (rec.get("plant/loop_status"), rec.get("compensator/status"), per_kind), flush=True)
+        self.assertEqual(rec["plant/loop_status"].get("foreign_publisher", 0), per_kind)
+        self.assertEqual(rec["plant/loop_status"].get("wrong_length", 0), per_kind)
+        self.assertEqual(rec["compensator/status"].get("wrong_length", 0), per_kind)
+        self.assertEqual(lost, 0)
+        # 2. Nothing crashed and the run is complete: every step recorded, as fel_sim gives it.
+        self.assertEqual(summary["steps"], n)
+        off = ft.run_offline(exp, str(rospy.get_param("~horizon", "")) or None)
+        na, nb, d_sel, d_all = ft.compare_traces(done["trace"], os.path.join(off, "trace.csv"))
+        print("%s: graph %d rows, fel_sim %d rows, max |diff| y/u_fb/u_ff = %.3g, all columns = %.3g"
+              % (ns, na, nb, d_sel, d_all), flush=True)
+        self.assertEqual(na, nb)
+        self.assertLessEqual(d_sel, 1e-9)
+        # 3. The periodic checkpoint (every 5 s of sim time): the last one, at the last step, holds
+        #    the final Theta and loads (version 2, checksum checked by the node).
+        from feedback_error_learning.srv import LoadParameters
+        pdir = rospy.get_param(ns + "/compensator/parameter_dir")
+        cp = os.path.join(pdir, "inject_checkpoint.json")
+        with open(cp) as f:
+            j = json.load(f)
+        theta = summary["final_status"]["theta"]
+        print("checkpoint %s: version %s, %s, law %s, theta %s; final theta %s"
+              % (cp, j["version"], j["checksum"], j["law"], j["blocks"]["theta"]["data"], theta["data"]), flush=True)
+        self.assertEqual(j["version"], 2)
+        self.assertEqual(j["blocks"]["theta"]["data"], theta["data"])
+        rospy.wait_for_service(ns + "/compensator/load_parameters", 30)
+        r = rospy.ServiceProxy(ns + "/compensator/load_parameters", LoadParameters)(name="inject_checkpoint.json")
+        print("load_parameters(inject_checkpoint.json): %s %s" % (r.success, r.message), flush=True)
+        self.assertTrue(r.success, r.message)
+        # 4. The nodes' own counts agree with the summary.
+        for node, lat in faults.items():
+            m = lat.last()
+            if m is not None:
+                self.assertEqual(m.total, sum(sum(v.values()) for v in counted.get(node, {}).values()), node)
+
+
+if __name__ == "__main__":
+    import rostest
+    rospy.init_node("inject", anonymous=True)
+    rostest.rosrun(ft.PKG, "test_injection", Injection)
