@@ -8,6 +8,7 @@
 
 #include "feedback_error_learning/config/io/files.hpp"
 #include "feedback_error_learning/config/io/json.hpp"
+#include "feedback_error_learning/config/studies/manifest.hpp"
 
 namespace fel {
 namespace config {
@@ -19,15 +20,7 @@ constexpr long kMaxDimension = 1L << 20;
 std::string parameterChecksum(const nlohmann::json& j) {
   nlohmann::json c = j;
   if (c.is_object()) c.erase("checksum");
-  const std::string s = c.dump();  // compact, keys sorted: the same text for the same content
-  unsigned long long h = 1469598103934665603ULL;  // FNV-1a, 64 bit
-  for (unsigned char ch : s) {
-    h ^= ch;
-    h *= 1099511628211ULL;
-  }
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", h);
-  return buf;
+  return contentHash(c.dump());  // compact, keys sorted: the same text for the same content
 }
 
 nlohmann::json parametersToJson(const std::string& law, const std::map<std::string, Mat>& blocks) {

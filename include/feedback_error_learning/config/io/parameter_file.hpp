@@ -15,7 +15,8 @@ namespace config {
 
 /// Versioned parameter file: {"format": "feedback_error_learning/parameters", "version": 2,
 /// "law": id, "blocks": {name: {"rows", "cols", "data" (row-major)}}, "checksum":
-/// "fnv1a64:<16 hex>"} -- the checksum is FNV-1a over the compact JSON of everything else.
+/// "fnv1a64:<16 hex>"} -- the checksum is contentHash (64-bit FNV-1a, studies/manifest.hpp) of
+/// the compact JSON of everything else.
 /// Version 1 files (the same without checksum) are still read.
 constexpr unsigned long long kMaxParameterFileBytes = 256ULL << 20;  ///< larger files are refused
 /// The checksum of a parameter file's JSON (its "checksum" member left out).
