@@ -110,6 +110,9 @@ inline std::string path(const std::string& file) {
 
 inline fel::config::Experiment load(const RunSpec& s) {
   YAML::Node root = fel::config::loadYamlFile(path(s.file));
+  // The claims are about the laws themselves (several say a law diverges): the divergence guard
+  // (compensator.guard) would turn a divergence into an FB-only run.
+  fel::config::applyOverride(root, "compensator.guard.enabled=false");
   for (const auto& a : s.sets) fel::config::applyOverride(root, a);
   if (s.horizon > 0) fel::config::applyOverride(root, "simulation.horizon=" + std::to_string(s.horizon));
   if (s.Ts > 0) {
