@@ -15,7 +15,11 @@ OUT="${FEL_OUT:-${FEL_ROOT}/out/demo}"
 set +u; source "${FEL_BUILD}/devel/setup.bash"; set -u
 # A private master port, so that the demo never joins another roscore on this machine.
 PORT="${FEL_ROS_PORT:-$((20000 + RANDOM % 20000))}"
-export ROS_MASTER_URI="http://localhost:${PORT}"
+export ROS_MASTER_URI="http://127.0.0.1:${PORT}"
+# ROS 1 has no authentication: keep the demo's master and nodes on loopback (every node then
+# advertises and listens on 127.0.0.1 only). Set ROS_IP yourself to show the demo elsewhere.
+export ROS_IP="${ROS_IP:-127.0.0.1}"
+unset ROS_HOSTNAME
 rm -rf "${OUT}"
 mkdir -p "${OUT}"
 
