@@ -21,7 +21,7 @@ namespace {
 const std::string kData = std::string(FEL_SOURCE_DIR) + "/data/noguchi";
 const char* kContinuous = "simulation.integrator=continuous";
 
-std::vector<config::SearchRun> search(int chapter, const std::string& integrator) {
+std::vector<config::SearchRun> searchRuns(int chapter, const std::string& integrator) {
   const auto plants =
       config::readPlantCsv(kData + "/random_search_ch" + std::to_string(chapter) + "_plants.csv");
   config::SearchOptions o;  // the thesis setting and our documented defaults
@@ -117,7 +117,7 @@ TEST(NoguchiContinuous, SampledTraceApproachesContinuousAsTsHalves) {
 // Sec. 3.5, Tables 3-4, in continuous time: the printed failure set, and the printed L2 to
 // 0.5 % on at least 43 of the 44 printed successes.
 TEST(NoguchiContinuous, Sec3_5_PitFel_PrintedFailuresAndL2Within0_5Percent) {
-  const auto runs = search(3, "continuous");
+  const auto runs = searchRuns(3, "continuous");
   const auto f = failures(runs);
   const auto w = withinOfPrinted(runs, 3, 0.005);
   std::printf("  [measured] ch3 continuous: failures %s, L2 within 0.5 %%: %d/%d\n", listOf(f).c_str(),
@@ -131,7 +131,7 @@ TEST(NoguchiContinuous, Sec3_5_PitFel_PrintedFailuresAndL2Within0_5Percent) {
 // 0.5 % of the printed L2. No. 34 and 46, which diverge sampled at 1 ms even with feedback
 // only (their loop pole is fast), are ordinary plants in continuous time: they converge.
 TEST(NoguchiContinuous, Sec4_6_PitFelImproved_L2Within0_5Percent_No34And46Converge) {
-  const auto runs = search(4, "continuous");
+  const auto runs = searchRuns(4, "continuous");
   const auto f = failures(runs);
   const auto w = withinOfPrinted(runs, 4, 0.005);
   std::printf("  [measured] ch4 continuous: failures %s, L2 within 0.5 %%: %d/%d\n", listOf(f).c_str(),
