@@ -104,7 +104,10 @@ def substitute(v, exp_dir):
 def run_cmd(fel_sim, root, ex, en, exp_dir, timing):
     out = os.path.join(exp_dir, en["id"], "timing") if timing else os.path.join(exp_dir, en["id"])
     args = [fel_sim, "run", os.path.join(root, ex["file"]), "--quiet", "--out", out,
-            "--set", f"compensator.law={en['law']}"]
+            "--set", f"compensator.law={en['law']}",
+            # The comparison measures the laws themselves, divergence included (as the searches
+            # do): the divergence guard (doc/failure_behaviour.md) is off.
+            "--set", "compensator.guard.enabled=false"]
     for k, v in {**ex["set"], **en["set"]}.items():
         args += ["--set", f"{k}={yaml_value(substitute(v, exp_dir))}"]
     if "theta_from" in en:  # freeze the Theta another entry learned
