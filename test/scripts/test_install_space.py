@@ -159,8 +159,10 @@ with s.case("catkin_make_and_install"):
         hidden.append(d)
 
 with s.case("install_space_alone_is_on_the_package_path"):
-    r = installed("rospack find %s; echo $ROS_PACKAGE_PATH" % PKG)
-    check(r, "rospack find")
+    # rospkg resolves packages as roslaunch's $(find ...) does (rospack printed nothing here, exit 0)
+    r = installed("/usr/bin/python3 -c \"import rospkg; print(rospkg.RosPack().get_path('%s'))\"; echo $ROS_PACKAGE_PATH"
+                  % PKG)
+    check(r, "rospkg get_path")
     where = r.stdout.split()[0]
     assert where == os.path.join(ws, "install", "share", PKG), r.stdout
     assert src not in r.stdout, "the repository is on the package path: " + r.stdout
@@ -224,7 +226,7 @@ if shutil.which("catkin") and run(["catkin", "--version"]).returncode == 0:
         for d in ("build", "devel", "install", "logs", ".catkin_tools"):
             shutil.rmtree(os.path.join(ws_tools, d), ignore_errors=True)
         check(run(["catkin", "init", "-w", ws_tools]), "catkin init")
-        check(run(["catkin", "config", "-w", ws_tools, "--install", "--devel-layout", "merged",
+        check(run(["catkin", "config", "-w", ws_tools, "--install", "--merge-devel",
                    "--cmake-args"] + CMAKE_ARGS), "catkin config")
         run(["ccache", "-z"])
         r = run(["catkin", "build", "-w", ws_tools, "--no-status", "--no-notify", "-j", jobs], what="catkin build")
