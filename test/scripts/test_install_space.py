@@ -165,7 +165,9 @@ with s.case("install_space_alone_is_on_the_package_path"):
     check(r, "rospkg get_path")
     where = r.stdout.split()[0]
     assert where == os.path.join(ws, "install", "share", PKG), r.stdout
-    assert src not in r.stdout, "the repository is on the package path: " + r.stdout
+    entries = r.stdout.split()[1].split(":")  # the scratch workspace may lie inside the repository
+    assert not any(os.path.normpath(e) == os.path.normpath(src) for e in entries), \
+        "the repository is on the package path: " + r.stdout
 
 out = os.path.join(root, "out")
 shutil.rmtree(out, ignore_errors=True)
