@@ -149,16 +149,7 @@ bool Simulation::stepOnce() {
   s.u = s.u_fb + s.u_ff;
   s.x = plant_->state();
 
-  if (p_.record_history) {
-    hist_[kR].push(s.ref.r);
-    hist_[kW].push(s.w);
-    hist_[kFbRef].push(s.fb_reference);
-    hist_[kUff].push(s.u_ff);
-    hist_[kE].push(s.e);
-    hist_[kUfb].push(s.u_fb);
-    hist_[kU].push(s.u);
-    hist_[kY].push(s.y);
-  }
+  record(s);
 
   if (p_.diverged(s.e, s.u, s.y)) {
     diverged_ = true;
