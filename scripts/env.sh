@@ -9,3 +9,6 @@ FEL_JOBS="${FEL_JOBS:-$(nproc)}"
 export FEL_ROOT FEL_BUILD FEL_JOBS
 export CCACHE_BASEDIR="$(dirname "${FEL_ROOT}")"
 export CCACHE_DIR="${CCACHE_DIR:-/root/.ccache}"
+# Without this, ccache hashes the working directory of every -g compile, so two checkouts of
+# the repository (git worktrees side by side) never share a cached object.
+export CCACHE_NOHASHDIR=1
