@@ -17,7 +17,7 @@
 //   regressor_hold: foh | zoh (error-model laws: how y is held in the regressor; default foh)
 //   resync_steps: variable / forgetting gain: recompute Theta = B A^-1 by LDLT every N steps
 //            (rank-one updates in between; default 1000, 1 = solve every step)
-//   g_structure: pit_fel_improved: tied (G = I_m ⊗ Ḡ, Sec. 4.2) | full (m x m nu; default)
+//   g_structure: pit_fel_improved: tied (G = I_m ⊗ Ḡ, Sec. 4.2; default) | full (m x m nu)
 #include <vector>
 
 #include "feedback_error_learning/config/parsers.hpp"

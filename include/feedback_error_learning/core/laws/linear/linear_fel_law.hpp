@@ -54,9 +54,9 @@ struct LinearFelParams {
   Hold regressor_hold = Hold::kFoh;
   /// pit_fel_improved: G = I_m ⊗ Ḡ, nu parameters shared by the m channels, as Ch. 4 defines it
   /// (Sec. 4.2, (61)-(62); YAML g_structure: tied), or a full m x m nu block (g_structure: full).
-  /// The two differ only for MIMO plants with nu > 0. Default full: the measured sampled results
-  /// of the MIMO Ch. 4 runs (doc/reproduction/noguchi.md) were taken with it.
-  bool g_tied = false;
+  /// The two differ only for MIMO plants with nu > 0. Default tied, as printed; VFEL ignores it
+  /// (Ch. 5 defines its G as a general m x m nu block).
+  bool g_tied = true;
 };
 
 /// Result of a true-value computation.
