@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <mutex>
 #include <string>
@@ -113,6 +114,10 @@ inline fel::config::Experiment load(const RunSpec& s) {
   // The claims are about the laws themselves (several say a law diverges): the divergence guard
   // (compensator.guard) would turn a divergence into an FB-only run.
   fel::config::applyOverride(root, "compensator.guard.enabled=false");
+  // FEL_REPRO_INTEGRATOR=continuous runs every claim in the thesis's continuous-time setting
+  // (the continuous column of doc/reproduction/noguchi.md); a spec's own sets still override it.
+  if (const char* integrator = std::getenv("FEL_REPRO_INTEGRATOR"))
+    fel::config::applyOverride(root, std::string("simulation.integrator=") + integrator);
   for (const auto& a : s.sets) fel::config::applyOverride(root, a);
   if (s.horizon > 0) fel::config::applyOverride(root, "simulation.horizon=" + std::to_string(s.horizon));
   if (s.Ts > 0) {

@@ -43,23 +43,30 @@ TEST(NoguchiCh5, Sec5_5_1_Ch4DivergesWithBlockBVfelConvergesSlowly) {
 }
 
 // Sec. 5.5.2, Figs. 85–88: MIMO plant with a finite zero. The thesis: [52] with
-// variable sigma = 200 diverges and so does Block B. DOES NOT HOLD here: with G(t) learned as a
-// full 2 x 2 block (our choice: Ch. 4 does not say how its laws keep G(t) = I_m (x) G^(t);
-// doc/reproduction/noguchi.md) the Ch. 4 loop stays stable and converges, and Block B
-// stays bounded. VFEL (sigma = 5e4, 16 parameters) tracks well and Theta settles quickly.
+// variable sigma = 200 diverges and so does Block B. DOES NOT HOLD here, with G(t) = I_2 (x) G^(t)
+// as Sec. 4.2 prints it (g_structure: tied, the default) nor with G(t) learned as a full 2 x 2
+// block (g_structure: full): the Ch. 4 loop stays stable and converges, and Block B stays
+// bounded. Why (doc/reproduction/noguchi.md, test/scripts/test_block_b_stability.py): with the
+// tied G the Block B loop is unstable only for G^ > 2.66, and the learned G^(t) stays below it.
+// VFEL (sigma = 5e4, 16 parameters) tracks well and Theta settles quickly.
 TEST(NoguchiCh5, Sec5_5_2_VfelFastCh4DoesNotDivergeHere) {
   const char* f = "noguchi_5_5_2.yaml";
-  const auto r = runAll({law(f, "fb_only"), law(f, "pit_fel_improved"), law(f, "vfel")});
+  const auto r = runAll({law(f, "fb_only"), law(f, "pit_fel_improved"), law(f, "vfel"),
+                         RunSpec{f, {"compensator.law=pit_fel_improved", "compensator.laws.pit_fel_improved.g_structure=full"}}});
   const double T = 20.0, fb = r[0].finalRms(T);
   report("sec5_5_2.fb_only.rms", fb);
-  report("sec5_5_2.ch4.final_rms", r[1].finalRms(T));
-  report("sec5_5_2.ch4.block_b_y2_peak", r[1].block_b_peak);
+  report("sec5_5_2.ch4_tied.final_rms", r[1].finalRms(T));
+  report("sec5_5_2.ch4_tied.block_b_y2_peak", r[1].block_b_peak);
+  report("sec5_5_2.ch4_full.final_rms", r[3].finalRms(T));
+  report("sec5_5_2.ch4_full.block_b_y2_peak", r[3].block_b_peak);
   report("sec5_5_2.vfel.t_10pct_fb", r[2].settleTime(0.1 * fb, T));
   report("sec5_5_2.vfel.final_rms", r[2].finalRms(T));
   report("sec5_5_2.vfel.theta_drift_after_30s", r[2].thetaDrift(30.0));
-  EXPECT_FALSE(r[1].diverged);
-  EXPECT_LT(r[1].finalRms(T), 0.1 * fb);
-  EXPECT_LT(r[1].block_b_peak, 100.0);
+  for (size_t i : {1u, 3u}) {  // the Ch. 4 law, tied and full: the printed divergence does not reproduce
+    EXPECT_FALSE(r[i].diverged) << r[i].spec.sets.back();
+    EXPECT_LT(r[i].finalRms(T), 0.1 * fb) << r[i].spec.sets.back();
+    EXPECT_LT(r[i].block_b_peak, 100.0) << r[i].spec.sets.back();
+  }
   EXPECT_LT(r[2].finalRms(T), 0.01 * fb);
   EXPECT_LT(r[2].settleTime(0.1 * fb, T), 30.0);
   EXPECT_LT(r[2].thetaDrift(30.0), 0.05 * r[2].finalTheta().cwiseAbs().maxCoeff());
