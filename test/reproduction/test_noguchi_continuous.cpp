@@ -145,3 +145,19 @@ TEST(NoguchiContinuous, Sec4_6_PitFelImproved_L2Within0_5Percent_No34And46Conver
     EXPECT_TRUE(r.success) << "No. " << no;
   }
 }
+
+// Sec. 5.7, Tables 12-13, in continuous time: 49 of 50 succeed and No. 8 (not converged by
+// 1000 s) is the failure, as printed and as sampled at 1 ms. No L2 bound: the printed norms
+// scatter around ours in both settings (the transient depends on the open choices of ell, rho_bar
+// and Theta(0); doc/reproduction/random_search.md).
+TEST(NoguchiContinuous, Sec5_7_Vfel_49of50_No8TheFailure) {
+  const auto runs = searchRuns(5, "continuous");
+  const auto f = failures(runs);
+  const auto w = withinOfPrinted(runs, 5, 0.05);
+  const auto& no8 = runs[7];
+  std::printf("  [measured] ch5 continuous: failures %s, L2 within 5 %%: %d/%d, No. 8 final RMS %.4g\n",
+              listOf(f).c_str(), w.first, w.second, no8.metrics.final_rms);
+  EXPECT_EQ(f, (std::set<int>{8}));
+  EXPECT_EQ(w.second, 49);
+  EXPECT_FALSE(no8.metrics.diverged);  // No. 8 has not converged yet; it does not diverge
+}
