@@ -116,8 +116,12 @@ inline fel::config::Experiment load(const RunSpec& s) {
   fel::config::applyOverride(root, "compensator.guard.enabled=false");
   // FEL_REPRO_INTEGRATOR=continuous runs every claim in the thesis's continuous-time setting
   // (the continuous column of doc/reproduction/noguchi.md); a spec's own sets still override it.
-  if (const char* integrator = std::getenv("FEL_REPRO_INTEGRATOR"))
+  // A diverging run (5.5.1's Ch. 4 law) needs ever smaller steps: 1000 steps per 1 ms sample
+  // report it as diverged (at 41.05 s) where the default 100000 grinds on for many minutes.
+  if (const char* integrator = std::getenv("FEL_REPRO_INTEGRATOR")) {
     fel::config::applyOverride(root, std::string("simulation.integrator=") + integrator);
+    fel::config::applyOverride(root, "simulation.continuous.max_steps_per_sample=1000");
+  }
   for (const auto& a : s.sets) fel::config::applyOverride(root, a);
   if (s.horizon > 0) fel::config::applyOverride(root, "simulation.horizon=" + std::to_string(s.horizon));
   if (s.Ts > 0) {
