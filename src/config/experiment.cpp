@@ -7,6 +7,7 @@
 #include "feedback_error_learning/config/parsers.hpp"
 #include "feedback_error_learning/core/controllers/parallel_pid.hpp"
 #include "feedback_error_learning/core/controllers/disturbance_observer.hpp"
+#include "feedback_error_learning/core/plants/measurement_noise.hpp"
 #include "feedback_error_learning/core/sim/continuous_loop.hpp"
 
 namespace fel {
@@ -27,6 +28,22 @@ std::unique_ptr<Plant> makePlant(const ConfigNode& n) {
       d.sampleInto(t, s);
       v = s.r;
     });
+  }
+  // plant.measurement_noise: {std: number or one per output, seed}: white Gaussian sensor noise
+  // on y (measurement_noise.hpp), in the plant itself so that the ROS graph and fel_sim agree.
+  if (n.has("measurement_noise")) {
+    const ConfigNode mn = n["measurement_noise"];
+    mn.allowKeys({"std", "seed"});
+    if (!mn.has("std")) mn.fail("needs 'std' (one number, or one per plant output)");
+    MeasurementNoiseParams p;
+    const int m = plant->numOutputs();
+    const ConfigNode sn = mn["std"];
+    p.std = sn.isSequence() ? sn.asVector() : Vec(Vec::Constant(m, sn.asDouble()));
+    const int seed = mn.get("seed", 1);
+    if (seed < 0) mn["seed"].fail("must be >= 0");
+    p.seed = static_cast<std::uint64_t>(seed);
+    mn.wrap([&] { p.validate(m); return 0; });
+    plant = std::make_unique<NoisyOutputPlant>(std::move(plant), p);
   }
   return plant;
 }

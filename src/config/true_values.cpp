@@ -4,6 +4,7 @@
 #include "feedback_error_learning/config/parsers.hpp"
 #include "feedback_error_learning/core/controllers/lti_controller.hpp"
 #include "feedback_error_learning/core/plants/lti_plant.hpp"
+#include "feedback_error_learning/core/plants/measurement_noise.hpp"
 #include "feedback_error_learning/core/plants/model_car.hpp"
 #include "feedback_error_learning/core/plants/parametric_lti_plant.hpp"
 
@@ -13,10 +14,11 @@ namespace config {
 TfMatrix linearPlantModel(const Experiment& ex) {
   const ConfigNode pc(ex.yaml["plant"], "plant");
   if (pc.has("tf")) return parseTfMatrix(pc["tf"]);  // the transfer matrix as written
-  if (const auto* lti = dynamic_cast<const LtiPlant*>(ex.plant.get())) return ssToTf(lti->params().ss);
+  const Plant* plant = &withoutMeasurementNoise(*ex.plant);  // the model, not the sensor
+  if (const auto* lti = dynamic_cast<const LtiPlant*>(plant)) return ssToTf(lti->params().ss);
   // The parametric LTI plants (coupled carts, two-inertia system) give their own model.
-  if (const auto* par = dynamic_cast<const ParametricLtiPlant*>(ex.plant.get())) return ssToTf(par->model());
-  if (const auto* car = dynamic_cast<const ModelCarPlant*>(ex.plant.get())) {
+  if (const auto* par = dynamic_cast<const ParametricLtiPlant*>(plant)) return ssToTf(par->model());
+  if (const auto* car = dynamic_cast<const ModelCarPlant*>(plant)) {
     // Linearisation (41)-(45): x0' = (v/l) u, x1' = v x0, y = x1  =>  P = (v^2/l) / s^2.
     const double v = car->params().v, l = car->params().l;
     return TfMatrix(TransferFunction(Polynomial::constant(v * v / l), Polynomial({1.0, 0.0, 0.0})));

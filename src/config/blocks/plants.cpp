@@ -23,7 +23,7 @@ constexpr double kPi = 3.14159265358979323846;
 Vec optionalState(const ConfigNode& n) { return n.has("x0") ? n["x0"].asVector() : Vec(); }
 
 std::unique_ptr<Plant> makeLtiPlant(const ConfigNode& n) {
-  n.allowKeys({"type", "tf", "ss", "x0", "integrator", "substeps", "disturbance"});
+  n.allowKeys({"type", "tf", "ss", "x0", "integrator", "substeps", "disturbance", "measurement_noise"});
   LtiPlant::Params p;
   if (n.has("tf") == n.has("ss")) n.fail("give exactly one of 'tf' (transfer function) or 'ss' (state space)");
   if (n.has("tf")) {
@@ -40,7 +40,7 @@ std::unique_ptr<Plant> makeLtiPlant(const ConfigNode& n) {
 }
 
 std::unique_ptr<Plant> makeModelCar(const ConfigNode& n) {
-  n.allowKeys({"type", "v", "l", "model", "x0", "substeps", "disturbance"});
+  n.allowKeys({"type", "v", "l", "model", "x0", "substeps", "disturbance", "measurement_noise"});
   ModelCarPlant::Params p;
   p.v = n.get("v", p.v);
   p.l = n.get("l", p.l);
@@ -51,7 +51,7 @@ std::unique_ptr<Plant> makeModelCar(const ConfigNode& n) {
 }
 
 std::unique_ptr<Plant> makeCoupledCarts(const ConfigNode& n) {
-  n.allowKeys({"type", "m1", "m2", "k", "d", "x0", "integrator", "substeps", "disturbance"});
+  n.allowKeys({"type", "m1", "m2", "k", "d", "x0", "integrator", "substeps", "disturbance", "measurement_noise"});
   CoupledCartsPlant::Params p;
   p.m1 = n.get("m1", p.m1);
   p.m2 = n.get("m2", p.m2);
@@ -64,7 +64,7 @@ std::unique_ptr<Plant> makeCoupledCarts(const ConfigNode& n) {
 }
 
 std::unique_ptr<Plant> makeTwoInertia(const ConfigNode& n) {
-  n.allowKeys({"type", "m1", "m2", "k", "d", "output", "x0", "integrator", "substeps", "disturbance"});
+  n.allowKeys({"type", "m1", "m2", "k", "d", "output", "x0", "integrator", "substeps", "disturbance", "measurement_noise"});
   TwoInertiaPlant::Params p;
   p.m1 = n.get("m1", p.m1);
   p.m2 = n.get("m2", p.m2);
@@ -78,7 +78,7 @@ std::unique_ptr<Plant> makeTwoInertia(const ConfigNode& n) {
 }
 
 std::unique_ptr<Plant> makeTwoLink(const ConfigNode& n) {
-  n.allowKeys({"type", "m1", "m2", "l", "J_m1", "J_m2", "x0", "substeps", "disturbance"});
+  n.allowKeys({"type", "m1", "m2", "l", "J_m1", "J_m2", "x0", "substeps", "disturbance", "measurement_noise"});
   TwoLinkPlant::Params p;
   p.m1 = n.get("m1", p.m1);
   p.m2 = n.get("m2", p.m2);
@@ -108,7 +108,7 @@ InputDisturbanceInto parseSineDisturbance(const ConfigNode& n) {
 std::unique_ptr<Plant> makeDcServo(const ConfigNode& n) {
   n.allowKeys({"type", "K_t", "R25", "J_M", "J_L", "J_L_ratio", "alpha_cu", "tau_h",
                "ambient_temperature", "target_temperature", "amplifier_gain", "voltage_limit",
-               "theta0", "omega0", "substeps", "disturbance"});
+               "theta0", "omega0", "substeps", "disturbance", "measurement_noise"});
   DcServoPlant::Params p;
   p.K_t = n.get("K_t", p.K_t);
   p.R25 = n.get("R25", p.R25);
