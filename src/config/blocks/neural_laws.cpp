@@ -7,6 +7,7 @@
 #include "feedback_error_learning/core/laws/neural/network.hpp"
 #include "feedback_error_learning/core/laws/neural/nn_cascade.hpp"
 #include "feedback_error_learning/core/laws/neural/nn_fel.hpp"
+#include "feedback_error_learning/core/laws/neural/per_joint_nn.hpp"
 
 namespace fel {
 namespace config {
@@ -48,7 +49,8 @@ NnLearningParams parseLearning(const ConfigNode& n) {
 // input_scaling: none | normalised | [s_r, s_r', s_r'']. "normalised" divides by the reference's
 // peaks (amplitude a, a 2 pi f, a (2 pi f)^2), with a and f overridable by normalise_amplitude
 // [rad] and normalise_frequency [Hz] (keep the training run's values when loading its weights).
-Vec parseInputScale(const ConfigNode& n, const LawContext& c) {
+// `channel`: the reference channel whose peaks "normalised" uses (per_joint: the joint's own).
+Vec parseInputScale(const ConfigNode& n, const LawContext& c, int channel = 0) {
   if (!n.has("input_scaling")) {
     if (n.has("normalise_amplitude") || n.has("normalise_frequency"))
       n.fail("normalise_amplitude / normalise_frequency need input_scaling: normalised");
@@ -63,7 +65,8 @@ Vec parseInputScale(const ConfigNode& n, const LawContext& c) {
   const std::string kind = s.asEnum({"none", "normalised"});
   if (kind == "none") return Vec();
   double pr = 0, pd = 0, pdd = 0;
-  if (c.reference && c.reference->size() == 1) c.reference->channel(0).peaks(pr, pd, pdd);
+  if (c.reference && channel < c.reference->size() && (c.reference->size() == 1 || c.reference->size() == c.channels))
+    c.reference->channel(channel).peaks(pr, pd, pdd);
   if (n.has("normalise_amplitude") || n.has("normalise_frequency")) {
     const double a = n.has("normalise_amplitude") ? n["normalise_amplitude"].asDouble() : pr;
     double w;
@@ -94,20 +97,21 @@ std::map<std::string, Mat> loadWeights(const ConfigNode& n) {
   }
 }
 
-NnFelLaw::Params parseFelParams(const ConfigNode& n, const LawContext& c, NnFelLaw::Mode mode) {
+NnFelLaw::Params parseFelParams(const ConfigNode& n, const LawContext& c, NnFelLaw::Mode mode, int channel = 0) {
   NnFelLaw::Params p;
   p.mode = mode;
   p.net = parseNet(n, 3);
   p.learn = parseLearning(n);
-  p.input_scale = parseInputScale(n, c);
+  p.input_scale = parseInputScale(n, c, channel);
   p.reset_v_on_load = n.get("reset_v_on_load", p.reset_v_on_load);
+  p.output_scale = n.get("output_scale", p.output_scale);
   return p;
 }
 
 std::vector<std::string> felKeys(bool integrated) {
   std::vector<std::string> k(kNetKeys.begin(), kNetKeys.end());
   for (const char* s : {"eta", "alpha", "input_scaling", "normalise_amplitude", "normalise_frequency",
-                        "weights_file"})
+                        "weights_file", "per_joint", "output_scale"})
     k.push_back(s);
   if (integrated)
     for (const char* s : {"epsilon", "epsilon_deg", "n_epsilon", "reset_v_on_load"}) k.push_back(s);
@@ -116,9 +120,26 @@ std::vector<std::string> felKeys(bool integrated) {
 
 std::unique_ptr<LearningLaw> makeNnFel(const ConfigNode& n, const LawContext& c, NnFelLaw::Mode mode) {
   n.allowKeys(felKeys(mode == NnFelLaw::Mode::kIntegrated));
-  if (c.channels != 1 || c.inputs != 1) n.fail("the NN laws are single-channel (one output, one input)");
   if (mode == NnFelLaw::Mode::kOffline && !n.has("weights_file"))
     n.fail("nn_offline needs 'weights_file' (trained weights; it never learns)");
+  // per_joint: true -- m copies of the single-channel law, copy j on channel j (per_joint_nn.hpp).
+  if (n.get("per_joint", false)) {
+    if (c.channels != c.inputs)
+      n["per_joint"].fail("needs as many plant inputs as outputs (the plant has " + std::to_string(c.channels) +
+                          " outputs, " + std::to_string(c.inputs) + " inputs)");
+    std::vector<NnFelLaw> joints;
+    for (int j = 0; j < c.channels; ++j)
+      joints.push_back(n.wrap([&] { return NnFelLaw(parseFelParams(n, c, mode, j)); }));
+    auto law = n.wrap([&] { return std::make_unique<PerJointNnLaw>(std::move(joints)); });
+    if (n.has("weights_file")) {
+      const auto w = loadWeights(n["weights_file"]);
+      n["weights_file"].wrap([&] { law->loadTrained(w); return 0; });
+    }
+    return law;
+  }
+  if (c.channels != 1 || c.inputs != 1)
+    n.fail("the NN laws are single-channel (one output, one input); per_joint: true runs one copy per "
+           "channel on a plant with as many inputs as outputs");
   auto law = n.wrap([&] { return std::make_unique<NnFelLaw>(parseFelParams(n, c, mode)); });
   if (n.has("weights_file")) {
     const auto w = loadWeights(n["weights_file"]);
@@ -135,6 +156,8 @@ std::unique_ptr<LearningLaw> makeNnCascade(const ConfigNode& n, const LawContext
   const ConfigNode n1 = n.has("nn1") ? n["nn1"] : ConfigNode(YAML::Node(YAML::NodeType::Map), n.path() + ".nn1");
   n1.allowKeys(felKeys(true));
   if (n1.has("weights_file")) n1["weights_file"].fail("put weights_file at the nn_cascade level (it loads NN1)");
+  for (const char* k : {"per_joint", "output_scale"})
+    if (n1.has(k)) n1[k].fail("not available in nn_cascade (single-channel, Morita's output range)");
   p.nn1 = parseFelParams(n1, c, NnFelLaw::Mode::kIntegrated);
   const ConfigNode n2 = n.has("nn2") ? n["nn2"] : ConfigNode(YAML::Node(YAML::NodeType::Map), n.path() + ".nn2");
   {

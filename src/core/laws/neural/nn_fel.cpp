@@ -65,6 +65,7 @@ void NnFelLaw::Params::validate() const {
   require(net.outputs == 1, "outputs: the servo has one input");
   learn.validate();
   checkInputScale(input_scale, 3, "input_scale");
+  require(std::isfinite(output_scale) && output_scale > 0.0, "output_scale: must be > 0 (u_ff = output_scale z)");
 }
 
 NnFelLaw::NnFelLaw(Params p) : p_(std::move(p)) {
@@ -101,6 +102,7 @@ void NnFelLaw::outputInto(const LawInput& in, LawOutput& o) const {
   o.fb_reference_dot = in.r_dot;
   networkInputInto(in, x_);
   net_.outputInto(x_, o.u_ff);
+  if (p_.output_scale != 1.0) o.u_ff *= p_.output_scale;
 }
 
 void NnFelLaw::safeOutputInto(const LawInput& in, LawOutput& o) const {
@@ -131,7 +133,12 @@ void NnFelLaw::update(const LawInput& in, const LawOutput&, const LawFeedback& f
   const Vec& x = x_;
   // u_f(k) is fixed within the sample (the plant does not advance), so the N_eps iterations
   // are N_eps gradient steps on the same data point; each re-runs the forward pass.
-  for (int i = 0; i < n; ++i) net_.step(x, fb.u_fb, p_.learn.eta, p_.learn.alpha);
+  const Vec* teach = &fb.u_fb;
+  if (p_.output_scale != 1.0) {  // the teaching error in units of z
+    teach_ = fb.u_fb / p_.output_scale;
+    teach = &teach_;
+  }
+  for (int i = 0; i < n; ++i) net_.step(x, *teach, p_.learn.eta, p_.learn.alpha);
   last_updates_ = n;
   updates_ += static_cast<unsigned long long>(n);
 }

@@ -61,6 +61,10 @@ class NnFelLaw : public LearningLaw {
     BipolarNetwork::Params net;  ///< net.inputs must be 3 (r, r', r'')
     NnLearningParams learn;
     Vec input_scale;             ///< x = (r, r', r'') ./ input_scale; empty = ones (no scaling)
+    /// u_ff = output_scale * z: the bipolar output z lies in (-1, 1), so with the thesis's 1
+    /// the law supplies at most 1 plant-input unit (1 V on the servo); the teaching error of z
+    /// is u_fb / output_scale. > 0; 1 = Morita.
+    double output_scale = 1.0;
     bool reset_v_on_load = true; ///< loadTrained() sets V = 0 (integrated only)
     void validate() const;
   };
@@ -107,6 +111,7 @@ class NnFelLaw : public LearningLaw {
   int last_updates_ = 0;
   double last_teach_ = 0.0;
   mutable Vec x_;  // network input (per-step buffer)
+  Vec teach_;      // u_fb / output_scale (per-step buffer)
 };
 
 }  // namespace fel
