@@ -137,3 +137,23 @@ compensator:
   EXPECT_FALSE(r.diverged);
   EXPECT_THROW(load("    nn_online: {per_joint: true, hiden: 4}\n"), config::ConfigError);
 }
+
+// output_scale c: u_ff = c z, and the network learns from u_fb / c, so a law with c = 2 taught
+// with 2 u_fb keeps exactly the weights of the c = 1 law taught with u_fb.
+TEST(PerJointNn, OutputScaleScalesTheOutputAndTheTeachingError) {
+  NnFelLaw::Params p1 = params(NnFelLaw::Mode::kOnline, 1.0), p2 = p1;
+  p2.output_scale = 2.0;
+  NnFelLaw a(p1), b(p2);
+  for (int k = 0; k < 100; ++k) {
+    const LawInput in = channel(input2(k * 1e-2), 0);
+    const LawOutput oa = a.output(in), ob = b.output(in);
+    EXPECT_DOUBLE_EQ(ob.u_ff(0), 2.0 * oa.u_ff(0));
+    const Vec u = Vec::Constant(1, 0.3 * std::cos(k * 0.2));
+    a.update(in, oa, {Vec::Constant(1, 0.01), u, u, Vec::Zero(1)}, 1e-3);
+    b.update(in, ob, {Vec::Constant(1, 0.01), 2.0 * u, 2.0 * u, Vec::Zero(1)}, 1e-3);
+  }
+  EXPECT_EQ(a.network().W(), b.network().W());
+  EXPECT_EQ(a.network().V(), b.network().V());
+  p2.output_scale = 0.0;
+  EXPECT_THROW(NnFelLaw{p2}, Error);
+}
