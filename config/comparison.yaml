@@ -11,12 +11,18 @@
 # (left out of the figure), `theta_from` (freeze the Θ another entry learned), or `na: reason`
 # (a law that cannot run on the plant). An experiment's `set` applies to all its entries;
 # `kind: lane` (the model car) gives the second table (max |x0| over the lane amplitude).
+# `sweep: true` (the lambda sweeps, entries with `lambda: value`) gives the third table: the floor
+# (the last window before the second segment), the re-convergence after it and the jitter of
+# Theta over the window `jitter: [t0, t1]`. `true_y: [state columns]` measures the error against
+# the noise-free output (the runs with plant.measurement_noise).
 experiments:
   - id: servo
     file: config/experiments/compare_servo_jl_step.yaml
     plant: "(a) DC servo, J_L ×10 at 15 s"
     window: 1.0
     segments: [0.0, 15.0]
+    sweep: true
+    jitter: [13.0, 15.0]
     entries:
       - {id: fb_w, label: "FB only (tracks w)", law: fb_only}
       - {id: fb_r, label: "FB only (tracks r)", law: fb_only, target: r,
@@ -26,25 +32,27 @@ experiments:
          set: {compensator.laws.pit_fel_improved.gain: fixed, compensator.laws.pit_fel_improved.alpha: 1.0e6}}
       - {id: pfi_variable, label: "improved PIT-FEL, variable σ = 1e6", law: pit_fel_improved,
          set: {compensator.laws.pit_fel_improved.gain: variable, compensator.laws.pit_fel_improved.sigma: 1.0e6}}
-      - {id: pfi_forgetting, label: "improved PIT-FEL, forgetting σ = 1e6, λ = 1", law: pit_fel_improved,
+      - {id: pfi_forgetting, label: "improved PIT-FEL, forgetting σ = 1e6, λ = 1", law: pit_fel_improved, lambda: 1.0,
          set: {compensator.laws.pit_fel_improved.gain: forgetting, compensator.laws.pit_fel_improved.sigma: 1.0e6,
                compensator.laws.pit_fel_improved.lambda: 1.0}}
-      - {id: pfi_lambda_0p1, label: "  λ sweep: λ = 0.1", law: pit_fel_improved, figure: false,
+      - {id: pfi_lambda_0p1, label: "  λ sweep: λ = 0.1", law: pit_fel_improved, figure: false, lambda: 0.1,
          set: {compensator.laws.pit_fel_improved.gain: forgetting, compensator.laws.pit_fel_improved.sigma: 1.0e6,
                compensator.laws.pit_fel_improved.lambda: 0.1}}
-      - {id: pfi_lambda_0p3, label: "  λ sweep: λ = 0.3", law: pit_fel_improved, figure: false,
+      - {id: pfi_lambda_0p3, label: "  λ sweep: λ = 0.3", law: pit_fel_improved, figure: false, lambda: 0.3, lambda: 0.3,
          set: {compensator.laws.pit_fel_improved.gain: forgetting, compensator.laws.pit_fel_improved.sigma: 1.0e6,
                compensator.laws.pit_fel_improved.lambda: 0.3}}
-      - {id: pfi_lambda_3, label: "  λ sweep: λ = 3", law: pit_fel_improved, figure: false,
+      - {id: pfi_lambda_3, label: "  λ sweep: λ = 3", law: pit_fel_improved, figure: false, lambda: 3.0,
          set: {compensator.laws.pit_fel_improved.gain: forgetting, compensator.laws.pit_fel_improved.sigma: 1.0e6,
                compensator.laws.pit_fel_improved.lambda: 3.0}}
-      - {id: pfi_lambda_10, label: "  λ sweep: λ = 10", law: pit_fel_improved, figure: false,
+      - {id: pfi_lambda_10, label: "  λ sweep: λ = 10", law: pit_fel_improved, figure: false, lambda: 10.0,
          set: {compensator.laws.pit_fel_improved.gain: forgetting, compensator.laws.pit_fel_improved.sigma: 1.0e6,
                compensator.laws.pit_fel_improved.lambda: 10.0}}
       - {id: vfel_variable, label: "VFEL (Ch. 5), variable σ = 100", law: vfel,
          set: {compensator.laws.vfel.sigma: 100}}
       - {id: vfel_variable_1e4, label: "VFEL, variable σ = 1e4", law: vfel,
          set: {compensator.laws.vfel.sigma: 1.0e4}}
+      - {id: vfel_zoh_1e6, label: "VFEL, variable σ = 1e6, regressor_hold zoh", law: vfel,
+         set: {compensator.laws.vfel.sigma: 1.0e6, compensator.laws.vfel.regressor_hold: zoh}}
       - {id: nn_online, label: "NN online (Morita Ch. 5)", law: nn_online, target: r}
       - {id: nn_offline, label: "NN offline (Morita's trained weights)", law: nn_offline, target: r}
       - {id: nn_integrated, label: "NN online-offline integrated", law: nn_integrated, target: r}
@@ -90,33 +98,106 @@ experiments:
     window: 10.0
     entries:
       - {id: fb_w, label: "FB only (tracks w)", law: fb_only}
+      - {id: fb_r, label: "FB only (tracks r)", law: fb_only, target: r,
+         set: {compensator.laws.fb_only.use_prefilter: false}}
       - {id: pit_fel, label: "PIT-FEL (Ch. 3), fixed α = 10", law: pit_fel,
          set: {compensator.laws.pit_fel.alpha: 10}}
       - {id: pfi_variable, label: "improved PIT-FEL (Ch. 4), variable σ = 1e6", law: pit_fel_improved,
          set: {compensator.laws.pit_fel_improved.sigma: 1.0e6}}
       - {id: vfel_variable, label: "VFEL (Ch. 5), variable σ = 1e6", law: vfel,
          set: {compensator.laws.vfel.sigma: 1.0e6}}
-      - {id: nn, label: "NN online / offline / integrated", na: "the NN laws take one output and one input, the arm has two of each"}
+      # the NN laws per joint (per_joint: true, one copy of the single-channel law per joint);
+      # output_scale: Morita's output z lies in (-1, 1) N m, the arm needs up to ~4 N m
+      - {id: nn_online_c1, label: "NN online, per joint, Morita's output range (|u_ff| < 1)", law: nn_online, target: r,
+         set: {compensator.laws.nn_online.per_joint: true}}
+      - {id: nn_online, label: "NN online, per joint, output_scale 5", law: nn_online, target: r,
+         set: {compensator.laws.nn_online.per_joint: true, compensator.laws.nn_online.output_scale: 5.0}}
+      - {id: nn_offline, label: "NN offline, per joint (weights of the NN online run)", law: nn_offline, target: r,
+         after: nn_online, set: {compensator.laws.nn_offline: {per_joint: true, output_scale: 5.0, hidden: 10,
+                                                              input_scaling: normalised,
+                                                              weights_file: "{out}/nn_online/parameters.json"}}}
+      - {id: nn_integrated, label: "NN integrated, per joint (weights of the NN online run)", law: nn_integrated, target: r,
+         after: nn_online, set: {compensator.laws.nn_integrated: {per_joint: true, output_scale: 5.0, hidden: 10,
+                                                                 eta: 0.004, alpha: 0.001, n_epsilon: 10, epsilon: 1.0e-5,
+                                                                 input_scaling: normalised,
+                                                                 weights_file: "{out}/nn_online/parameters.json"}}}
   - id: carts
     file: config/experiments/compare_carts_k_step.yaml
     plant: "(d) coupled carts, k ×2 at 160 s"
     window: 20.0
     segments: [0.0, 160.0]
+    sweep: true
+    jitter: [140.0, 160.0]
     entries:
       - {id: fb_w, label: "FB only (tracks w)", law: fb_only}
       - {id: pfi_fixed, label: "improved PIT-FEL, fixed α = 100", law: pit_fel_improved,
          set: {compensator.laws.pit_fel_improved.gain: fixed}}
       - {id: pfi_variable, label: "improved PIT-FEL, variable σ = 5e4", law: pit_fel_improved,
          set: {compensator.laws.pit_fel_improved.gain: variable}}
-      - {id: pfi_forgetting, label: "improved PIT-FEL, forgetting σ = 5e4, λ = 0.1", law: pit_fel_improved}
-      - {id: pfi_lambda_0p01, label: "  λ sweep: λ = 0.01", law: pit_fel_improved, figure: false,
+      - {id: pfi_forgetting, label: "improved PIT-FEL, forgetting σ = 5e4, λ = 0.1", law: pit_fel_improved, lambda: 0.1}
+      - {id: pfi_lambda_0p01, label: "  λ sweep: λ = 0.01", law: pit_fel_improved, figure: false, lambda: 0.01,
          set: {compensator.laws.pit_fel_improved.lambda: 0.01}}
-      - {id: pfi_lambda_0p03, label: "  λ sweep: λ = 0.03", law: pit_fel_improved, figure: false,
+      - {id: pfi_lambda_0p03, label: "  λ sweep: λ = 0.03", law: pit_fel_improved, figure: false, lambda: 0.03,
          set: {compensator.laws.pit_fel_improved.lambda: 0.03}}
       - {id: pfi_lambda_0p3, label: "  λ sweep: λ = 0.3", law: pit_fel_improved, figure: false,
          set: {compensator.laws.pit_fel_improved.lambda: 0.3}}
-      - {id: pfi_lambda_1, label: "  λ sweep: λ = 1", law: pit_fel_improved, figure: false,
+      - {id: pfi_lambda_1, label: "  λ sweep: λ = 1", law: pit_fel_improved, figure: false, lambda: 1.0,
          set: {compensator.laws.pit_fel_improved.lambda: 1.0}}
+  # Item 1 with sensor noise: the lambda sweeps of (a) and (d) with white Gaussian noise on the
+  # measured y (plant.measurement_noise); the error is measured against the true output (true_y)
+  - id: servo_noise
+    file: config/experiments/compare_servo_jl_step.yaml
+    plant: "(a″) DC servo, J_L ×10 at 15 s, sensor noise 1e-5 rad"
+    window: 1.0
+    segments: [0.0, 15.0]
+    sweep: true
+    jitter: [13.0, 15.0]
+    true_y: [x_0]
+    set: {plant.measurement_noise: {std: 1.0e-5, seed: 1}}
+    entries:
+      - {id: fb_w, label: "FB only (tracks w)", law: fb_only}
+      - {id: pfi_variable, label: "improved PIT-FEL, variable σ = 1e6", law: pit_fel_improved,
+         set: {compensator.laws.pit_fel_improved.gain: variable, compensator.laws.pit_fel_improved.sigma: 1.0e6}}
+      - {id: pfi_lambda_0p1, label: "  forgetting λ = 0.1", law: pit_fel_improved, lambda: 0.1,
+         set: {compensator.laws.pit_fel_improved.gain: forgetting, compensator.laws.pit_fel_improved.sigma: 1.0e6,
+               compensator.laws.pit_fel_improved.lambda: 0.1}}
+      - {id: pfi_lambda_0p3, label: "  forgetting λ = 0.3", law: pit_fel_improved, lambda: 0.3,
+         set: {compensator.laws.pit_fel_improved.gain: forgetting, compensator.laws.pit_fel_improved.sigma: 1.0e6,
+               compensator.laws.pit_fel_improved.lambda: 0.3}}
+      - {id: pfi_lambda_1, label: "  forgetting λ = 1", law: pit_fel_improved, lambda: 1.0,
+         set: {compensator.laws.pit_fel_improved.gain: forgetting, compensator.laws.pit_fel_improved.sigma: 1.0e6,
+               compensator.laws.pit_fel_improved.lambda: 1.0}}
+      - {id: pfi_lambda_3, label: "  forgetting λ = 3", law: pit_fel_improved, lambda: 3.0,
+         set: {compensator.laws.pit_fel_improved.gain: forgetting, compensator.laws.pit_fel_improved.sigma: 1.0e6,
+               compensator.laws.pit_fel_improved.lambda: 3.0}}
+      - {id: pfi_lambda_10, label: "  forgetting λ = 10", law: pit_fel_improved, lambda: 10.0,
+         set: {compensator.laws.pit_fel_improved.gain: forgetting, compensator.laws.pit_fel_improved.sigma: 1.0e6,
+               compensator.laws.pit_fel_improved.lambda: 10.0}}
+  - id: carts_noise
+    file: config/experiments/compare_carts_k_step.yaml
+    plant: "(d″) coupled carts, k ×2 at 160 s, sensor noise 1e-3 m"
+    window: 20.0
+    segments: [0.0, 160.0]
+    sweep: true
+    jitter: [140.0, 160.0]
+    true_y: [x_0, x_2]
+    set: {plant.measurement_noise: {std: 1.0e-3, seed: 1}}
+    entries:
+      - {id: fb_w, label: "FB only (tracks w)", law: fb_only}
+      - {id: pfi_variable, label: "improved PIT-FEL, variable σ = 5e4", law: pit_fel_improved,
+         set: {compensator.laws.pit_fel_improved.gain: variable}}
+      - {id: pfi_lambda_0p01, label: "  forgetting λ = 0.01", law: pit_fel_improved, lambda: 0.01,
+         set: {compensator.laws.pit_fel_improved.lambda: 0.01}}
+      - {id: pfi_lambda_0p03, label: "  forgetting λ = 0.03", law: pit_fel_improved, lambda: 0.03,
+         set: {compensator.laws.pit_fel_improved.lambda: 0.03}}
+      - {id: pfi_lambda_0p1, label: "  forgetting λ = 0.1", law: pit_fel_improved, lambda: 0.1,
+         set: {compensator.laws.pit_fel_improved.lambda: 0.1}}
+      - {id: pfi_lambda_0p3, label: "  forgetting λ = 0.3", law: pit_fel_improved, lambda: 0.3,
+         set: {compensator.laws.pit_fel_improved.lambda: 0.3}}
+      - {id: pfi_lambda_1, label: "  forgetting λ = 1", law: pit_fel_improved, lambda: 1.0,
+         set: {compensator.laws.pit_fel_improved.lambda: 1.0}}
+      - {id: pfi_lambda_3, label: "  forgetting λ = 3", law: pit_fel_improved, lambda: 3.0,
+         set: {compensator.laws.pit_fel_improved.lambda: 3.0}}
   - id: ti_motor
     file: config/experiments/compare_two_inertia.yaml
     plant: "(f) two-inertia system, motor-side output"
@@ -129,6 +210,10 @@ experiments:
       - {id: pfi_variable, label: "improved PIT-FEL (Ch. 4), variable σ = 1e6", law: pit_fel_improved}
       - {id: vfel_variable, label: "VFEL (Ch. 5), variable σ = 1e6", law: vfel}
       - {id: nn_online, label: "NN online", law: nn_online, target: r}
+      # the 20 % floor above is the output bound |u_ff| < 1 of Morita's network (the loop needs
+      # |u| up to 1.6 N): the same law with u_ff = 2 z
+      - {id: nn_online_c2, label: "NN online, output_scale 2", law: nn_online, target: r,
+         set: {compensator.laws.nn_online.output_scale: 2.0}}
       - {id: nn_offline, label: "NN offline (weights of the NN online run)", law: nn_offline, target: r,
          after: nn_online, set: {compensator.laws.nn_offline: {hidden: 10, input_scaling: normalised,
                                                               weights_file: "{out}/nn_online/parameters.json"}}}

@@ -9,7 +9,9 @@ For each experiment of the spec and each of its entries (a law plus --set overri
 experiment file), it runs `fel_sim run` once for the trace and, unless --no-timing, once more
 for the cost (trace decimation = all steps, so that writing the trace costs nothing). From the
 trace it computes, on windows of the experiment's `window` length:
-  error        |target - y| (Euclidean over channels), target = w for the loops that track the
+  error        |target - y| (Euclidean over channels; with the experiment's `true_y`, the state
+               columns giving the noise-free output, y is taken from them, so that with
+               plant.measurement_noise the error is the plant's, not the sensor's), target = w for the loops that track the
                prefiltered reference (the linear FEL family and FB only with the prefilter; for
                VFEL this is its virtual error w - y, not the controller's e), r for the NN laws
                and FB only without the prefilter
@@ -25,6 +27,11 @@ trace it computes, on windows of the experiment's `window` length:
                step (parsing, set-up, writing), divided by the steps [us]; each the least of
                --repeat runs made one after the other; and its ratio to FB only (the same
                target) measured in the same invocation
+  floor, jitter  experiments with `sweep: true` (the lambda sweeps): the RMS error over the window
+               ending at the second segment's start (the floor before the change), and the
+               standard deviation of each entry of Theta over the experiment's `jitter` window
+               [t0, t1] (trace written with --theta), the largest divided by max |mean(Theta)|;
+               shown in a third table
 Writes OUT/results.json, OUT/table.md and OUT/comparison.png; with --doc, replaces the table
 between the markers of that page and writes the figure beside it (comparison.png).
 """
@@ -77,6 +84,9 @@ def load_spec(path):
             sys.exit(f"{path}: experiments[{i}].id: duplicate '{ex['id']}'")
         seen.add(ex["id"])
         ex.setdefault("kind", "methods")
+        ex.setdefault("sweep", False)
+        if ex["sweep"] and (len(ex["segments"]) < 2 or "jitter" not in ex):
+            sys.exit(f"{path}: experiments[{i}]: sweep needs two segments and a jitter window [t0, t1]")
         if ex["kind"] not in ("methods", "lane"):
             sys.exit(f"{path}: experiments[{i}].kind: 'methods' or 'lane'")
         for en in ex["entries"]:
@@ -116,6 +126,8 @@ def run_cmd(fel_sim, root, ex, en, exp_dir, timing):
         rows = [th["data"][i * th["cols"]:(i + 1) * th["cols"]] for i in range(th["rows"])]
         args += ["--set", f"compensator.laws.{en['law']}.theta0={json.dumps(rows)}",
                  "--set", "compensator.learning_enabled=false"]
+    if ex.get("sweep") and not timing and en["law"] != "fb_only":
+        args += ["--theta"]
     if timing:
         args += ["--decimation", "1000000000"]
     elif en["law"] != "fb_only":
@@ -184,7 +196,8 @@ def count_params(path, law):
     with open(path) as f:
         blocks = json.load(f)["blocks"]
     names = ["W", "V"] if law.startswith("nn_") else ["theta"]
-    return sum(blocks[n]["rows"] * blocks[n]["cols"] for n in names if n in blocks)
+    # per-joint NN laws: blocks joint<j>.W, joint<j>.V
+    return sum(b["rows"] * b["cols"] for k, b in blocks.items() if k.split(".")[-1] in names)
 
 
 def analyse(ex, en, out):
@@ -192,7 +205,14 @@ def analyse(ex, en, out):
         summary = json.load(f)
     cols = read_trace(os.path.join(out, "trace.csv"))
     t = cols["t"]
-    err = np.linalg.norm(channels(cols, en["target"]) - channels(cols, "y"), axis=1)
+    y = (np.column_stack([cols[c] for c in ex["true_y"]]) if ex.get("true_y")
+         else channels(cols, "y"))
+    err = np.linalg.norm(channels(cols, en["target"]) - y, axis=1)
+    jitter = None
+    if ex.get("sweep") and "theta_0" in cols:
+        t0, t1 = (float(x) for x in ex["jitter"])
+        th = channels(cols, "theta")[(t >= t0) & (t < t1)]
+        jitter = float(np.max(np.std(th, axis=0)) / np.max(np.abs(np.mean(th, axis=0))))
     u = channels(cols, "u")
     horizon = summary["config"]["simulation"]["horizon"]
     W = float(ex["window"])
@@ -208,7 +228,8 @@ def analyse(ex, en, out):
         "max_abs_x0": float(np.max(np.abs(cols["x_0"]))) if "x_0" in cols else math.nan,
         "amplitude": en.get("amplitude"),
         "params": count_params(os.path.join(out, "parameters.json"), en["law"]),
-        "steps": summary["steps"], "horizon": horizon,
+        "steps": summary["steps"], "horizon": horizon, "jitter": jitter,
+        "lambda": en.get("lambda"),
     }
 
 
@@ -242,6 +263,10 @@ def finish(ex, res, horizon):
         r["t10"] = t10
         r["final"] = r["window_rms"][nwin - 1]
         r["final_ratio"] = float(ratio[nwin - 1])
+        if ex.get("sweep"):
+            kb = int(round(float(ex["segments"][1]) / W)) - 1  # the last window before the change
+            r["floor"] = r["window_rms"][kb]
+            r["floor_ratio"] = float(ratio[kb])
 
 
 def fmt(x, digits=3):
@@ -281,6 +306,23 @@ def table(spec, results):
                 f"| {fmt(r['final_ratio'])} | {fmt(r['peak_u'])} | {r['params']} "
                 f"| {fmt(cost, 2) if cost is not None else 'n/m'} "
                 f"| {fmt(cr, 2) if cr is not None else 'n/m'} |")
+    sweeps = [ex for ex in spec["experiments"] if ex.get("sweep")]
+    if sweeps:
+        lines += ["", "λ sweeps of the forgetting gain: the floor (RMS error over the last window before the "
+                  "change), the re-convergence after it and the jitter of Θ before it:", "",
+                  "| plant | λ [1/s] | floor before the change | floor / FB only | t₁₀ after the change [s] "
+                  "| final / FB only | Θ jitter |",
+                  "|---|---|---|---|---|---|---|"]
+        for ex in sweeps:
+            for en in ex["entries"]:
+                if "na" in en or en.get("lambda") is None:
+                    continue
+                r = results[ex["id"]]["entries"][en["id"]]
+                if r["diverged"]:
+                    lines.append(f"| {ex['plant']} | {fmt(en['lambda'])} | diverged at {fmt(r['diverged_at'])} s | | | | |")
+                    continue
+                lines.append(f"| {ex['plant']} | {fmt(en['lambda'])} | {fmt(r['floor'])} | {fmt(r['floor_ratio'])} "
+                             f"| {fmt(r['t10'][1])} | {fmt(r['final_ratio'])} | {fmt(r['jitter'], 2)} |")
     lane = [ex for ex in spec["experiments"] if ex["kind"] == "lane"]
     for ex in lane:
         lines += ["", f"{ex['plant']}:", "",

@@ -142,10 +142,76 @@ with s.case("random_plant_every_law_reaches_10_percent_pit_fel_lowest"):
     assert all(ent[k]["params"] == 40 for k in ("nn_online", "nn_offline", "nn_integrated"))
 
 with s.case("two_link_linear_feedforward_does_not_reach_10_percent"):
-    ent = {k: r for k, r in R["two_link"]["entries"].items() if r["law"] != "fb_only"}
+    ent = {k: r for k, r in R["two_link"]["entries"].items() if r["law"] in ("pit_fel", "pit_fel_improved", "vfel")}
     assert ent["pit_fel"]["diverged"] is False
     for k, r in ent.items():
         assert r["t10"][0] is None and 0.15 < r["final_ratio"] < 0.7, (k, r["final_ratio"])
+
+# The per-joint NN laws on the arm (one copy of Morita's single-channel law per joint).
+with s.case("two_link_per_joint_nn_against_the_linear_laws"):
+    e = R["two_link"]["entries"]
+    lin = min(e[k]["final_ratio"] for k in ("pit_fel", "pfi_variable", "vfel_variable"))
+    nn = {k: e[k]["final_ratio"] for k in ("nn_online_c1", "nn_online", "nn_offline", "nn_integrated")}
+    print(f"arm: best linear law {lin:.3f} of FB only; per-joint NN " +
+          ", ".join(f"{k} {v:.3f}" for k, v in nn.items()))
+    for k in nn:
+        assert not e[k]["diverged"], k
+    # the per-joint NN laws need 2 x 40 parameters
+    assert all(e[k]["params"] == 80 for k in nn), {k: e[k]["params"] for k in nn}
+    # the integrated law (N_eps = 10 updates while |e| > eps) is the only entry on the arm that
+    # ends well below the best linear law (measured 0.139 against 0.306); online ties with it
+    # (0.312), and Morita's output bound is not what limits it (0.307 with |u_ff| < 1)
+    assert nn["nn_integrated"] < 0.7 * lin, (nn["nn_integrated"], lin)
+    assert 0.7 * lin < nn["nn_online"] < 1.3 * lin and abs(nn["nn_online_c1"] - nn["nn_online"]) < 0.1 * lin, nn
+    assert nn["nn_offline"] > nn["nn_online"], nn  # frozen after one run: worse than learning on
+
+# Item 3 (b): the NN laws' 20 % floor on the two-inertia motor side is the bound |u_ff| < 1 of
+# Morita's bipolar output; with u_ff = 2 z the same law goes under 10 %.
+with s.case("two_inertia_motor_nn_floor_is_the_output_bound"):
+    e = R["ti_motor"]["entries"]
+    c1, c2 = e["nn_online"]["final_ratio"], e["nn_online_c2"]["final_ratio"]
+    print(f"two-inertia motor side: NN online {c1:.3f} of FB only, with output_scale 2 {c2:.3f}")
+    assert c1 > 0.1 and c2 < 0.1 and c2 * 4 < c1, (c1, c2)
+
+# Item 3 (a): VFEL on the servo gets worse with sigma because the foh regressor misses the
+# loop's half-sample delay; with regressor_hold zoh it learns, and a large sigma is good.
+with s.case("servo_vfel_with_a_zoh_regressor_learns"):
+    e = R["servo"]["entries"]
+    z, f2, f4 = e["vfel_zoh_1e6"], e["vfel_variable"], e["vfel_variable_1e4"]
+    print(f"servo VFEL final / FB only: foh sigma 1e2 {f2['final_ratio']:.3g}, 1e4 {f4['final_ratio']:.3g}; "
+          f"zoh sigma 1e6 {z['final_ratio']:.3g}")
+    k = 14  # window [14, 15) s, before the J_L step (after it the variable gain cannot re-adapt)
+    fb = e["fb_w"]["window_rms"][k]
+    before = {n: r["window_rms"][k] / fb for n, r in (("foh 1e2", f2), ("foh 1e4", f4), ("zoh 1e6", z))}
+    print("  before the step / FB only:", before)
+    assert before["foh 1e4"] > 5 and before["zoh 1e6"] < 0.01 and before["zoh 1e6"] * 50 < before["foh 1e2"], before
+    assert z["t10"][0] is not None and f2["t10"][0] is None, (z["t10"], f2["t10"])
+
+# Item 1 with sensor noise: the lambda sweeps with plant.measurement_noise.
+with s.case("lambda_sweep_with_sensor_noise"):
+    def sweep(ex):
+        return {r["lambda"]: r for r in R[ex]["entries"].values() if r["lambda"] is not None}
+    sv, sn, cv, cn = sweep("servo"), sweep("servo_noise"), sweep("carts"), sweep("carts_noise")
+    for name, sw in (("servo", sn), ("carts", cn)):
+        print(f"{name} with noise: lambda -> floor, t10 after, jitter: " + ", ".join(
+            f"{l:g}: {r['floor']:.3g}, {r['t10'][1]}, {r['jitter']:.2g}" for l, r in sorted(sw.items())))
+    # servo: the re-convergence time after the step falls with lambda (15, 6, 3, 2, 2 s) ...
+    t = [sn[l]["t10"][1] for l in sorted(sn)]
+    assert all(x is not None for x in t) and all(a >= b for a, b in zip(t, t[1:])) and t[0] >= 5 * t[-1], t
+    # ... while the floor before it is the noise the feedback loop passes to y, the same for
+    # every lambda (within 2 %) and 100x the noise-free floor (5.0e-5 against 4.8e-7 rad)
+    fl = [sn[l]["floor"] for l in sorted(sn)]
+    assert max(fl) < 1.02 * min(fl), fl
+    assert sn[1.0]["floor"] > 30 * sv[1.0]["floor"], (sn[1.0]["floor"], sv[1.0]["floor"])
+    assert sn[1.0]["jitter"] > 1e3 * sv[1.0]["jitter"], (sn[1.0]["jitter"], sv[1.0]["jitter"])
+    # carts: re-convergence falls with lambda (never, 100, 40, 40, 20, 20 s), the floor and the
+    # jitter of Theta rise with it: lambda = 3 sits 37x above lambda = 0.3 (4.5e-3 against 1.2e-4 m)
+    assert cn[0.01]["t10"][1] is None and cn[0.03]["t10"][1] > cn[0.1]["t10"][1] > cn[1.0]["t10"][1], \
+        {l: r["t10"][1] for l, r in cn.items()}
+    assert cn[3.0]["floor"] > 10 * cn[0.3]["floor"] and cn[3.0]["jitter"] > 10 * cn[0.1]["jitter"], \
+        (cn[3.0]["floor"], cn[0.3]["floor"], cn[3.0]["jitter"], cn[0.1]["jitter"])
+    # the noise lowers the carts' floor at lambda = 0.1 (1.2e-4 against 9.2e-4 m without noise)
+    assert cn[0.1]["floor"] * 3 < cv[0.1]["floor"], (cn[0.1]["floor"], cv[0.1]["floor"])
 
 # Item 2: the two-inertia system (a plant neither thesis tried) and the nonlinear model car.
 with s.case("two_inertia_motor_side_linear_laws_reach_10_percent_nn_laws_do_not"):
