@@ -108,7 +108,7 @@ experiments:
          set: {compensator.laws.vfel.sigma: 1.0e6}}
       # the NN laws per joint (per_joint: true, one copy of the single-channel law per joint);
       # output_scale: Morita's output z lies in (-1, 1) N m, the arm needs up to ~4 N m
-      - {id: nn_online_c1, label: "NN online, per joint, Morita's output range (|u_ff| < 1)", law: nn_online, target: r,
+      - {id: nn_online_c1, label: "NN online, per joint, Morita's output range (u_ff within ±1)", law: nn_online, target: r,
          set: {compensator.laws.nn_online.per_joint: true}}
       - {id: nn_online, label: "NN online, per joint, output_scale 5", law: nn_online, target: r,
          set: {compensator.laws.nn_online.per_joint: true, compensator.laws.nn_online.output_scale: 5.0}}

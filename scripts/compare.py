@@ -288,6 +288,8 @@ def table(spec, results):
             continue
         res = results[ex["id"]]
         for en in ex["entries"]:
+            if "|" in en["label"]:
+                sys.exit(f"entry {ex['id']}.{en['id']}: its label has a '|', which splits the table cell")
             if "na" in en:
                 lines.append(f"| {ex['plant']} | {en['label']} | — | not run: {en['na']} "
                              "| | | | | | |")
