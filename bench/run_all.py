@@ -169,33 +169,73 @@ class RssSampler(threading.Thread):
             time.sleep(0.2)
 
 
-def launch(master, out, horizon, mode="lockstep", nodelets=False, extra=(), sample_rss=False):
+def launch(master, out, horizon, mode="lockstep", nodelets=False, extra=(), sample_rss=False, timing=None):
+    """Runs EXP through roslaunch; returns its summary and the peak RSS per node. With `timing` (a
+    dict), fills it with the nodes' own timing lines (`<ns>: timing <node>: ...`, printed at the
+    end of a lockstep run), which needs the nodes' output on the screen."""
     ns = "bench%d" % free_port()
     cmd = ["roslaunch", "feedback_error_learning", "experiment.launch", "exp:=" + EXP, "ns:=" + ns, "mode:=" + mode,
-           "horizon:=%g" % horizon, "out:=" + out, "output:=log", "nodelets:=%s" % str(nodelets).lower()]
+           "horizon:=%g" % horizon, "out:=" + out, "output:=" + ("screen" if timing is not None else "log"),
+           "nodelets:=%s" % str(nodelets).lower()]
     cmd += list(extra)
     sampler = RssSampler(ns) if sample_rss else None
     if sampler:
         sampler.start()
-    run(cmd, env=master.env, timeout=horizon * 20 + 600)
+    p = run(cmd, env=master.env, timeout=horizon * 20 + 600)
     if sampler:
         sampler.stop = True
         sampler.join()
+    if timing is not None:
+        for line in (p.stdout + p.stderr).splitlines():
+            m = re.search(r": timing (\w+): (.*)$", line)
+            if m:
+                timing[m.group(1)] = m.group(2).strip()
     with open(os.path.join(out, "summary.json")) as f:
         s = json.load(f)
     return s, (sampler.peak if sampler else {})
 
 
+def latency_of(text, what):
+    """(p50, mean) [us] of the latency `what` in a node's timing line ("<what>: p50 12.3 us, p99 ...,
+    max ..., mean 14.1 us, n ...")."""
+    m = re.search(re.escape(what) + r"[^:]*: p50 ([\d.]+) us, p99 [\d.]+ us, max [\d.]+ us, mean ([\d.]+) us, n (\d+)",
+                  text)
+    return (float(m.group(1)), float(m.group(2)), int(m.group(3))) if m else (float("nan"), float("nan"), 0)
+
+
+def pm(v):
+    return "p50 %.1f / mean %.1f us (%d steps)" % v
+
+
 def lockstep(t, master, tmp, rtt, horizon):
+    """us per step of the lockstep graph against the raw round trip, and where a step goes: each
+    node's own measurement (plant: y_k out -> u_k in; controller: the wait of y_k for u_ff_k and
+    its compute time; compensator: u_k in -> u_ff_{k+1} out), p50 over the run."""
     per = {}
-    for nodelets in (False, True):
-        label = "nodelets" if nodelets else "processes"
-        s, _ = launch(master, os.path.join(tmp, "ls_" + label), horizon, nodelets=nodelets)
+    cases = [("processes", False, ()), ("nodelets", True, ()),
+             ("processes, /clock every step", False, ("clock_decimation:=1",))]
+    for label, nodelets, extra in cases:
+        timing = {}
+        s, _ = launch(master, os.path.join(tmp, "ls_%d" % len(per)), horizon, nodelets=nodelets, extra=extra,
+                      timing=timing)
         us = 1e6 * s["wall_seconds"] / s["steps"]
         per[label] = us
         t.add("lockstep", "%s, %s, %d steps" % (label, EXP, s["steps"]), "%.1f us per step" % us,
               "round trip %.1f us" % rtt, "%.2f x" % (us / rtt))
+        if extra:
+            continue
+        plant = latency_of(timing.get("plant", ""), "round trip")
+        ctrl = timing.get("feedback_controller", "")
+        comp = latency_of(timing.get("compensator", ""), "u_k in")
+        t.add("lockstep", "  %s: plant, y_k out -> u_k in" % label, pm(plant), "per step %.1f us" % us,
+              "mean = %.2f of a step" % (plant[1] / us))
+        t.add("lockstep", "  %s: controller, u_ff_k later than y_k by" % label, pm(latency_of(ctrl, "u_ff_k after y_k")))
+        t.add("lockstep", "  %s: controller, y_k later than u_ff_k by" % label, pm(latency_of(ctrl, "y_k after u_ff_k")))
+        t.add("lockstep", "  %s: controller compute, later input -> u_k out" % label, pm(latency_of(ctrl, "compute")))
+        t.add("lockstep", "  %s: compensator, u_k in -> u_ff_{k+1} out" % label, pm(comp))
     t.add("lockstep", "nodelets against processes", "", "", "%.1f x faster" % (per["processes"] / per["nodelets"]))
+    t.add("lockstep", "/clock every 10 steps (default) against every step", "", "",
+          "%.2f x faster" % (per["processes, /clock every step"] / per["processes"]))
 
 
 def realtime(t, master, tmp, seconds, floor):

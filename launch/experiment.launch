@@ -16,6 +16,7 @@
   <arg name="out" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/fel/' + arg('exp'))" doc="output directory of trace.csv, summary.json and the bags: $ROS_HOME/fel/EXP (ROS_HOME defaults to ~/.ros)"/>
   <arg name="horizon" default="yaml" doc="simulation.horizon [s]; yaml: the YAML's"/>
   <arg name="exit_when_done" default="true" doc="the recorder ends the launch once trace, summary and bag are written"/>
+  <arg name="clock_decimation" default="yaml" doc="simulation.clock_decimation: /clock every this many steps; yaml: the YAML's (default 10)"/>
   <arg name="clock" default="/clock" doc="topic the plant publishes sim time on (side by side: one experiment keeps /clock)"/>
   <arg name="rviz" default="false" doc="start rviz with the configuration of the experiment's plant (rviz/PLANT.rviz, via scripts/fel_rviz.py)"/>
   <arg name="viz" default="$(arg rviz)" doc="start the visualizer (tf2 frames, joint states, markers) and robot_state_publisher; on with rviz:=true"/>
@@ -31,6 +32,7 @@
     <rosparam command="load" file="$(arg config)"/>
     <param name="simulation/mode" value="$(arg mode)" if="$(eval arg('mode') not in ('', 'yaml'))"/>
     <param name="simulation/horizon" value="$(arg horizon)" type="double" if="$(eval arg('horizon') not in ('', 'yaml'))"/>
+    <param name="simulation/clock_decimation" value="$(arg clock_decimation)" type="int" if="$(eval arg('clock_decimation') not in ('', 'yaml'))"/>
     <param name="recorder/out_dir" value="$(arg out)" if="$(eval arg('out') != '')"/>
     <param name="recorder/experiment" value="$(arg exp)"/>
     <param name="recorder/bag" value="$(arg record)"/>

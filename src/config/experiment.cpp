@@ -200,7 +200,7 @@ Compensator makeCompensator(const ConfigNode& n, const LawContext& ctx_in) {
 SimulationParams makeSimulationParams(const ConfigNode& n) {
   n.allowKeys({"Ts", "horizon", "mode", "decimation", "divergence_bound", "events", "metrics",
                "realtime", "lockstep", "description", "thesis", "save_parameters", "record_history",
-               "integrator", "continuous"});
+               "integrator", "continuous", "clock_decimation"});
   SimulationParams p;
   if (n.has("integrator"))
     p.integrator = n.wrap([&] { return SimulationParams::parseIntegrator(n["integrator"].asString()); });

@@ -227,15 +227,23 @@ void CompensatorNode::publishStatus() {
 
 void CompensatorNode::process() {
   if (!started_) return;
+  ros::WallTime trigger;  // when the u_k that this pass's update used came in
+  bool timed = false;
   for (;;) {
     if (awaiting_) {
       auto fi = fbs_.find(await_k_);
       if (fi == fbs_.end()) return;
+      timed = fb_at_.find(await_k_, trigger);
       update(*fi->second);
       fbs_.erase(fbs_.begin(), std::next(fi));
+      if (next_ >= n_)
+        ROS_INFO("%s: timing compensator: u_k in -> u_ff_{k+1} out: %s", pnh_.getNamespace().c_str(),
+                 describeMicros(compute_).c_str());
       continue;
     }
     if (next_ >= n_ || !computeStep(true)) return;
+    if (timed) compute_.record((ros::WallTime::now() - trigger).toSec());
+    timed = false;
   }
 }
 
@@ -285,6 +293,7 @@ void CompensatorNode::onFeedback(const ros::MessageEvent<msg::FeedbackCommand co
   std::lock_guard<std::mutex> lock(m_);
   if (!input_.admit(ev, "feedback_controller/command", "feedback_controller", checkFeedback(*m))) return;
   if (opt_.lockstep()) {
+    fb_at_.mark(m->step, ros::WallTime::now());
     fbs_[m->step] = m;
     process();
     return;

@@ -173,10 +173,20 @@ void FeedbackControllerNode::process() {
     auto fi = ffs_.find(next_);
     if (yi == ys_.end() || fi == ffs_.end()) return;
     const auto& ff = *fi->second;
+    ros::WallTime ty, tf;
+    const bool timed = y_at_.find(next_, ty) && ff_at_.find(next_, tf);
     compute(*yi->second, toVec(ff.fb_reference), toVec(ff.fb_reference_dot), toVec(ff.u_ff), ff.step, false);
+    if (timed) {  // u_k is out: the step's wait and compute, from the later of its two inputs
+      (tf > ty ? ff_after_y_ : y_after_ff_).record(std::abs((tf - ty).toSec()));
+      compute_.record((ros::WallTime::now() - std::max(ty, tf)).toSec());
+    }
     ys_.erase(yi);
     ffs_.erase(fi);
     ++next_;
+    if (next_ == n_)
+      ROS_INFO("%s: timing feedback_controller: u_ff_k after y_k: %s; y_k after u_ff_k: %s; compute (later input "
+               "in -> u_k out): %s", pnh_.getNamespace().c_str(), describeMicros(ff_after_y_).c_str(),
+               describeMicros(y_after_ff_).c_str(), describeMicros(compute_).c_str());
   }
 }
 
@@ -197,6 +207,7 @@ void FeedbackControllerNode::onPlant(const ros::MessageEvent<msg::PlantOutput co
   if (f == InputFault::kNone) f = checkStepOf(m->step, ys_.count(m->step) > 0);
   if (!input_.admit(ev, "plant/output", "plant", f)) return;
   if (opt_.lockstep()) {
+    y_at_.mark(m->step, ros::WallTime::now());
     ys_[m->step] = m;
     process();
     return;
@@ -235,6 +246,7 @@ void FeedbackControllerNode::onFeedforward(const ros::MessageEvent<msg::Feedforw
   if (f == InputFault::kNone) f = checkStepOf(m->step, ffs_.count(m->step) > 0);
   if (!input_.admit(ev, "compensator/feedforward", "compensator", f)) return;
   if (opt_.lockstep()) {
+    ff_at_.mark(m->step, ros::WallTime::now());
     ffs_[m->step] = m;
     process();
   } else if (!latest_ff_ || m->step > latest_ff_->step) {

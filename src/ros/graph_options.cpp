@@ -21,6 +21,11 @@ GraphOptions GraphOptions::parse(const config::ConfigNode& sim, const ros::NodeH
   if (sim.has("integrator") && sim["integrator"].asEnum({"sampled", "continuous"}) == "continuous")
     sim["integrator"].fail("continuous runs offline only (fel_sim); the ROS graph runs sampled");
   o.mode = sim.has("mode") ? sim["mode"].asEnum({"lockstep", "realtime"}) : "lockstep";
+  if (sim.has("clock_decimation")) {
+    o.clock_decimation = sim["clock_decimation"].asInt();
+    if (o.clock_decimation < 1 || o.clock_decimation > 1000000)
+      sim["clock_decimation"].fail("must be in [1, 1000000] steps (1: /clock every step)");
+  }
   const config::ConfigNode ls = sim.optional("lockstep");
   if (ls.defined()) {
     ls.allowKeys({"reference_window", "startup_timeout", "stall_warning", "max_rate"});

@@ -59,7 +59,6 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
   publishDescription();
   announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
   rt_problem_ = applyRealtimeOptions(opt_, "plant", pnh_.getNamespace());  // this thread spins the callbacks
-  if (!opt_.lockstep()) published_.assign(kPublishedRing, {~0ULL, ros::WallTime()});
   timer_ = nh_.createWallTimer(ros::WallDuration(0.05), &PlantNode::onTimer, this);
   ROS_INFO("%s: %s plant, %llu steps of %g s (%s); waiting for the graph", pnh_.getNamespace().c_str(),
            plant_->type().c_str(), n_, sim_.Ts, opt_.mode.c_str());
@@ -96,9 +95,6 @@ void PlantNode::beginStep() {
   pending_.clear();
   if (changed) publishDescription();
   const ros::Time stamp = stampOf(k_, sim_.Ts);
-  rosgraph_msgs::ClockPtr c(new rosgraph_msgs::Clock);
-  c->clock = stamp;
-  clock_pub_.publish(c);
   msg::PlantOutputPtr o(new msg::PlantOutput);
   o->header.stamp = stamp;
   o->step = k_;
@@ -106,8 +102,15 @@ void PlantNode::beginStep() {
   o->y_dot = toStd(plant_->outputRate());
   o->x = toStd(plant_->state());
   t_step_ = ros::WallTime::now();
-  if (!opt_.lockstep()) published_[k_ % kPublishedRing] = {k_, t_step_};
+  published_.mark(k_, t_step_);
   out_pub_.publish(o);
+  // /clock after y_k: y_k is on the critical path, /clock (every node's sim time) is not; and
+  // only every simulation.clock_decimation steps (each /clock is one more message per node).
+  if (k_ % static_cast<unsigned long long>(opt_.clock_decimation) == 0) {
+    rosgraph_msgs::ClockPtr c(new rosgraph_msgs::Clock);
+    c->clock = stamp;
+    clock_pub_.publish(c);
+  }
 }
 
 bool PlantNode::endStep(const Vec& e, const Vec& u, const Vec& y) {
@@ -137,6 +140,8 @@ void PlantNode::finish(bool div) {
   publishStatus();
   ROS_INFO("%s: %s after %llu steps (%.2f s wall)", pnh_.getNamespace().c_str(),
            div ? "DIVERGED" : "reached the horizon", k_, (ros::WallTime::now() - t_begin_).toSec());
+  ROS_INFO("%s: timing plant: round trip y_k out -> u_k in: %s", pnh_.getNamespace().c_str(),
+           describeMicros(delay_).c_str());
 }
 
 void PlantNode::onCommand(const ros::MessageEvent<msg::FeedbackCommand const>& ev) {
@@ -156,12 +161,12 @@ void PlantNode::onCommand(const ros::MessageEvent<msg::FeedbackCommand const>& e
     if (f == InputFault::kNone) f = checkStep(m->step, low, k_, dup);
     if (!input_.admit(ev, "feedback_controller/command", "feedback_controller", f)) return;
   }
+  ros::WallTime sent;  // delay from y_k out to u_k in, on time or not (lockstep: the step's round trip)
+  if (published_.find(m->step, sent)) {
+    delay_.record((ros::WallTime::now() - sent).toSec());
+    ++received_;
+  }
   if (!opt_.lockstep()) {  // realtime: keep the latest; the wall-clock thread decides
-    const auto& sent = published_[m->step % kPublishedRing];  // delay from y_k out to u_k in, on time or not
-    if (sent.first == m->step && !sent.second.isZero()) {
-      delay_.record((ros::WallTime::now() - sent.second).toSec());
-      ++received_;
-    }
     if (m->step == k_) latest_ = m;
     else if (m->step < k_) ++stale_;
     return;

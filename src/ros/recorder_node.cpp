@@ -403,6 +403,9 @@ void RecorderNode::finalize() {
         t["wakeup_latency"] = {{"p50", loop_->p50_wakeup_latency}, {"p99", loop_->p99_wakeup_latency},
                                {"max", loop_->max_wakeup_latency}};
         summary_["realtime"] = t;
+      } else {  // the plant's round trip y_k out -> u_k in, per step, in seconds
+        summary_["lockstep"] = {{"round_trip", {{"mean", loop_->mean_input_delay}, {"p50", loop_->p50_input_delay},
+                                                {"p99", loop_->p99_input_delay}, {"max", loop_->max_input_delay}}}};
       }
       if (!bag.empty()) summary_["bag"] = bag;
       if (!not_replayed_.empty()) summary_["live_events_not_replayed"] = not_replayed_;

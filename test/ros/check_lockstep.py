@@ -6,7 +6,8 @@ difference <= ~tolerance (1e-9) on y, u_fb, u_ff, with the same number of rows.
 Private parameters: ns (experiment namespace), experiment (YAML path), horizon (the override
 given to the launch, '' for none), timeout (wall s), tolerance, expect_guard_trips (the number
 of divergence-guard trips both runs must report; default 0).
-The divergence guard's trips (summary.json guard_trips: step, law, cause) must be equal too.
+The divergence guard's trips (summary.json guard_trips: step, law, cause) must be equal too, and
+the plant's measured round trip (summary.json lockstep) must be the graph's share of the run.
 """
 import json
 import os
@@ -34,7 +35,17 @@ class LockstepEqualsOffline(unittest.TestCase):
         self.assertEqual(na, nb, "row counts differ")
         self.assertLessEqual(d_sel, tol)
         with open(done["summary"]) as f:
-            trips_graph = json.load(f).get("guard_trips")
+            summary = json.load(f)
+        trips_graph = summary.get("guard_trips")
+        # The plant's round trip y_k out -> u_k in (summary.json lockstep, doc/ros_api.md) is the
+        # part of each step spent in the graph: its mean times the steps is at most the run's wall
+        # time (the plant's own step is the rest) and, the plant's work being microseconds, most of it.
+        rt = summary["lockstep"]["round_trip"]
+        share = rt["mean"] * summary["steps"] / summary["wall_seconds"]
+        print("%s: round trip p50 %.1f us, p99 %.1f us, max %.1f us; mean x steps = %.3f of the wall time"
+              % (ns, 1e6 * rt["p50"], 1e6 * rt["p99"], 1e6 * rt["max"], share), flush=True)
+        self.assertTrue(0 < rt["p50"] <= rt["p99"] <= rt["max"], rt)
+        self.assertTrue(0.5 < share <= 1.0 + 1e-6, share)
         with open(os.path.join(off, "summary.json")) as f:
             trips_off = json.load(f).get("guard_trips")
         print("%s: guard trips graph %s, fel_sim %s" % (ns, trips_graph, trips_off), flush=True)

@@ -54,6 +54,7 @@
 #include "feedback_error_learning/ros/input_gate.hpp"
 #include "feedback_error_learning/ros/publish_gate.hpp"
 #include "feedback_error_learning/ros/reconfigure_server.hpp"
+#include "feedback_error_learning/ros/step_times.hpp"
 
 namespace fel {
 namespace graph {
@@ -137,6 +138,8 @@ class CompensatorNode {
   unsigned long long window_ = 0;
   std::map<unsigned long long, feedback_error_learning::Reference::ConstPtr> refs_;
   std::map<unsigned long long, feedback_error_learning::FeedbackCommand::ConstPtr> fbs_;
+  StepTimes fb_at_;        // lockstep timing: when u_k came in
+  LatencyStats compute_;   // lockstep: u_k in -> u_ff_{k+1} out (the update with step k, then the output)
 
   InputGate input_;
   ros::Publisher ff_pub_, status_pub_, events_pub_;

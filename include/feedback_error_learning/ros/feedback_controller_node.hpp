@@ -40,6 +40,7 @@
 #include "feedback_error_learning/ros/input_gate.hpp"
 #include "feedback_error_learning/ros/publish_gate.hpp"
 #include "feedback_error_learning/ros/reconfigure_server.hpp"
+#include "feedback_error_learning/ros/step_times.hpp"
 
 namespace fel {
 namespace graph {
@@ -80,6 +81,10 @@ class FeedbackControllerNode {
   std::map<unsigned long long, feedback_error_learning::FeedforwardCommand::ConstPtr> ffs_;
   std::map<unsigned long long, feedback_error_learning::Reference::ConstPtr> refs_;
   feedback_error_learning::FeedforwardCommand::ConstPtr latest_ff_;
+  // lockstep timing (doc/testing.md): when y_k and u_ff_k arrived; how long the later one came
+  // after the earlier (split by which was later) and the compute time from it to u_k out
+  StepTimes y_at_, ff_at_;
+  LatencyStats ff_after_y_, y_after_ff_, compute_;
   ros::Publisher pub_, events_pub_;
   ros::CallbackQueue srv_queue_;
   std::unique_ptr<ReconfigureServer> tuning_;

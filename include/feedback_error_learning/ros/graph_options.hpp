@@ -26,6 +26,11 @@ struct GraphOptions {
   /// [steps per wall s] lockstep: at most this fast (0: as fast as the graph goes), so that a
   /// subscriber with a bounded queue (rosbag record: 100 messages) keeps up on a loaded machine.
   double max_rate = 0.0;
+  /// simulation.clock_decimation: the plant publishes /clock every this many steps (both modes).
+  /// The loop's messages carry their own stamps; /clock only drives ros::Time::now() of the
+  /// nodes (the recorder's arrival stamps of non-loop topics, tf lookups), so 1 ms of sim time per
+  /// /clock is not needed and each one is a message to every node.
+  int clock_decimation = 10;
   int compensator_timeout = 20;    ///< [steps] realtime: no fresh u_ff for this long -> FB only
   RealtimeSetup realtime;          ///< realtime: priority, lock_memory, cpu_affinity (applied in realtime mode only)
   std::vector<std::string> nodes;  ///< graph/nodes: the nodes taking part (for the start-up gate)

@@ -42,6 +42,7 @@
 #include "feedback_error_learning/ros/graph_options.hpp"
 #include "feedback_error_learning/ros/input_gate.hpp"
 #include "feedback_error_learning/ros/publish_gate.hpp"
+#include "feedback_error_learning/ros/step_times.hpp"
 
 namespace fel {
 namespace graph {
@@ -86,14 +87,12 @@ class PlantNode {
   std::vector<std::pair<std::string, double>> pending_;
   ros::WallTime t_begin_, t_step_;  // start of the run, publication of y_k
   std::chrono::steady_clock::time_point t_paced_;  // lockstep max_rate: the run's start
-  // realtime: when y_k went out, for the last kPublishedRing steps (a ring: no allocation per step)
-  static constexpr size_t kPublishedRing = 8192;
-  std::vector<std::pair<unsigned long long, ros::WallTime>> published_;
+  StepTimes published_;  // when y_k went out (both modes; the round trip y_k out -> u_k in)
   // realtime statistics
   feedback_error_learning::FeedbackCommand::ConstPtr latest_;
   Vec u_held_;
   unsigned long long late_ = 0, stale_ = 0, received_ = 0;
-  LatencyStats delay_;  // y_k out -> u_k in [s], every command received
+  LatencyStats delay_;  // y_k out -> u_k in [s], every command received (lockstep: the step's round trip)
   LatencyStats wake_;   // the loop thread's wake-up after its deadline t0 + i Ts [s]
   std::string rt_problem_;  // what the OS refused of simulation.realtime (empty: all applied)
   int exit_code_ = 0;
