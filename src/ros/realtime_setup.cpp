@@ -4,13 +4,17 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <sys/syscall.h>
 
 #include <dirent.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -29,6 +33,28 @@ bool memoryLocked() {  // VmLck of the process > 0
 }
 }  // namespace
 
+namespace {
+std::mutex& exemptMutex() {
+  static std::mutex m;
+  return m;
+}
+std::set<pid_t>& exemptThreads() {
+  static std::set<pid_t> s;
+  return s;
+}
+}  // namespace
+
+void exemptThisThreadFromRealtime() {
+  const pid_t tid = static_cast<pid_t>(syscall(SYS_gettid));
+  {
+    std::lock_guard<std::mutex> lock(exemptMutex());
+    exemptThreads().insert(tid);
+  }
+  sched_param p{};
+  p.sched_priority = 0;
+  sched_setscheduler(0, SCHED_OTHER, &p);  // from SCHED_FIFO, if it inherited it; never refused
+}
+
 std::string applyRealtime(const RealtimeSetup& s, const std::string& node, bool process_wide) {
   std::ostringstream problems;
   const auto say = [&problems](const std::string& what) {
@@ -46,6 +72,11 @@ std::string applyRealtime(const RealtimeSetup& s, const std::string& node, bool 
         if (e->d_name[0] != '.') tids.push_back(static_cast<pid_t>(std::stol(e->d_name)));
       closedir(d);
     }
+  }
+  {  // the recorder's data thread stays SCHED_OTHER (exemptThisThreadFromRealtime)
+    std::lock_guard<std::mutex> lock(exemptMutex());
+    tids.erase(std::remove_if(tids.begin(), tids.end(), [](pid_t t) { return exemptThreads().count(t) > 0; }),
+               tids.end());
   }
   if (tids.empty()) tids.push_back(0);  // 0: the calling thread
   const auto a = s.cpu_affinity.find(node);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/ros/recorder_node.hpp"
 
+#include "feedback_error_learning/ros/realtime_setup.hpp"
+
 #include <std_msgs/String.h>
 
 #include <cstdio>
@@ -32,6 +34,8 @@ std::string baseName(const std::string& ns) {
 }  // namespace
 
 RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  nh_.setCallbackQueue(&data_queue_);  // the recorder's own thread (data_thread_), see the header
+  pnh_.setCallbackQueue(&data_queue_);
   std::vector<std::string> all;
   for (const char* const* s = kSections; *s; ++s) all.emplace_back(*s);
   enterWorkingDirectory(nh_);
@@ -122,10 +126,16 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
   });
   announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
   timer_ = nh_.createWallTimer(ros::WallDuration(0.1), &RecorderNode::onTimer, this);
+  data_thread_ = std::thread([this] {
+    exemptThisThreadFromRealtime();
+    while (!data_stop_ && nh_.ok()) data_queue_.callAvailable(ros::WallDuration(0.05));
+  });
 }
 
 RecorderNode::~RecorderNode() {
   if (srv_spinner_) srv_spinner_->stop();
+  data_stop_ = true;
+  if (data_thread_.joinable()) data_thread_.join();
   std::vector<ros::Subscriber> dropped;
   std::lock_guard<std::mutex> lock(bag_m_);
   for (const auto& b : bags_)  // SIGINT / unload: every bag gets its index and its final name

@@ -28,6 +28,11 @@ struct RealtimeSetup {
 /// diagnostics, e.g. "SCHED_FIFO 50 refused: Operation not permitted". Empty when all took effect.
 std::string applyRealtime(const RealtimeSetup& s, const std::string& node, bool process_wide);
 
+/// Marks the calling thread as slow work that must never run SCHED_FIFO (the recorder's data
+/// thread): it is switched to SCHED_OTHER now, and applyRealtime(process_wide) leaves it alone
+/// later, so a recorder nodelet in a realtime manager never competes with the loop's threads.
+void exemptThisThreadFromRealtime();
+
 /// A one-line description of what the calling thread runs with now ("SCHED_FIFO 50, CPUs 1,
 /// memory locked"), read back from the OS.
 std::string describeRealtime();

@@ -40,7 +40,9 @@
 
 #include <map>
 #include <memory>
+#include <atomic>
 #include <mutex>
+#include <thread>
 #include <set>
 
 #include "feedback_error_learning/FeedbackCommand.h"
@@ -154,6 +156,12 @@ class RecorderNode {
   ros::Publisher done_pub_;
   ros::CallbackQueue srv_queue_;
   std::unique_ptr<ros::AsyncSpinner> srv_spinner_;
+  // Every subscription and timer of nh_ runs on the recorder's own thread, SCHED_OTHER and exempt
+  // from simulation.realtime.priority: as a nodelet it never takes a worker of the manager from
+  // the loop's nodelets, and in a realtime manager it never runs SCHED_FIFO.
+  ros::CallbackQueue data_queue_;
+  std::thread data_thread_;
+  std::atomic<bool> data_stop_{false};
   std::vector<ros::ServiceServer> services_;
   ros::WallTimer timer_;
   std::unique_ptr<diagnostic_updater::Updater> diag_;
