@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/ros/recorder_node.hpp"
 
+#include "feedback_error_learning/ros/realtime_setup.hpp"
+
 #include <std_msgs/String.h>
 
 #include <cstdio>
@@ -32,6 +34,8 @@ std::string baseName(const std::string& ns) {
 }  // namespace
 
 RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  nh_.setCallbackQueue(&data_queue_);  // the recorder's own thread (data_thread_), see the header
+  pnh_.setCallbackQueue(&data_queue_);
   std::vector<std::string> all;
   for (const char* const* s = kSections; *s; ++s) all.emplace_back(*s);
   enterWorkingDirectory(nh_);
@@ -122,10 +126,16 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
   });
   announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
   timer_ = nh_.createWallTimer(ros::WallDuration(0.1), &RecorderNode::onTimer, this);
+  data_thread_ = std::thread([this] {
+    exemptThisThreadFromRealtime();
+    while (!data_stop_ && nh_.ok()) data_queue_.callAvailable(ros::WallDuration(0.05));
+  });
 }
 
 RecorderNode::~RecorderNode() {
   if (srv_spinner_) srv_spinner_->stop();
+  data_stop_ = true;
+  if (data_thread_.joinable()) data_thread_.join();
   std::vector<ros::Subscriber> dropped;
   std::lock_guard<std::mutex> lock(bag_m_);
   for (const auto& b : bags_)  // SIGINT / unload: every bag gets its index and its final name
@@ -403,6 +413,9 @@ void RecorderNode::finalize() {
         t["wakeup_latency"] = {{"p50", loop_->p50_wakeup_latency}, {"p99", loop_->p99_wakeup_latency},
                                {"max", loop_->max_wakeup_latency}};
         summary_["realtime"] = t;
+      } else {  // the plant's round trip y_k out -> u_k in, per step, in seconds
+        summary_["lockstep"] = {{"round_trip", {{"mean", loop_->mean_input_delay}, {"p50", loop_->p50_input_delay},
+                                                {"p99", loop_->p99_input_delay}, {"max", loop_->max_input_delay}}}};
       }
       if (!bag.empty()) summary_["bag"] = bag;
       if (!not_replayed_.empty()) summary_["live_events_not_replayed"] = not_replayed_;
