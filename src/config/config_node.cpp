@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/config/config_node.hpp"
 
+#include "feedback_error_learning/core/size_limits.hpp"
+
+#include <sys/stat.h>
+
 #include <cmath>
 #include <sstream>
 
@@ -119,6 +123,9 @@ Mat ConfigNode::asMatrix() const {
 Polynomial ConfigNode::asPolynomial() const {
   const auto c = asDoubleVector();
   if (c.empty()) fail("expected a list of coefficients (descending powers)");
+  if (c.size() > static_cast<size_t>(limits::kMaxPolynomialDegree) + 1)
+    fail("degree " + std::to_string(c.size() - 1) + " is above the bound of " +
+         std::to_string(limits::kMaxPolynomialDegree));
   return Polynomial(c);
 }
 
@@ -161,9 +168,38 @@ void ConfigNode::allowKeys(const std::vector<std::string>& allowed) const {
 
 void ConfigNode::fail(const std::string& message) const { throw ConfigError(path_, message); }
 
+void checkYamlSize(const YAML::Node& root, const std::string& what) {
+  // Counts the nodes as a reader of the tree sees them: an alias is visited (and counted) once
+  // per reference, without expanding anything. Stops at the bound, so it costs at most
+  // kMaxYamlNodes visits; an explicit stack, so deep nesting cannot overflow it.
+  std::vector<YAML::Node> stack{root};
+  size_t count = 0;
+  while (!stack.empty()) {
+    const YAML::Node n = stack.back();
+    stack.pop_back();
+    if (++count > limits::kMaxYamlNodes)
+      throw ConfigError(what, "has more than " + std::to_string(limits::kMaxYamlNodes) +
+                                  " YAML nodes with its aliases expanded (an alias bomb?); refused before use");
+    if (n.IsSequence()) {
+      for (const auto& c : n) stack.push_back(c);
+    } else if (n.IsMap()) {
+      for (const auto& kv : n) {
+        stack.push_back(kv.first);
+        stack.push_back(kv.second);
+      }
+    }
+  }
+}
+
 YAML::Node loadYamlFile(const std::string& file) {
+  struct stat st;
+  if (::stat(file.c_str(), &st) == 0 && static_cast<unsigned long long>(st.st_size) > limits::kMaxYamlFileBytes)
+    throw ConfigError(file, "is " + std::to_string(st.st_size) + " bytes, above the bound of " +
+                                std::to_string(limits::kMaxYamlFileBytes) + " bytes for a YAML file");
   try {
-    return YAML::LoadFile(file);
+    YAML::Node root = YAML::LoadFile(file);
+    checkYamlSize(root, file);
+    return root;
   } catch (const YAML::BadFile&) {
     throw ConfigError(file, "cannot read the file");
   } catch (const YAML::Exception& e) {

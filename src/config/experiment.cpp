@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "feedback_error_learning/config/guard.hpp"
+#include "feedback_error_learning/config/io/run_size.hpp"
 #include "feedback_error_learning/config/parsers.hpp"
 #include "feedback_error_learning/core/controllers/parallel_pid.hpp"
 #include "feedback_error_learning/core/controllers/disturbance_observer.hpp"
@@ -286,7 +287,17 @@ SimulationParams makeSimulationParams(const ConfigNode& n) {
     p.metrics.push_back({"rms_e_last10pct", MetricSpec::Kind::kRms, "e", -1, 0.9 * p.horizon, -1.0, 0.0});
     p.metrics.push_back({"max_abs_e", MetricSpec::Kind::kMaxAbs, "e", -1, 0.0, -1.0, 0.0});
   }
-  n.wrap([&] { p.validate(); return 0; });
+  try {
+    p.validate();
+  } catch (const fel::Error& e) {
+    // The core names its key as "simulation.<key>: ..." (it is also used without the config
+    // layer); keep that key as the error's path.
+    const std::string w = e.what();
+    const auto colon = w.find(": ");
+    if (w.rfind("simulation.", 0) == 0 && colon != std::string::npos)
+      throw ConfigError(w.substr(0, colon), w.substr(colon + 2));
+    n.fail(w);
+  }
   return p;
 }
 
@@ -307,6 +318,15 @@ Experiment loadExperiment(const YAML::Node& root_yaml, const std::string& name) 
   ex.mode = sim.has("mode") ? sim["mode"].asEnum({"lockstep", "realtime"}) : "lockstep";
   ex.decimation = parseDecimation(sim);
   ex.plant = makePlant(root["plant"]);
+  {  // the histories are reserved when the simulation is made: refuse them before
+    RunSize rs;
+    rs.steps = ex.sim.numSteps();
+    rs.channels = ex.plant->numOutputs();
+    rs.inputs = ex.plant->numInputs();
+    rs.history = ex.sim.record_history;
+    rs.trace = false;
+    checkRunSize(rs, "");
+  }
   ex.reference = makeReference(root["reference"]);
   const int m = ex.plant->numOutputs();
   if (ex.reference.size() != m)

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/config/parsers.hpp"
 
+#include "feedback_error_learning/core/size_limits.hpp"
+
 #include <string>
 #include <vector>
 
@@ -84,6 +86,19 @@ Vec perChannel(const ConfigNode& n, int m) {
   if (v.size() != m)
     n.fail("has " + std::to_string(v.size()) + " entries, the loop has " + std::to_string(m) +
            " channels (give one number or one per channel)");
+  return v;
+}
+
+std::vector<std::string> parseNameList(const ConfigNode& n) {
+  if (!n.isSequence() || n.size() == 0) n.fail("expected a non-empty list of names");
+  if (n.size() > limits::kMaxTopics)
+    n.fail("has " + std::to_string(n.size()) + " entries, above the bound of " + std::to_string(limits::kMaxTopics));
+  std::vector<std::string> v;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const ConfigNode e = n.at(i);
+    v.push_back(e.asString());
+    if (v.back().empty()) e.fail("empty name");
+  }
   return v;
 }
 

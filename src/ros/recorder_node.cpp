@@ -8,6 +8,8 @@
 
 #include "feedback_error_learning/config/experiment.hpp"
 #include "feedback_error_learning/config/io/files.hpp"
+#include "feedback_error_learning/config/io/run_size.hpp"
+#include "feedback_error_learning/config/parsers.hpp"
 #include "feedback_error_learning/ros/conversions.hpp"
 #include "feedback_error_learning/ros/graph_options.hpp"
 #include "feedback_error_learning/ros/param_bridge.hpp"
@@ -62,9 +64,7 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
     return 0;
   });
   if (rc.has("topics")) {
-    const config::ConfigNode t = rc["topics"];
-    if (!t.isSequence() || t.size() == 0) t.fail("expected a non-empty list of topic names");
-    for (size_t i = 0; i < t.size(); ++i) topics_.push_back(t.at(i).asString());
+    topics_ = config::parseNameList(rc["topics"]);
   } else {
     for (const char* t : kDefaultTopics) topics_.emplace_back(t);
   }
@@ -72,6 +72,16 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
   exit_when_done_ = rc.get("exit_when_done", exit_when_done_);
   const bool bag = rc.get("bag", false);
 
+  {  // the histories and the trace this node assembles, in memory and in out_dir (run_size.hpp)
+    config::RunSize rs;
+    rs.steps = sim_.numSteps();
+    rs.channels = m_;
+    rs.inputs = n_in_;
+    rs.states = nx_;
+    rs.decimation = decimation_;
+    rs.trace = trace_;
+    config::checkRunSize(rs, out_dir_);
+  }
   const size_t n = static_cast<size_t>(sim_.numSteps());
   for (const char* s : kSignals) {
     const std::string name(s);

@@ -93,8 +93,14 @@ class ConfigNode {
   std::string path_;
 };
 
-/// Reads a YAML file. @throws ConfigError with the file name and the parser's line/column.
+/// Reads a YAML file. @throws ConfigError with the file name and the parser's line/column,
+/// or naming the file when it is larger than limits::kMaxYamlFileBytes or has more than
+/// limits::kMaxYamlNodes nodes with its aliases expanded (checkYamlSize).
 YAML::Node loadYamlFile(const std::string& file);
+/// @throws ConfigError at `what` if `root` has more than limits::kMaxYamlNodes nodes, every
+/// alias counted once per reference (yaml-cpp shares an alias's node, so loading a bomb is
+/// cheap; it is every reader that walks the tree -- a copy, the summary -- that expands it).
+void checkYamlSize(const YAML::Node& root, const std::string& what);
 /// Applies a `--set a.b.c=value` override (value parsed as YAML; creates missing maps).
 /// @throws ConfigError for a malformed override.
 void applyOverride(YAML::Node& root, const std::string& assignment);

@@ -30,6 +30,9 @@ Hold parseHold(const ConfigNode& n, Hold absent = Hold::kZoh);
 double parseFrequency(const ConfigNode& n, double def = 0.0);
 /// A number (broadcast to m channels) or a list of m numbers.
 Vec perChannel(const ConfigNode& n, int m);
+/// A non-empty list of at most limits::kMaxTopics strings (e.g. recorder.topics), each
+/// non-empty. @throws ConfigError naming the list or the entry.
+std::vector<std::string> parseNameList(const ConfigNode& n);
 
 }  // namespace config
 }  // namespace fel

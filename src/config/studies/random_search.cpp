@@ -15,6 +15,7 @@
 #include "feedback_error_learning/config/config_node.hpp"
 #include "feedback_error_learning/config/experiment.hpp"
 #include "feedback_error_learning/config/io/csv.hpp"
+#include "feedback_error_learning/core/size_limits.hpp"
 #include "feedback_error_learning/core/laws/linear/adaptation_gain.hpp"
 
 namespace fel {
@@ -179,6 +180,10 @@ void SearchOptions::validate() const {
   if (!(sigma > 0.0)) throw ConfigError("--sigma", "must be > 0");
   if (!(horizon > 0.0)) throw ConfigError("--horizon", "must be > 0 [s]");
   if (!(Ts > 0.0)) throw ConfigError("--Ts", "must be > 0 [s]");
+  if (Ts < limits::kMinTs) throw ConfigError("--Ts", "must be >= " + limits::show(limits::kMinTs) + " s");
+  if (horizon / Ts > limits::kMaxSteps)
+    throw ConfigError("--horizon", limits::show(horizon / Ts) + " steps of --Ts, above the bound of " +
+                                       limits::show(limits::kMaxSteps) + " steps");
   if (!ell.empty() && ell != "L" && ell != "monic" && ell != "default" && ell != "poly")
     throw ConfigError("--ell", "unknown '" + ell + "' (expected L, monic, default or coefficients)");
   if (ell == "poly" && ell_poly.isZero()) throw ConfigError("--ell", "the polynomial must be nonzero");

@@ -2,6 +2,7 @@
 #include "feedback_error_learning/core/sim/engine.hpp"
 
 #include "feedback_error_learning/core/sim/continuous_loop.hpp"
+#include "feedback_error_learning/core/size_limits.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -33,6 +34,13 @@ void SimulationParams::validate() const {
   }
   require(horizon > 0.0 && std::isfinite(horizon), "simulation.horizon: must be > 0 [s]");
   require(horizon >= Ts, "simulation.horizon: must be at least one period Ts");
+  // Size bounds (core/size_limits.hpp): checked before any history is reserved.
+  if (Ts < limits::kMinTs)
+    throw Error("simulation.Ts: must be >= " + limits::show(limits::kMinTs) + " s (got " + limits::show(Ts) + ")");
+  if (horizon / Ts > limits::kMaxSteps)
+    throw Error("simulation.horizon: " + limits::show(horizon) + " s at Ts = " + limits::show(Ts) + " s is " +
+                limits::show(horizon / Ts) + " steps, above the bound of " + limits::show(limits::kMaxSteps) +
+                " steps");
   require(divergence_bound > 0.0, "simulation.divergence_bound: must be > 0");
   require(record_history || metrics.empty(),
           "simulation.metrics: need simulation.record_history (the metrics are evaluated on the "

@@ -19,6 +19,7 @@
 #include "feedback_error_learning/config/studies/random_search.hpp"
 #include "feedback_error_learning/config/studies/search_report.hpp"
 #include "feedback_error_learning/config/studies/search_results.hpp"
+#include "feedback_error_learning/core/size_limits.hpp"
 #include "feedback_error_learning/core/studies/shards.hpp"
 #include "study.hpp"
 
@@ -98,6 +99,9 @@ class SearchStudy : public Study {
   SearchStudy(SearchCli c, const StudyCli& s) : c_(std::move(c)), s_(s) {
     if (c_.plants_file.empty() == (c_.generate <= 0))
       throw config::ConfigError("random-search", "give exactly one of --plants FILE.csv or --generate N --seed S");
+    if (c_.generate > limits::kMaxRandomPlants)
+      throw config::ConfigError("--generate", std::to_string(c_.generate) + " plants, above the bound of " +
+                                                  std::to_string(limits::kMaxRandomPlants));
     if (!c_.kfb.empty()) {
       const auto semi = c_.kfb.find(';');
       if (semi == std::string::npos) throw config::ConfigError("--kfb", "expected 'num;den' (descending coefficients)");

@@ -10,6 +10,7 @@
 #include "feedback_error_learning/config/io/files.hpp"
 #include "feedback_error_learning/config/io/parameter_file.hpp"
 #include "feedback_error_learning/config/io/summary.hpp"
+#include "feedback_error_learning/config/io/run_size.hpp"
 #include "feedback_error_learning/config/io/trace_writer.hpp"
 #include "subcommand.hpp"
 
@@ -26,6 +27,7 @@ struct RunOptions {
   bool theta = false;
   bool quiet = false;
   bool fail_on_divergence = false;
+  double progress = 0.0;  // > 0: a progress line on stderr every this many wall seconds
 };
 
 std::string stem(const std::string& path) {
@@ -68,9 +70,29 @@ int runExperiment(const RunOptions& o) {
   const int dec = o.decimation > 0 ? o.decimation : ex.decimation;
   Simulation sim = ex.makeSimulation();
   const int theta_size = o.theta ? static_cast<int>(sim.compensator().active().status().theta.size()) : 0;
+  {  // the histories and the trace, in memory and in o.out, before anything runs
+    config::RunSize rs;
+    rs.steps = ex.sim.numSteps();
+    rs.channels = ex.plant->numOutputs();
+    rs.inputs = ex.plant->numInputs();
+    rs.states = ex.plant->numStates();
+    rs.theta = theta_size;
+    rs.decimation = dec;
+    rs.history = ex.sim.record_history;
+    config::checkRunSize(rs, o.out);
+  }
   config::TraceWriter trace(ex.plant->numOutputs(), ex.plant->numInputs(), ex.plant->numStates(), dec, theta_size);
   const auto t0 = std::chrono::steady_clock::now();
+  auto last_progress = t0;
   const SimulationResult r = sim.run([&](const StepSignals& s) {
+    if (o.progress > 0.0 && (s.k & 1023) == 0) {  // e.g. for bench/soak.py: steps against wall time
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last_progress).count() >= o.progress) {
+        last_progress = now;
+        std::fprintf(stderr, "progress: step %llu t %.6g wall %.3f\n", s.k, s.t,
+                     std::chrono::duration<double>(now - t0).count());
+      }
+    }
     if (theta_size) {
       const Mat th = sim.compensator().active().status().theta;
       const Vec v = Eigen::Map<const Vec>(th.data(), th.size());
@@ -125,6 +147,8 @@ const bool kRegistered = registerSubcommand("run", [](CLI::App& app) -> Runner {
   app.add_flag("--theta", o->theta, "also write the active law's parameters to trace.csv");
   app.add_flag("--quiet,-q", o->quiet, "print nothing on success");
   app.add_flag("--fail-on-divergence", o->fail_on_divergence, "exit 1 if the run diverged");
+  app.add_option("--progress", o->progress,
+                 "print 'progress: step K t T wall W' on stderr every this many wall seconds (0: never)");
   return [o] { return runExperiment(*o); };
 });
 

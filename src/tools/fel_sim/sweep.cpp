@@ -17,6 +17,7 @@
 #include "feedback_error_learning/config/experiment.hpp"
 #include "feedback_error_learning/config/io/files.hpp"
 #include "feedback_error_learning/config/studies/sweep_results.hpp"
+#include "feedback_error_learning/core/size_limits.hpp"
 #include "feedback_error_learning/core/studies/shards.hpp"
 #include "study.hpp"
 
@@ -58,6 +59,11 @@ class SweepStudy : public Study {
     config::applyOverride(base, "compensator.guard.enabled=false");
     for (const auto& s : o.sets) config::applyOverride(base, s);
     const Axis ax = parseAxis(o.x, "--x"), ay = parseAxis(o.y, "--y");
+    const double cells = static_cast<double>(ax.values.size()) * static_cast<double>(ay.values.size());
+    if (cells > limits::kMaxSweepCells)
+      throw config::ConfigError("--x / --y", std::to_string(ax.values.size()) + " x " + std::to_string(ay.values.size()) +
+                                                 " = " + limits::show(cells) + " grid cells, above the bound of " +
+                                                 limits::show(limits::kMaxSweepCells));
     g_.experiment = o.file;
     g_.x_key = ax.key;
     g_.y_key = ay.key;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/core/laws/neural/network.hpp"
 
+#include "feedback_error_learning/core/size_limits.hpp"
+
 #include <cmath>
 
 namespace fel {
@@ -14,6 +16,8 @@ double UniformRng::next() { return static_cast<double>(gen_() >> 11) * (1.0 / 90
 void BipolarNetwork::Params::validate() const {
   require(inputs >= 1, "inputs: must be >= 1");
   require(hidden >= 1, "hidden: must be >= 1");
+  requireKey(hidden <= limits::kMaxHidden, "hidden",
+             "must be <= " + std::to_string(limits::kMaxHidden) + " neurons (got " + std::to_string(hidden) + ")");
   require(outputs >= 1, "outputs: must be >= 1");
   require(std::isfinite(init_dw_scale) && std::isfinite(init_dw_offset) && std::isfinite(init_w_scale),
           "init_dw_scale / init_dw_offset / init_w_scale: must be finite");

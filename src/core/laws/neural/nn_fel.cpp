@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/core/laws/neural/nn_fel.hpp"
 
+#include "feedback_error_learning/core/size_limits.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -17,14 +19,16 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 const GainRange kEtaRange{0.0, kInf, false, false};
 const GainRange kMomentumRange{0.0, 1.0, false, true};
 const GainRange kEpsilonRange{-kInf, kInf, false, false};
-const GainRange kNEpsilonRange{1.0, 1e6, false, false, true};
+const GainRange kNEpsilonRange{1.0, static_cast<double>(limits::kMaxNEpsilon), false, false, true};
 }  // namespace
 
 void NnLearningParams::validate() const {
   require(kEtaRange.contains(eta), "eta: must be >= 0 (learning rate)");
   require(kMomentumRange.contains(alpha), "alpha: must be in [0, 1) (momentum)");
   require(kEpsilonRange.contains(epsilon), "epsilon: must be finite (< 0 means: always learn)");
-  require(kNEpsilonRange.contains(n_epsilon), "n_epsilon: must be >= 1");
+  requireKey(kNEpsilonRange.contains(n_epsilon), "n_epsilon",
+             "must be an integer in [1, " + std::to_string(limits::kMaxNEpsilon) + "] (updates per sample; got " +
+                 std::to_string(n_epsilon) + ")");
 }
 
 std::vector<TunableGain> NnLearningParams::gains(const std::string& prefix, bool integrated) const {
