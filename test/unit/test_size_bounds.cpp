@@ -126,26 +126,26 @@ TEST(SizeBounds, MoreThanABillionStepsAreRefusedNamingTheHorizon) {
 
 TEST(SizeBounds, HistoriesAndTraceBeyondMemoryOrFreeDiskAreRefusedNamingTheSizes) {
   RunSize s;
-  s.steps = 1000000;  // 1000 s at 1 ms, SISO plant of 2 states: 12 columns
+  s.steps = 1000000;  // 1000 s at 1 ms, SISO plant of 2 states: 11 columns
   s.states = 2;
   const unsigned long long GB = 1000000000ULL;
-  // The trace: 1e6 rows x 12 columns x 25 bytes = 300 MB, against 100 MB free.
+  // The trace: 1e6 rows x 11 columns x 25 bytes = 275 MB, against 100 MB free.
   try {
     checkRunSize(s, "/some/out", 100 * GB, 100000000ULL);
-    ADD_FAILURE() << "a 300 MB trace was accepted on 100 MB of free disk";
+    ADD_FAILURE() << "a 275 MB trace was accepted on 100 MB of free disk";
   } catch (const ConfigError& e) {
     const std::string w = e.what();
     std::printf("  refused: %s\n", w.c_str());
     EXPECT_EQ(w.rfind("simulation.horizon:", 0), 0u) << w;
-    EXPECT_NE(w.find("300 MB"), std::string::npos) << w;
+    EXPECT_NE(w.find("275 MB (11 columns, every 1 steps)"), std::string::npos) << w;
     EXPECT_NE(w.find("100 MB free in /some/out"), std::string::npos) << w;
   }
-  s.decimation = 10;  // 30 MB fits
+  s.decimation = 10;  // 27.5 MB fits
   EXPECT_NO_THROW(checkRunSize(s, "/some/out", 100 * GB, 100000000ULL));
   // The histories (8 signals, 8 bytes each, 64 MB) and the trace in memory, against 50 MB.
   try {
     checkRunSize(s, "/some/out", 50000000ULL, 100 * GB);
-    ADD_FAILURE() << "94 MB of histories and trace were accepted in 50 MB of memory";
+    ADD_FAILURE() << "91.5 MB of histories and trace were accepted in 50 MB of memory";
   } catch (const ConfigError& e) {
     const std::string w = e.what();
     std::printf("  refused: %s\n", w.c_str());
@@ -155,13 +155,13 @@ TEST(SizeBounds, HistoriesAndTraceBeyondMemoryOrFreeDiskAreRefusedNamingTheSizes
   }
   s.history = false;
   EXPECT_NO_THROW(checkRunSize(s, "/some/out", 50000000ULL, 100 * GB));
-  // A day at 1 ms without histories, decimated by 1000 (the soak run): 86 401 rows, 26 MB.
+  // A day at 1 ms without histories, decimated by 1000 (the soak run): 86 401 rows, 24 MB.
   RunSize day;
   day.steps = 86400000;
   day.states = 2;
   day.decimation = 1000;
   day.history = false;
-  EXPECT_EQ(day.traceBytes(), 86401ULL * 12 * 25);
+  EXPECT_EQ(day.traceBytes(), 86401ULL * 11 * 25);
   // This machine: a run whose histories alone need 64 GB per 1e9 steps is refused by loading
   // (not by bad_alloc) unless the machine has that much memory.
   const std::string w = errorOf(with({"simulation.horizon=1e6"}));
@@ -207,7 +207,9 @@ TEST(SizeBounds, LearningUpdatesPerSampleAboveAThousandAreRefusedNamingTheKey) {
 TEST(SizeBounds, PolynomialsAboveDegreeTwentyAreRefusedNamingTheKey) {
   // The prefilter of degree 2001 (it ran > 60 s): refused at once.
   const auto t0 = std::chrono::steady_clock::now();
-  expectRefused(with({"compensator.prefilter=" + binomial(2001)}), "compensator.prefilter",
+  std::string ones = "[1";
+  for (int i = 0; i < 2001; ++i) ones += ", 1";
+  expectRefused(with({"compensator.prefilter=" + ones + "]"}), "compensator.prefilter",
                 "degree 2001 is above the bound of 20");
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
   expectRefused(with({"compensator.prefilter=" + binomial(21)}), "compensator.prefilter", "degree 21");
@@ -297,7 +299,7 @@ TEST(SizeBounds, YamlAliasBombIsRefusedNamingTheFileBeforeItIsExpanded) {
   // A file above 16 MiB is refused by its size, before it is parsed.
   {
     std::ofstream f(dir + "/big.yaml");
-    const std::string line = "# " + std::string(1022, 'x') + "\n";
+    const std::string line = "# " + std::string(1021, 'x') + "\n";  // 1 kiB
     for (int i = 0; i < 16 * 1024 + 1; ++i) f << line;
   }
   try {
