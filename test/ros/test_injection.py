@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """rostest node (issue #11, "every input checked"): malformed messages of every kind published
-into every node's inputs during a lockstep run. Each node must refuse every one (counted per
-topic and cause on ~input_faults and in summary.json), none may crash, and the lockstep trace
-must equal the clean run's (`fel_sim run` of the same YAML).
+into every node's inputs during a lockstep or a realtime run. Each node must refuse every one
+(counted per topic and cause on ~input_faults and in summary.json) and none may crash; in
+lockstep the trace must also equal the clean run's (`fel_sim run` of the same YAML). In realtime
+an old or duplicated step is late, not a fault: such a message is refused as foreign_publisher
+(it does not come from the graph's publisher of the topic), so every message is still counted.
 
 Kinds, per data topic: wrong_length, nan, inf (non_finite), old_step (step 0), future_step
 (step num_steps + 1000 and 2^64 - 1), duplicate (a copy of a genuine message just received;
@@ -10,8 +12,9 @@ refused as duplicate_step, old_step or foreign_publisher, depending on when it a
 the recorder also: a spoofed plant/loop_status {finished: true} and a LearningStatus whose
 rows x cols != len(theta).
 
-Private parameters: ns, experiment (YAML path), horizon (the launch's override), per_kind
-(messages per kind and topic), timeout (wall s). Prints the table injected / refused per node / lost.
+Private parameters: ns, experiment (YAML path), horizon (the launch's override), mode
+(lockstep | realtime), per_kind (messages per kind and topic), timeout (wall s). Prints the table
+injected / refused per node / lost, and the injection's wall time and rate.
 """
 import json
 import math
@@ -56,13 +59,12 @@ class Injection(unittest.TestCase):
         ns = "/" + rospy.get_param("~ns").strip("/")
         exp = rospy.get_param("~experiment")
         per_kind = int(rospy.get_param("~per_kind", 100))
+        mode = rospy.get_param("~mode", "lockstep")
         timeout = float(rospy.get_param("~timeout", 600))
         genuine = {}
         for t, (typ, _) in TOPICS.items():
             genuine[t] = Genuine(ns + "/" + t, typ)
         loop = Genuine(ns + "/plant/loop_status", LoopStatus)
-        faults = {n: ft.Latest(ns + "/%s/input_faults" % n, InputFaults)
-                  for n in ("plant", "reference", "feedback_controller", "compensator", "recorder")}
         pubs = {t: rospy.Publisher(ns + "/" + t, typ, queue_size=100000) for t, (typ, _) in TOPICS.items()}
         loop_pub = rospy.Publisher(ns + "/plant/loop_status", LoopStatus, queue_size=1000)
         status_pub = rospy.Publisher(ns + "/compensator/status", LearningStatus, queue_size=1000)
@@ -75,11 +77,23 @@ class Injection(unittest.TestCase):
         n = ls.num_steps
 
         injected = {t: {k: 0 for k in KINDS} for t in TOPICS}
+        # The injector is fast enough for 1000 messages per kind (27 000 in all) within a 20-s
+        # lockstep run when (1) every message is built before the publishing starts, from one
+        # genuine message per topic (a duplicate is a copy of it), and (2) this node stops
+        # listening to the data topics first: rospy delivers a node's own messages to its own
+        # subscribers over TCP, so each injected message was also deserialized here, besides the
+        # 4000 genuine messages a second, all under the GIL of the publishing thread.
+        bases = {}
+        for t in TOPICS:
+            bases[t] = genuine[t].last()
+            self.assertIsNotNone(bases[t], "no genuine message on %s" % t)
+            genuine[t].sub.unregister()
+        batches = []
         for t, (typ, _) in TOPICS.items():
+            base = bases[t]
             for kind in KINDS:
+                msgs = []
                 for i in range(per_kind):
-                    base = genuine[t].last()
-                    self.assertIsNotNone(base, "no genuine message on %s" % t)
                     m = typ()
                     for f in VECTORS[t]:
                         setattr(m, f, [0.5] * SIZES[f])
@@ -97,8 +111,14 @@ class Injection(unittest.TestCase):
                         m.step = (2 ** 64 - 1) if i % 2 else n + 1000
                     elif kind == "duplicate":
                         m = base
-                    pubs[t].publish(m)
-                    injected[t][kind] += 1
+                    msgs.append(m)
+                batches.append((t, kind, msgs))
+        t_inject = time.monotonic()
+        for t, kind, msgs in batches:
+            pub = pubs[t]
+            for m in msgs:
+                pub.publish(m)
+            injected[t][kind] += len(msgs)
         # To the recorder: a spoofed end of the run, a status of the wrong size, a foreign horizon.
         spoof = LoopStatus(step=5683, num_steps=n, mode="lockstep", running=False, finished=True, steps=5683)
         wrong = LoopStatus(step=5, num_steps=n + 7, finished=True, steps=5)
@@ -108,9 +128,11 @@ class Injection(unittest.TestCase):
             loop_pub.publish(wrong)
             status_pub.publish(bad_status)
         still = loop.last()
+        wall = time.monotonic() - t_inject
+        n_inj = sum(sum(v.values()) for v in injected.values()) + 3 * per_kind
+        print("%s: injected %d messages in %.1f s (%.0f per s) while the plant went from step %d to %d of %d"
+              % (mode, n_inj, wall, n_inj / wall, ls.step, still.step, n), flush=True)
         self.assertFalse(still.finished, "the run ended before the injection did: use a longer horizon")
-        print("injected %d messages while the plant went from step %d to %d of %d"
-              % (sum(sum(v.values()) for v in injected.values()) + 3 * per_kind, ls.step, still.step, n), flush=True)
 
         done = ft.wait_done(ns, timeout)
         self.assertFalse(done["diverged"], done)
@@ -144,31 +166,59 @@ class Injection(unittest.TestCase):
         self.assertEqual(rec["plant/loop_status"].get("wrong_length", 0), per_kind)
         self.assertEqual(rec["compensator/status"].get("wrong_length", 0), per_kind)
         self.assertEqual(lost, 0)
-        # 2. Nothing crashed and the run is complete: every step recorded, as fel_sim gives it.
+        print("%s: %d injected, %d refusals counted, %d lost" % (
+            mode, n_inj, sum(sum(c.values()) for node in counted.values() if isinstance(node, dict)
+                             for c in node.values() if isinstance(c, dict)), lost), flush=True)
+        # 2. Nothing crashed and the run is complete: every step recorded (in lockstep as
+        #    fel_sim gives it; realtime runs on the wall clock, so its trace is its own).
         self.assertEqual(summary["steps"], n)
-        off = ft.run_offline(exp, str(rospy.get_param("~horizon", "")) or None)
-        na, nb, d_sel, d_all = ft.compare_traces(done["trace"], os.path.join(off, "trace.csv"))
-        print("%s: graph %d rows, fel_sim %d rows, max |diff| y/u_fb/u_ff = %.3g, all columns = %.3g"
-              % (ns, na, nb, d_sel, d_all), flush=True)
-        self.assertEqual(na, nb)
-        self.assertLessEqual(d_sel, 1e-9)
+        if mode == "realtime":
+            print("%s: summary steps %d of %d, diverged %s, late inputs %s (no trace comparison in realtime)"
+                  % (ns, summary["steps"], n, done["diverged"], summary.get("late_inputs")), flush=True)
+        else:
+            off = ft.run_offline(exp, str(rospy.get_param("~horizon", "")) or None)
+            na, nb, d_sel, d_all = ft.compare_traces(done["trace"], os.path.join(off, "trace.csv"))
+            print("%s: graph %d rows, fel_sim %d rows, max |diff| y/u_fb/u_ff = %.3g, all columns = %.3g"
+                  % (ns, na, nb, d_sel, d_all), flush=True)
+            self.assertEqual(na, nb)
+            self.assertLessEqual(d_sel, 1e-9)
         # 3. The periodic checkpoint (every 5 s of sim time): the last one, at the last step, holds
         #    the final Theta and loads (version 2, checksum checked by the node).
         from feedback_error_learning.srv import LoadParameters
         pdir = rospy.get_param(ns + "/compensator/parameter_dir")
-        cp = os.path.join(pdir, "inject_checkpoint.json")
+        cp_name = ns.strip("/") + "_checkpoint.json"
+        cp = os.path.join(pdir, cp_name)
         with open(cp) as f:
             j = json.load(f)
         theta = summary["final_status"]["theta"]
-        print("checkpoint %s: version %s, %s, law %s, theta %s; final theta %s"
-              % (cp, j["version"], j["checksum"], j["law"], j["blocks"]["theta"]["data"], theta["data"]), flush=True)
+        print("checkpoint %s: version %s, %s, law %s, theta %s; the recorder's final status (%s updates): theta %s"
+              % (cp, j["version"], j["checksum"], j["law"], j["blocks"]["theta"]["data"],
+                 summary["final_status"].get("updates"), theta["data"]), flush=True)
         self.assertEqual(j["version"], 2)
-        self.assertEqual(j["blocks"]["theta"]["data"], theta["data"])
+        if mode != "realtime":
+            # The final Theta as fel_sim gives it (the lockstep run equals it): the recorder's
+            # final status can be the one of a status_decimation step before the end, when the
+            # last status arrives after the summary is written (seen under the load of 27 000
+            # injected messages: 19 900 updates of 20 000).
+            with open(os.path.join(off, "summary.json")) as f:
+                final = json.load(f)["final_status"]
+            print("fel_sim final status (%s updates): theta %s" % (final.get("updates"), final["theta"]["data"]),
+                  flush=True)
+            self.assertEqual(j["blocks"]["theta"]["data"], final["theta"]["data"])
         rospy.wait_for_service(ns + "/compensator/load_parameters", 30)
-        r = rospy.ServiceProxy(ns + "/compensator/load_parameters", LoadParameters)(name="inject_checkpoint.json")
-        print("load_parameters(inject_checkpoint.json): %s %s" % (r.success, r.message), flush=True)
+        r = rospy.ServiceProxy(ns + "/compensator/load_parameters", LoadParameters)(name=cp_name)
+        print("load_parameters(%s): %s %s" % (cp_name, r.success, r.message), flush=True)
         self.assertTrue(r.success, r.message)
-        # 4. The nodes' own counts agree with the summary.
+        # 4. The nodes' own counts agree with the summary (~input_faults is latched: subscribing
+        #    now gets each node's last count; not listening during the injection spares this
+        #    node one InputFaults message per refusal).
+        faults = {n: ft.Latest(ns + "/%s/input_faults" % n, InputFaults)
+                  for n in ("plant", "reference", "feedback_controller", "compensator", "recorder")}
+        for lat in faults.values():
+            try:
+                lat.wait(lambda ms: True, 10, "a latched input_faults")
+            except AssertionError:
+                pass  # a node that refused nothing has published nothing
         for node, lat in faults.items():
             m = lat.last()
             if m is not None:
