@@ -21,6 +21,7 @@
   <arg name="viz" default="$(arg rviz)" doc="start the visualizer (tf2 frames, joint states, markers) and robot_state_publisher; on with rviz:=true"/>
   <arg name="viz_origin" default="[0.0, 0.0, 0.0]" doc="the experiment's frame NS/world in world [m] (side by side: different origins)"/>
   <arg name="output" default="screen" doc="screen | log: where every node's output goes"/>
+  <arg name="respawn_compensator" default="false" doc="restart the compensator when it dies (separate nodes only); the restarted one loads its checkpoint and rejoins a realtime loop (lockstep goes on FB only). Off by default: a compensator that fails on its configuration would be restarted for ever"/>
   <arg name="extra_consumers" default="[]" doc="nodes outside the graph (e.g. [bag] for a rosbag record named bag in the namespace) that subscribe to the four loop topics; lockstep starts once they are connected, so they miss nothing"/>
 
   <!-- Every node stamps with t_k = k Ts, published by the plant on /clock. -->
@@ -47,7 +48,8 @@
       <node name="plant" pkg="feedback_error_learning" type="plant_node" output="$(arg output)"/>
       <node name="reference" pkg="feedback_error_learning" type="reference_node" output="$(arg output)"/>
       <node name="feedback_controller" pkg="feedback_error_learning" type="feedback_controller_node" output="$(arg output)"/>
-      <node name="compensator" pkg="feedback_error_learning" type="compensator_node" output="$(arg output)"/>
+      <node name="compensator" pkg="feedback_error_learning" type="compensator_node" output="$(arg output)"
+            respawn="$(arg respawn_compensator)" respawn_delay="1"/>
       <node name="recorder" pkg="feedback_error_learning" type="recorder_node" output="$(arg output)"
             required="$(arg exit_when_done)"/>
     </group>

@@ -20,3 +20,7 @@ string guard_cause           # why it tripped (empty while not tripped)
 uint64 guard_trips           # trips so far
 uint64 guard_trip_step       # step of the last trip
 string guard_trip_law        # law active at the last trip
+# Restart (doc/failure_behaviour.md): a compensator respawned into a running realtime loop
+bool resumed_from_checkpoint # true: this process rejoined the loop at resumed_at with the checkpoint's parameters
+uint64 resumed_at            # the step it rejoined at (0 if it started with the run)
+string resumed_from          # the checkpoint file loaded ("" if none)

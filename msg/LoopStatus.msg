@@ -20,3 +20,8 @@ float64 p99_input_delay    # 99th percentile of that delay [s]
 float64 p50_wakeup_latency # the plant's loop thread: median lateness of its wake-up after t_k + Ts [s]
 float64 p99_wakeup_latency # 99th percentile of that lateness [s]
 float64 max_wakeup_latency # largest lateness of a wake-up [s]
+# faults of the graph (doc/failure_behaviour.md)
+string lost_peer           # "feedback_controller" once its command has been missing too long ("" otherwise)
+int64 lost_at              # the first step without that node's command, -1 if none
+bool command_lost          # realtime: the command is missing now and the plant holds simulation.realtime.on_command_loss
+string stop_reason         # why the run ended before its horizon ("" at the horizon or on divergence)

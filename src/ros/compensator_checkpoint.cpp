@@ -54,5 +54,39 @@ void CompensatorNode::writeCheckpoint(const char* why) {
   }
 }
 
+void CompensatorNode::rejoin(unsigned long long k) {
+  // The loop is running without us (respawned, or started late): the scheduled events before
+  // step k are applied as the run applied them, then the checkpoint (the last good parameters of
+  // the process that died) is loaded into its law, and learning goes on from step k.
+  while (next_event_ < sim_.events.size() && std::llround(sim_.events[next_event_].t / sim_.Ts) < static_cast<long long>(k)) {
+    const ScheduledEvent& e = sim_.events[next_event_++];
+    switch (e.kind) {
+      case ScheduledEvent::Kind::kPlantParameter:
+      case ScheduledEvent::Kind::kControllerParameter: continue;
+      case ScheduledEvent::Kind::kLawParameter: comp_.law(e.law).setGain(e.name, e.value); break;
+      case ScheduledEvent::Kind::kSwitchLaw: comp_.requestLaw(e.name, e.reset); break;
+      case ScheduledEvent::Kind::kLearningEnabled: comp_.setLearningEnabled(e.value != 0.0); break;
+      case ScheduledEvent::Kind::kResetLaw: comp_.resetLaw(e.name); break;
+    }
+  }
+  next_ = k;
+  last_update_ = k;
+  resumed_at_ = k;
+  std::string law;
+  try {
+    const auto blocks = config::loadParameters(checkpoint_path_, &law);
+    if (!comp_.hasLaw(law)) throw std::runtime_error("law '" + law + "' is not configured");
+    if (law != comp_.activeId()) comp_.requestLaw(law, false);  // in force from step k's output
+    comp_.law(law).setParameters(blocks);
+    resumed_from_ = checkpoint_path_;
+    ROS_WARN("%s: rejoining a running loop at step %llu: learned parameters of law %s loaded from the checkpoint %s; "
+             "learning resumes from them", pnh_.getNamespace().c_str(), k, law.c_str(), checkpoint_path_.c_str());
+  } catch (const std::exception& e) {
+    ROS_WARN("%s: rejoining a running loop at step %llu without a checkpoint (%s): the law starts from its configured "
+             "parameters", pnh_.getNamespace().c_str(), k, e.what());
+  }
+  publishStatus();
+}
+
 }  // namespace graph
 }  // namespace fel

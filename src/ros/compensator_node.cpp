@@ -213,6 +213,9 @@ void CompensatorNode::publishStatus() {
     m->gain_names.push_back(g.name);
     m->gains.push_back(g.value);
   }
+  m->resumed_from_checkpoint = !resumed_from_.empty();
+  m->resumed_at = resumed_at_;
+  m->resumed_from = resumed_from_;
   m->guard_tripped = comp_.guardTripped();
   m->guard_cause = comp_.guard().cause();
   m->guard_trips = comp_.guard().trips().size();
@@ -275,7 +278,9 @@ void CompensatorNode::onReference(const ros::MessageEvent<msg::Reference const>&
   refs_[m->step] = m;
   if (opt_.lockstep()) {
     process();
-  } else if (started_ && !awaiting_ && next_ < n_) {
+    return;
+  }
+  if (started_ && !awaiting_ && next_ < n_) {
     computeStep(true);
   }
 }
@@ -287,6 +292,13 @@ void CompensatorNode::onFeedback(const ros::MessageEvent<msg::FeedbackCommand co
   if (opt_.lockstep()) {
     fbs_[m->step] = m;
     process();
+    return;
+  }
+  // realtime: a loop running without us (nothing computed, no reference of step 0 to start
+  // from: respawned into it) is joined at the step after this command's.
+  if (started_ && next_ == 0 && !awaiting_ && m->step > 0 && (refs_.empty() || refs_.begin()->first > 0)) {
+    rejoin(m->step + 1);
+    if (next_ < n_) computeStep(true);
     return;
   }
   // realtime: the teaching signal of step j; catch up missed steps with it held.

@@ -40,13 +40,18 @@ FeedbackControllerNode::FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHand
   input_.init(nh_, pnh_, "feedback_controller");
   plant_sub_ = nh_.subscribe("plant/output", 0, &FeedbackControllerNode::onPlant, this, hints);
   ff_sub_ = nh_.subscribe("compensator/feedforward", 0, &FeedbackControllerNode::onFeedforward, this, hints);
-  if (!opt_.lockstep())
-    ref_sub_ = nh_.subscribe("reference/output", 0, &FeedbackControllerNode::onReference, this, hints);
+  // r_k: realtime for the FB-only fallback; lockstep for FB only once the compensator is lost
+  ref_sub_ = nh_.subscribe("reference/output", 0, &FeedbackControllerNode::onReference, this, hints);
   diag_ = std::make_unique<diagnostic_updater::Updater>(nh_, pnh_, pnh_.getNamespace());
   diag_->setHardwareID("feedback controller " + controller_->type());
   diag_->add("feedback", [this](diagnostic_updater::DiagnosticStatusWrapper& st) {
     if (!started_)
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for subscribers: " + gate_.waiting());
+    else if (fallback_ && opt_.lockstep())
+      st.summaryf(diagnostic_msgs::DiagnosticStatus::WARN,
+                  "compensator lost at step %llu (no feedforward for simulation.lockstep.peer_timeout = %g s): "
+                  "FB only (u_ff = 0, fb_reference = r) for %llu steps",
+                  lost_at_, opt_.peer_timeout, fallback_steps_);
     else if (fallback_)
       st.summaryf(diagnostic_msgs::DiagnosticStatus::WARN,
                   "compensator silent: FB only (u_ff = 0, fb_reference = r) for %llu steps", fallback_steps_);
@@ -55,7 +60,8 @@ FeedbackControllerNode::FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHand
     st.add("mode", opt_.mode);
     st.add("steps computed", computed_);
     st.add("late feedforward (realtime)", ff_late_);
-    st.add("FB-only steps (realtime)", fallback_steps_);
+    st.add("FB-only steps", fallback_steps_);
+    if (opt_.lockstep() && fallback_) st.add("compensator lost at step", lost_at_);
     input_.diagnose(st);
   });
   events_pub_ = pnh_.advertise<msg::LiveEvent>("events", 100, true);
@@ -169,6 +175,19 @@ void FeedbackControllerNode::compute(const msg::PlantOutput& ym, const Vec& fb_r
 void FeedbackControllerNode::process() {
   if (!started_) return;
   for (;;) {
+    if (fallback_ && opt_.lockstep()) {  // lockstep without the compensator: y_k and r_k suffice
+      auto yi = ys_.find(next_);
+      auto ri = refs_.find(next_);
+      if (yi == ys_.end() || ri == refs_.end()) return;
+      compute(*yi->second, toVec(ri->second->r), Vec(), Vec::Zero(inputs_), next_, true);
+      ++fallback_steps_;
+      ys_.erase(yi);
+      refs_.erase(refs_.begin(), std::next(ri));
+      ffs_.clear();
+      ++next_;
+      last_progress_ = ros::WallTime::now();
+      continue;
+    }
     auto yi = ys_.find(next_);
     auto fi = ffs_.find(next_);
     if (yi == ys_.end() || fi == ffs_.end()) return;
@@ -176,7 +195,9 @@ void FeedbackControllerNode::process() {
     compute(*yi->second, toVec(ff.fb_reference), toVec(ff.fb_reference_dot), toVec(ff.u_ff), ff.step, false);
     ys_.erase(yi);
     ffs_.erase(fi);
+    refs_.erase(refs_.begin(), refs_.upper_bound(next_));  // r_k is needed only without the compensator
     ++next_;
+    last_progress_ = ros::WallTime::now();
   }
 }
 
@@ -244,6 +265,15 @@ void FeedbackControllerNode::onFeedforward(const ros::MessageEvent<msg::Feedforw
 
 void FeedbackControllerNode::onReference(const ros::MessageEvent<msg::Reference const>& ev) {
   const msg::Reference::ConstPtr m = ev.getConstMessage();
+  if (opt_.lockstep()) {  // the same checks as the compensator's: the step within the window
+    std::lock_guard<std::mutex> lock(m_);
+    InputFault f = checkVector(m->r, channels_);
+    if (f == InputFault::kNone) f = checkStepOf(m->step, refs_.count(m->step) > 0);
+    if (!input_.admit(ev, "reference/output", "reference", f)) return;
+    refs_[m->step] = m;
+    if (fallback_) process();
+    return;
+  }
   InputFault f = checkVector(m->r, channels_);
   if (f == InputFault::kNone) f = checkStep(m->step, 0, n_ ? n_ - 1 : 0, refs_.count(m->step) > 0);
   if (!input_.admit(ev, "reference/output", "reference", f)) return;
@@ -254,7 +284,22 @@ void FeedbackControllerNode::onTimer(const ros::WallTimerEvent&) {
   if (!started_ && gate_.open()) {
     std::lock_guard<std::mutex> lock(m_);
     started_ = true;
+    last_progress_ = ros::WallTime::now();
     process();
+  }
+  if (started_ && opt_.lockstep() && !fallback_) {  // the compensator lost: y_k waits for a feedforward that never comes
+    std::lock_guard<std::mutex> lock(m_);
+    const double waited = (ros::WallTime::now() - last_progress_).toSec();
+    if (ys_.count(next_) && !ffs_.count(next_) && waited > opt_.peer_timeout) {
+      fallback_ = true;
+      lost_at_ = next_;
+      ROS_WARN("%s: no feedforward of step %llu from the compensator for %.1f s "
+               "(simulation.lockstep.peer_timeout = %g s): compensator lost, FB only (u_ff = 0, fb_reference = r) "
+               "from step %llu to the end of the run",
+               pnh_.getNamespace().c_str(), next_, waited, opt_.peer_timeout, next_);
+      process();
+      diag_->force_update();
+    }
   }
   if (wallPeriodDue(last_diag_, 1.0)) diag_->force_update();
 }

@@ -23,7 +23,7 @@ GraphOptions GraphOptions::parse(const config::ConfigNode& sim, const ros::NodeH
   o.mode = sim.has("mode") ? sim["mode"].asEnum({"lockstep", "realtime"}) : "lockstep";
   const config::ConfigNode ls = sim.optional("lockstep");
   if (ls.defined()) {
-    ls.allowKeys({"reference_window", "startup_timeout", "stall_warning", "max_rate"});
+    ls.allowKeys({"reference_window", "startup_timeout", "stall_warning", "max_rate", "peer_timeout"});
     o.reference_window = ls.get("reference_window", o.reference_window);
     if (o.reference_window < 1 || o.reference_window > 10000)
       ls["reference_window"].fail("must be in [1, 10000] steps");
@@ -31,14 +31,20 @@ GraphOptions GraphOptions::parse(const config::ConfigNode& sim, const ros::NodeH
     if (!(o.startup_timeout > 0)) ls["startup_timeout"].fail("must be > 0 [s]");
     o.stall_warning = ls.get("stall_warning", o.stall_warning);
     if (!(o.stall_warning > 0)) ls["stall_warning"].fail("must be > 0 [s]");
+    o.peer_timeout = ls.get("peer_timeout", o.peer_timeout);
+    if (!(o.peer_timeout > 0) || !std::isfinite(o.peer_timeout)) ls["peer_timeout"].fail("must be > 0 [s]");
     o.max_rate = ls.get("max_rate", o.max_rate);
     if (!(o.max_rate >= 0) || !std::isfinite(o.max_rate)) ls["max_rate"].fail("must be >= 0 [steps/s]; 0: no limit");
   }
   const config::ConfigNode rt = sim.optional("realtime");
   if (rt.defined()) {
-    rt.allowKeys({"compensator_timeout", "reference_window", "priority", "lock_memory", "cpu_affinity"});
+    rt.allowKeys({"compensator_timeout", "command_timeout", "on_command_loss", "reference_window", "priority",
+                  "lock_memory", "cpu_affinity"});
     o.compensator_timeout = rt.get("compensator_timeout", o.compensator_timeout);
     if (o.compensator_timeout < 1) rt["compensator_timeout"].fail("must be >= 1 [steps]");
+    o.command_timeout = rt.get("command_timeout", o.command_timeout);
+    if (o.command_timeout < 1) rt["command_timeout"].fail("must be >= 1 [steps]");
+    if (rt.has("on_command_loss")) o.on_command_loss = rt["on_command_loss"].asEnum({"zero", "last"});
     if (o.mode == "realtime") {
       o.reference_window = rt.get("reference_window", o.reference_window);
       if (o.reference_window < 1 || o.reference_window > 10000)

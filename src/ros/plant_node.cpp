@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "feedback_error_learning/LiveEvent.h"
 #include "feedback_error_learning/LoopStatus.h"
@@ -136,7 +137,8 @@ void PlantNode::finish(bool div) {
   finished_ = true;
   publishStatus();
   ROS_INFO("%s: %s after %llu steps (%.2f s wall)", pnh_.getNamespace().c_str(),
-           div ? "DIVERGED" : "reached the horizon", k_, (ros::WallTime::now() - t_begin_).toSec());
+           div ? "DIVERGED" : stop_reason_.empty() ? "reached the horizon" : "STOPPED", k_,
+           (ros::WallTime::now() - t_begin_).toSec());
 }
 
 void PlantNode::onCommand(const ros::MessageEvent<msg::FeedbackCommand const>& ev) {
@@ -189,10 +191,24 @@ void PlantNode::realtimeLoop() {
     wake_.record(woke);
     if (finished_ || stop_ || !ros::ok()) return;
     if (latest_ && latest_->step == k_) {
+      if (command_lost_)
+        ROS_WARN("%s: feedback_controller/command back at step %llu after %llu steps without it",
+                 pnh_.getNamespace().c_str(), k_, missing_);
+      command_lost_ = false;
+      missing_ = 0;
       u_held_ = toVec(latest_->u);
       if (!endStep(toVec(latest_->e), u_held_, toVec(latest_->y))) return;
     } else {
       ++late_;  // hold the previous input over this period
+      if (++missing_ >= static_cast<unsigned long long>(opt_.command_timeout) && !command_lost_ && received_ > 0) {
+        command_lost_ = true;  // the controller is silent: hold the safe input until it is back
+        if (opt_.on_command_loss == "zero") u_held_.setZero();
+        lost_at_ = static_cast<long long>(k_ + 1 - missing_);  // the latest loss
+        lost_peer_ = "feedback_controller";
+        ROS_WARN("%s: no feedback_controller/command for %llu steps (simulation.realtime.command_timeout) at step "
+                 "%llu: holding the %s input (simulation.realtime.on_command_loss) until it is back",
+                 pnh_.getNamespace().c_str(), missing_, k_, opt_.on_command_loss.c_str());
+      }
       plant_->outputInto(y_held);
       if (!endStep(Vec(), u_held_, y_held)) return;
     }
@@ -218,6 +234,27 @@ void PlantNode::onTimer(const ros::WallTimerEvent&) {
         exit_code_ = 1;
         ros::requestShutdown();
       }
+    }
+  }
+  {  // lockstep: the controller lost (its command of step k_ missing for 2 x peer_timeout)
+    std::lock_guard<std::mutex> lock(m_);
+    if (opt_.lockstep() && started_ && !finished_ && (now - t_step_).toSec() > 2.0 * opt_.peer_timeout) {
+      lost_peer_ = "feedback_controller";
+      lost_at_ = static_cast<long long>(k_);
+      char why[256];
+      std::snprintf(why, sizeof why,
+                    "no feedback_controller/command of step %llu for %.1f s (2 x simulation.lockstep.peer_timeout): "
+                    "the feedback controller is lost; run stopped at step %llu of %llu",
+                    k_, (now - t_step_).toSec(), k_, n_);
+      stop_reason_ = why;
+      ROS_ERROR("%s: error: %s (exit code 3)", pnh_.getNamespace().c_str(), why);
+      exit_code_ = 3;
+      shutdown_at_ = now + ros::WallDuration(5.0);  // time for the recorder to write what it has
+      finish(false);
+    }
+    if (!shutdown_at_.isZero() && now > shutdown_at_) {
+      shutdown_at_ = ros::WallTime();
+      ros::requestShutdown();
     }
   }
   if (wallPeriodDue(last_diag_, 1.0)) {
@@ -271,6 +308,10 @@ void PlantNode::publishStatus() {
   s->p50_wakeup_latency = wake_.quantile(0.5);
   s->p99_wakeup_latency = wake_.quantile(0.99);
   s->max_wakeup_latency = wake_.max();
+  s->lost_peer = lost_peer_;
+  s->lost_at = lost_at_;
+  s->command_lost = command_lost_;
+  s->stop_reason = stop_reason_;
   status_pub_.publish(s);
 }
 
@@ -309,9 +350,15 @@ void PlantNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
   const double waited = (ros::WallTime::now() - t_step_).toSec();
   if (!started_)
     st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for the graph: " + gate_.waiting());
+  else if (finished_ && !stop_reason_.empty())
+    st.summary(diagnostic_msgs::DiagnosticStatus::ERROR, stop_reason_);
   else if (finished_)
     st.summary(diverged_ ? diagnostic_msgs::DiagnosticStatus::ERROR : diagnostic_msgs::DiagnosticStatus::OK,
                diverged_ ? "diverged" : "finished");
+  else if (command_lost_)
+    st.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR,
+                "feedback_controller/command lost since step %lld: holding the %s input "
+                "(simulation.realtime.on_command_loss)", lost_at_, opt_.on_command_loss.c_str());
   else if (opt_.lockstep() && waited > opt_.stall_warning)
     st.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "waiting %.1f s for feedback_controller/command of step %llu",
                 waited, k_);
@@ -325,6 +372,7 @@ void PlantNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
   st.add("num_steps", n_);
   st.add("late_inputs", late_);
   st.add("stale_inputs", stale_);
+  if (!lost_peer_.empty()) st.add("lost " + lost_peer_ + " at step", lost_at_);
   st.add("max_input_delay [s]", delay_.max());
   st.add("p99_input_delay [s]", delay_.quantile(0.99));
   st.add("p99_wakeup_latency [s]", wake_.quantile(0.99));

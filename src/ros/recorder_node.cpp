@@ -306,6 +306,13 @@ void RecorderNode::assemble(bool give_up) {
       continue;
     }
     const auto& fb = *fi->second;
+    if (fb.fb_only_fallback && !in_fallback_) {  // the controller went on without the compensator
+      peer_lost_.push_back({{"node", "compensator"}, {"step", k}, {"t", static_cast<double>(k) * sim_.Ts},
+                            {"by", "feedback_controller"}, {"then", "FB only (u_ff = 0, fb_reference = r)"}});
+      ROS_WARN("%s: step %llu: the feedback controller runs FB only (compensator lost); recorded as peer_lost",
+               pnh_.getNamespace().c_str(), k);
+    }
+    in_fallback_ = fb.fb_only_fallback;
     StepSignals s;
     s.k = k;
     s.t = static_cast<double>(k) * sim_.Ts;
@@ -407,6 +414,13 @@ void RecorderNode::finalize() {
       if (!bag.empty()) summary_["bag"] = bag;
       if (!not_replayed_.empty()) summary_["live_events_not_replayed"] = not_replayed_;
       summary_["input_faults"] = inputFaultsJson();
+      nlohmann::json lost = peer_lost_;
+      if (!loop_->lost_peer.empty())
+        lost.push_back({{"node", loop_->lost_peer}, {"step", loop_->lost_at},
+                        {"t", static_cast<double>(loop_->lost_at) * sim_.Ts}, {"by", "plant"},
+                        {"then", lockstep_ ? "run stopped" : "the plant held simulation.realtime.on_command_loss"}});
+      if (!lost.empty()) summary_["peer_lost"] = lost;
+      if (!loop_->stop_reason.empty()) summary_["stop_reason"] = loop_->stop_reason;
       writeSummary();
     } catch (const std::exception& e) {
       ROS_ERROR("%s: %s", pnh_.getNamespace().c_str(), e.what());

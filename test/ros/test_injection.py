@@ -27,7 +27,7 @@ from feedback_error_learning.msg import (FeedbackCommand, FeedforwardCommand, In
                                          LearningStatus, LoopStatus, PlantOutput, Reference)
 
 TOPICS = {  # topic: (type, the nodes that consume it in lockstep)
-    "reference/output": (Reference, ["compensator", "recorder"]),
+    "reference/output": (Reference, ["feedback_controller", "compensator", "recorder"]),
     "plant/output": (PlantOutput, ["feedback_controller", "reference", "recorder"]),
     "compensator/feedforward": (FeedforwardCommand, ["feedback_controller", "recorder"]),
     "feedback_controller/command": (FeedbackCommand, ["plant", "compensator", "recorder"]),

@@ -25,7 +25,11 @@
 /// in_k = input(t_k, r_k), out_k = output(in_k) (a queued law switch takes effect here);
 /// publish; then, once FeedbackCommand k has come, update(in_k, out_k, fb_k, Ts).
 /// realtime: step k+1 is computed as soon as FeedbackCommand k has come; when commands are
-/// missing the missed steps are caught up with the latest teaching signal held.
+/// missing the missed steps are caught up with the latest teaching signal held. A compensator
+/// that receives FeedbackCommand j > 0 before it has computed anything, with no reference of
+/// step 0 (respawned into a running loop), rejoins at step j + 1 with the parameters of its
+/// checkpoint file (rejoin()). lockstep cannot be rejoined: the
+/// controller has gone on FB only after simulation.lockstep.peer_timeout.
 /// Service requests are validated in the service thread and applied between two steps.
 /// Every input message is checked before use (InputGate): lengths against the configured
 /// dimensions, NaN / Inf, its step (lockstep: within the window the graph can produce), and its
@@ -90,6 +94,9 @@ class CompensatorNode {
   // Checkpoints (compensator_checkpoint.cpp): compensator.checkpoint.*
   void parseCheckpoint(const config::ConfigNode& n);
   void writeCheckpoint(const char* why);  // caller holds m_
+  /// realtime: joins a loop already at step k (a respawned compensator): the events before k,
+  /// then the checkpoint file if present and valid; learning resumes from it. Caller holds m_.
+  void rejoin(unsigned long long k);
 
   bool onSetLaw(feedback_error_learning::SetLearningLaw::Request& req,
                 feedback_error_learning::SetLearningLaw::Response& res);
@@ -112,6 +119,8 @@ class CompensatorNode {
   bool checkpoint_on_shutdown_ = true;
   std::string checkpoint_path_;
   unsigned long long checkpoints_written_ = 0;
+  unsigned long long resumed_at_ = 0;    // the step this process rejoined the loop at
+  std::string resumed_from_;             // the checkpoint it loaded then
   unsigned long long n_ = 0;
   size_t next_event_ = 0;
 

@@ -14,6 +14,10 @@
 /// realtime: computed when y_k arrives with the latest feedforward held; when none has come
 /// for simulation.realtime.compensator_timeout steps the loop goes on FB only (u_ff = 0,
 /// fb_reference = r_k) and says so (diagnostics WARN, FeedbackCommand.fb_only_fallback).
+/// lockstep: when y_k has waited simulation.lockstep.peer_timeout s (wall) for the feedforward
+/// of step k, the compensator is given up: from step k to the end of the run u_ff = 0 and
+/// fb_reference = r_k (reference/output is subscribed in both modes), ROS_WARN, diagnostics
+/// WARN, FeedbackCommand.fb_only_fallback (the recorder writes `peer_lost` into summary.json).
 /// Live tuning: a dynamic_reconfigure server `~gains` (ReconfigureServer) with the controller's
 /// run-time gains (FeedbackController::gains(): pid Kp, Ki, Kd; parallel_pid per channel;
 /// static_gain K; none for tf, pd, pi); an accepted change holds from the next step computed,
@@ -75,7 +79,9 @@ class FeedbackControllerNode {
   std::mutex m_;  // the controller and its pending changes: data thread vs tuning (service) thread
   std::vector<std::pair<std::string, double>> pending_;  // accepted gains, applied before the next step
   unsigned long long next_ = 0, computed_ = 0, ff_late_ = 0, fallback_steps_ = 0;
-  bool started_ = false, fallback_ = false;
+  bool started_ = false, fallback_ = false;  // fallback_: FB only (realtime: while silent; lockstep: once lost)
+  unsigned long long lost_at_ = 0;           // lockstep: the first step computed without the compensator
+  ros::WallTime last_progress_;              // lockstep: when the last step was computed
   std::map<unsigned long long, feedback_error_learning::PlantOutput::ConstPtr> ys_;
   std::map<unsigned long long, feedback_error_learning::FeedforwardCommand::ConstPtr> ffs_;
   std::map<unsigned long long, feedback_error_learning::Reference::ConstPtr> refs_;

@@ -26,7 +26,14 @@ struct GraphOptions {
   /// [steps per wall s] lockstep: at most this fast (0: as fast as the graph goes), so that a
   /// subscriber with a bounded queue (rosbag record: 100 messages) keeps up on a loaded machine.
   double max_rate = 0.0;
+  /// [s wall] lockstep: a node waiting this long for a peer's message of the current step
+  /// gives the peer up: the controller goes on FB only without the compensator's feedforward;
+  /// the plant stops (exit 3) without the controller's command after twice this time (the
+  /// controller may itself be waiting this long for the compensator).
+  double peer_timeout = 10.0;
   int compensator_timeout = 20;    ///< [steps] realtime: no fresh u_ff for this long -> FB only
+  int command_timeout = 100;       ///< [steps] realtime: no command for this long -> the plant applies on_command_loss
+  std::string on_command_loss = "zero";  ///< realtime: zero | last: the input the plant holds once the command is lost
   RealtimeSetup realtime;          ///< realtime: priority, lock_memory, cpu_affinity (applied in realtime mode only)
   std::vector<std::string> nodes;  ///< graph/nodes: the nodes taking part (for the start-up gate)
   /// graph/extra_consumers: full names of nodes outside the graph (e.g. a `rosbag record`) that

@@ -18,7 +18,12 @@
 /// k+1 (not before t_start + k / simulation.lockstep.max_rate when that is set). At the horizon
 /// it publishes a final LoopStatus (finished) and idles.
 /// realtime: the same loop driven by a wall-clock thread at Ts; u_k not there at t_k + Ts ->
-/// the previous u is held and the step is counted late.
+/// the previous u is held and the step is counted late; after simulation.realtime.command_timeout
+/// periods without a command the plant holds simulation.realtime.on_command_loss (zero | last)
+/// until a command comes again (diagnostics ERROR, LoopStatus.command_lost, lost_at).
+/// lockstep: a command of step k missing for 2 x simulation.lockstep.peer_timeout s (wall)
+/// stops the run (LoopStatus finished with stop_reason, lost_peer, lost_at; the recorder
+/// writes what it has) and the node exits with code 3 five seconds later.
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -96,7 +101,13 @@ class PlantNode {
   LatencyStats delay_;  // y_k out -> u_k in [s], every command received
   LatencyStats wake_;   // the loop thread's wake-up after its deadline t0 + i Ts [s]
   std::string rt_problem_;  // what the OS refused of simulation.realtime (empty: all applied)
-  int exit_code_ = 0;
+  int exit_code_ = 0;  // 1: the graph did not connect; 3: the controller was lost (lockstep)
+  // faults of the graph: the controller's command missing (LoopStatus lost_peer, lost_at, ...)
+  unsigned long long missing_ = 0;  // realtime: consecutive periods without the command
+  bool command_lost_ = false;       // realtime: holding simulation.realtime.on_command_loss now
+  long long lost_at_ = -1;
+  std::string lost_peer_, stop_reason_;
+  ros::WallTime shutdown_at_;       // lockstep, controller lost: shut down then
 
   ros::Publisher out_pub_, clock_pub_, status_pub_, events_pub_, description_pub_;
   ros::Subscriber cmd_sub_;

@@ -135,6 +135,8 @@ class RecorderNode {
   std::vector<GuardTrip> guard_trips_;  // from the compensator status (one message per trip)
   feedback_error_learning::LoopStatus::ConstPtr loop_;
   unsigned long long next_row_ = 0, skipped_rows_ = 0;
+  bool in_fallback_ = false;  // the last row's FeedbackCommand.fb_only_fallback
+  nlohmann::json peer_lost_ = nlohmann::json::array();  // summary.json peer_lost: each start of FB only
   std::vector<std::string> not_replayed_;  // live changes that are no simulation.events entry
   bool done_ = false;
   ros::WallTime finished_seen_;

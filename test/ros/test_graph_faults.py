@@ -1,0 +1,410 @@
+#!/usr/bin/env python3
+"""rostest node: faults of the graph (doc/failure_behaviour.md, issue #11 item 3). Each case starts
+its own `roslaunch experiment.launch` (Noguchi Sec. 3.3, PIT-FEL, alpha = 3) on the test's master,
+kills one node with SIGKILL mid-run and checks what the graph does then. The case is the private
+parameter ~case:
+
+- compensator_lost (lockstep): the controller waits simulation.lockstep.peer_timeout for the
+  feedforward, then goes on FB only to the horizon; summary.json `peer_lost` names the step; the
+  trace equals fel_sim's before that step and has u_ff = 0 from it.
+- controller_lost (lockstep): the plant stops after 2 x peer_timeout with stop_reason, the
+  recorder writes what there is (the rows before the lost step, equal to fel_sim's), the plant
+  exits with code 3.
+- realtime_controller_lost: the plant holds simulation.realtime.on_command_loss (zero) after
+  command_timeout periods, says so (LoopStatus.command_lost, /diagnostics ERROR), the run ends at
+  its horizon with `peer_lost` in summary.json.
+- recorder_killed (lockstep, record:=true): the bag is left as <name>.bag.active; `rosbag reindex`
+  makes it readable and it holds the loop topics up to about the kill.
+- compensator_restart (realtime, respawn): the respawned compensator loads its checkpoint (Theta
+  at resume equals the file's, bit for bit) and the controller takes its feedforward again.
+- master_restart (lockstep, then realtime, each on its own master): the master killed mid-run and
+  started again; the run finishes with trace and summary (lockstep: equal to fel_sim's).
+
+Every wait has a wall-clock timeout; each case prints its figures.
+"""
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import unittest
+import xmlrpc.client
+
+import rosgraph
+import yaml
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import fel_rostest as ft  # noqa: E402
+import rospy  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from feedback_error_learning.msg import FeedbackCommand, LearningStatus, LoopStatus  # noqa: E402
+from test_recorder import bag_info  # noqa: E402
+
+TIMEOUT = 300.0
+EXP = "noguchi_3_3_alpha3"
+
+
+def pid_of(node):
+    """The pid of a node, through its own XML-RPC API (getPid)."""
+    caller = rospy.get_name()
+    uri = rosgraph.Master(caller).lookupNode(node)
+    return xmlrpc.client.ServerProxy(uri).getPid(caller)[2]
+
+
+def write_config(path, horizon, mode, lockstep=None, realtime=None, extra=None):
+    with open(os.path.join(ft.source_dir(), "config", "experiments", EXP + ".yaml")) as f:
+        c = yaml.safe_load(f)
+    c["simulation"]["horizon"] = horizon
+    c["simulation"]["mode"] = mode
+    if lockstep:
+        c["simulation"]["lockstep"] = lockstep
+    if realtime:
+        c["simulation"]["realtime"] = realtime
+    for k, v in (extra or {}).items():
+        c[k].update(v)
+    with open(path, "w") as f:
+        yaml.safe_dump(c, f)
+    return path
+
+
+def rows_by_time(trace):
+    h, rows = ft.read_trace(trace)
+    return h, rows
+
+
+def max_diff(h, a, b, prefixes=("y_", "u_fb_", "u_ff_")):
+    sel = [i for i, n in enumerate(h) if n.startswith(prefixes)]
+    return max((abs(x[i] - y[i]) for x, y in zip(a, b) for i in sel), default=0.0)
+
+
+class Launch:
+    """A roslaunch of experiment.launch in its own namespace, its output in a log file."""
+
+    def __init__(self, name, args):
+        self.out = ft.scratch_dir("graph_faults", name)
+        shutil.rmtree(self.out, ignore_errors=True)
+        os.makedirs(self.out)
+        self.log_path = os.path.join(self.out, "launch.log")
+        self.log = open(self.log_path, "w")
+        self.ns = "/" + name
+        env = dict(os.environ, ROSCONSOLE_STDOUT_LINE_BUFFERED="1", PYTHONUNBUFFERED="1")
+        self.p = subprocess.Popen(["roslaunch", ft.PKG, "experiment.launch", "ns:=" + name, "out:=" + self.out,
+                                   "output:=screen"] + args, stdout=self.log, stderr=subprocess.STDOUT, env=env)
+
+    def text(self):
+        with open(self.log_path, errors="replace") as f:
+            return f.read()
+
+    def wait_log(self, pattern, timeout, what):
+        t_end = time.monotonic() + timeout
+        while time.monotonic() < t_end:
+            m = re.search(pattern, self.text())
+            if m:
+                return m
+            time.sleep(0.2)
+        raise AssertionError("timed out after %.0f s waiting for %s in %s" % (timeout, what, self.log_path))
+
+    def stop(self):
+        if self.p.poll() is None:
+            self.p.send_signal(signal.SIGINT)
+            try:
+                self.p.wait(timeout=120)
+            except subprocess.TimeoutExpired:
+                self.p.kill()
+                self.p.wait()
+        self.log.close()
+
+
+def diag_has(diag, node_suffix, level, words):
+    def pred(ms):
+        return any(x.name.endswith(node_suffix) and x.level == level and words in x.message
+                   for a in ms for x in a.status)
+    return pred
+
+
+class GraphFaults(unittest.TestCase):
+    def setUp(self):
+        self.launches = []
+
+    def tearDown(self):
+        for la in self.launches:
+            la.stop()
+
+    def launch(self, name, args):
+        la = Launch(name, args)
+        self.launches.append(la)
+        return la
+
+    def test_case(self):
+        case = rospy.get_param("~case")
+        getattr(self, "case_" + case)()
+
+    # -------------------------------------------------------------------------------------------
+    def case_compensator_lost(self):
+        name = "comp_lost"
+        cfg = write_config(ft.scratch_dir(name + ".yaml"), 20.0, "lockstep", lockstep={"peer_timeout": 2.0})
+        diag = ft.Latest("/diagnostics", DiagnosticArray, keep_all=True)
+        la = self.launch(name, ["config:=" + cfg, "exp:=" + name])
+        loop = ft.Latest(la.ns + "/plant/loop_status", LoopStatus)
+        fb = ft.Latest(la.ns + "/feedback_controller/command", FeedbackCommand)
+        fb.wait(lambda ms: ms[-1].step >= 3000, TIMEOUT, "step 3000")
+        pid = pid_of(la.ns + "/compensator")
+        os.kill(pid, signal.SIGKILL)
+        t_kill = time.monotonic()
+        k_kill = fb.last().step
+        m = fb.wait(lambda ms: ms[-1].fb_only_fallback, TIMEOUT, "the FB-only continuation")
+        waited = time.monotonic() - t_kill
+        print("compensator killed (SIGKILL) at about step %d; FB only from step %d after %.2f s wall "
+              "(peer_timeout 2 s)" % (k_kill, m.step, waited), flush=True)
+        self.assertGreaterEqual(waited, 2.0)
+        self.assertEqual(list(m.u), list(m.u_fb))  # u_ff = 0
+        diag.wait(diag_has(diag, "feedback_controller: feedback", 1, "compensator lost"), 60,
+                  "the controller's WARN on /diagnostics")
+        done = ft.wait_done(la.ns, TIMEOUT)
+        with open(done["summary"]) as f:
+            s = json.load(f)
+        n = loop.last().num_steps
+        print("summary: steps %d of %d, peer_lost %s" % (s["steps"], n, s.get("peer_lost")), flush=True)
+        self.assertEqual(s["steps"], n)
+        self.assertNotIn("stop_reason", s)
+        lost = s["peer_lost"]
+        self.assertEqual(len(lost), 1, lost)
+        self.assertEqual(lost[0]["node"], "compensator")
+        self.assertEqual(lost[0]["step"], m.step)
+        # The trace: fel_sim's before the lost step, u_ff = 0 from it to the horizon.
+        off = ft.run_offline(cfg)
+        h, a = ft.read_trace(done["trace"])
+        _, b = ft.read_trace(os.path.join(off, "trace.csv"))
+        self.assertEqual(len(a), len(b))
+        t_lost = lost[0]["step"] * 1e-3
+        before = [i for i, r in enumerate(a) if r[0] < t_lost - 1e-9]
+        after = [i for i, r in enumerate(a) if r[0] >= t_lost - 1e-9]
+        d = max_diff(h, [a[i] for i in before], [b[i] for i in before])
+        uff = [i for i, c in enumerate(h) if c.startswith("u_ff_")]
+        nonzero = sum(1 for i in after if any(a[i][j] != 0.0 for j in uff))
+        print("trace: %d rows before step %d, max |diff| against fel_sim %.3g; %d rows after, %d with u_ff != 0"
+              % (len(before), lost[0]["step"], d, len(after), nonzero), flush=True)
+        self.assertGreater(len(before), 0)
+        self.assertLessEqual(d, 1e-9)
+        self.assertGreater(len(after), 0)
+        self.assertEqual(nonzero, 0)
+        la.p.wait(timeout=120)  # exit_when_done: the launch ends by itself
+
+    # -------------------------------------------------------------------------------------------
+    def case_controller_lost(self):
+        name = "ctl_lost"
+        cfg = write_config(ft.scratch_dir(name + ".yaml"), 20.0, "lockstep", lockstep={"peer_timeout": 1.0})
+        diag = ft.Latest("/diagnostics", DiagnosticArray, keep_all=True)
+        la = self.launch(name, ["config:=" + cfg, "exp:=" + name, "exit_when_done:=false"])
+        loop = ft.Latest(la.ns + "/plant/loop_status", LoopStatus)
+        fb = ft.Latest(la.ns + "/feedback_controller/command", FeedbackCommand)
+        fb.wait(lambda ms: ms[-1].step >= 3000, TIMEOUT, "step 3000")
+        os.kill(pid_of(la.ns + "/feedback_controller"), signal.SIGKILL)
+        t_kill = time.monotonic()
+        st = loop.wait(lambda ms: ms[-1].finished, TIMEOUT, "the plant to stop")
+        waited = time.monotonic() - t_kill
+        print("controller killed; plant stopped %.2f s later at step %d of %d: %s"
+              % (waited, st.steps, st.num_steps, st.stop_reason), flush=True)
+        self.assertGreaterEqual(waited, 2.0)  # 2 x peer_timeout
+        self.assertLess(st.steps, st.num_steps)
+        self.assertEqual(st.lost_peer, "feedback_controller")
+        self.assertEqual(st.lost_at, st.steps)
+        self.assertIn("feedback controller is lost", st.stop_reason)
+        self.assertFalse(st.diverged)
+        diag.wait(diag_has(diag, "plant: loop", 2, "feedback controller is lost"), 60, "the plant's ERROR on /diagnostics")
+        done = ft.wait_done(la.ns, TIMEOUT)
+        with open(done["summary"]) as f:
+            s = json.load(f)
+        print("summary: steps %d, stop_reason %r, peer_lost %s" % (s["steps"], s.get("stop_reason"), s.get("peer_lost")),
+              flush=True)
+        self.assertEqual(s["steps"], st.steps)
+        self.assertIn("feedback controller is lost", s["stop_reason"])
+        self.assertEqual(s["peer_lost"][0]["node"], "feedback_controller")
+        self.assertEqual(s["peer_lost"][0]["step"], st.steps)
+        off = ft.run_offline(cfg)
+        h, a = ft.read_trace(done["trace"])
+        _, b = ft.read_trace(os.path.join(off, "trace.csv"))
+        d = max_diff(h, a, b[:len(a)])
+        print("trace: %d rows written (of %d), max |diff| against fel_sim's first rows %.3g" % (len(a), len(b), d),
+              flush=True)
+        self.assertEqual(len(a), (st.steps + 9) // 10)  # decimation 10
+        self.assertLessEqual(d, 1e-9)
+        m = la.wait_log(r"plant-\d+\] process has died \[pid \d+, exit code (-?\d+)", 60, "the plant's exit")
+        print("plant exit code %s" % m.group(1), flush=True)
+        self.assertEqual(int(m.group(1)), 3)
+
+    # -------------------------------------------------------------------------------------------
+    def case_realtime_controller_lost(self):
+        name = "rt_ctl_lost"
+        cfg = write_config(ft.scratch_dir(name + ".yaml"), 6.0, "realtime",
+                           realtime={"command_timeout": 50, "on_command_loss": "zero"})
+        diag = ft.Latest("/diagnostics", DiagnosticArray, keep_all=True)
+        la = self.launch(name, ["config:=" + cfg, "exp:=" + name])
+        loop = ft.Latest(la.ns + "/plant/loop_status", LoopStatus)
+        fb = ft.Latest(la.ns + "/feedback_controller/command", FeedbackCommand)
+        last = fb.wait(lambda ms: ms[-1].step >= 1500, TIMEOUT, "1500 realtime steps")
+        os.kill(pid_of(la.ns + "/feedback_controller"), signal.SIGKILL)
+        st = loop.wait(lambda ms: ms[-1].command_lost or ms[-1].finished, TIMEOUT, "the plant to report the loss")
+        print("controller killed after step %d; plant: command lost from step %d (now at %d): command_lost %s"
+              % (last.step, st.lost_at, st.step, st.command_lost), flush=True)
+        self.assertTrue(st.command_lost)
+        self.assertEqual(st.lost_peer, "feedback_controller")
+        self.assertGreater(st.lost_at, last.step - 1)
+        diag.wait(diag_has(diag, "plant: loop", 2, "holding the zero input"), 60, "the plant's ERROR on /diagnostics")
+        done = ft.wait_done(la.ns, TIMEOUT)
+        with open(done["summary"]) as f:
+            s = json.load(f)
+        end = loop.last()
+        print("summary: steps %d of %d, skipped rows %d, peer_lost %s" % (s["steps"], end.num_steps, s["skipped_rows"],
+                                                                           s.get("peer_lost")), flush=True)
+        self.assertEqual(s["steps"], end.num_steps)  # realtime goes on to its horizon
+        self.assertEqual(s["peer_lost"][-1]["node"], "feedback_controller")
+        self.assertEqual(s["peer_lost"][-1]["step"], st.lost_at)
+        la.p.wait(timeout=120)
+
+    # -------------------------------------------------------------------------------------------
+    def case_recorder_killed(self):
+        name = "rec_killed"
+        la = self.launch(name, ["exp:=" + EXP, "record:=true", "bag_name:=killed.bag", "horizon:=10000",
+                                "exit_when_done:=false"])
+        fb = ft.Latest(la.ns + "/feedback_controller/command", FeedbackCommand)
+        fb.wait(lambda ms: ms[-1].step >= 20000, TIMEOUT, "step 20000")
+        active = os.path.join(la.out, "killed.bag.active")
+        self.assertTrue(os.path.isfile(active), os.listdir(la.out))
+        os.kill(pid_of(la.ns + "/recorder"), signal.SIGKILL)
+        k = fb.last().step
+        r = subprocess.run(["rosbag", "info", active], capture_output=True, text=True, timeout=120)
+        print("recorder killed (SIGKILL) at about step %d; %s %d bytes; rosbag info before reindex: rc %d: %s"
+              % (k, active, os.path.getsize(active), r.returncode, (r.stdout + r.stderr).strip().splitlines()[-1:]),
+              flush=True)
+        self.assertNotEqual(r.returncode, 0)  # unindexed: not readable as it is
+        r = subprocess.run(["rosbag", "reindex", active], capture_output=True, text=True, timeout=300)
+        print("rosbag reindex: rc %d" % r.returncode, flush=True)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        counts = bag_info(active)
+        print("bag after reindex: %s" % counts, flush=True)
+        for t in ("plant/output", "reference/output", "compensator/feedforward", "feedback_controller/command"):
+            self.assertGreater(counts.get(la.ns + "/" + t, 0), 1000, t)
+        self.assertLessEqual(counts[la.ns + "/plant/output"], k + 2)
+
+    # -------------------------------------------------------------------------------------------
+    def case_compensator_restart(self):
+        name = "comp_restart"
+        pdir = ft.scratch_dir("graph_faults", name + "_parameters")
+        shutil.rmtree(pdir, ignore_errors=True)
+        cfg = write_config(ft.scratch_dir(name + ".yaml"), 12.0, "realtime",
+                           extra={"compensator": {"parameter_dir": pdir, "checkpoint": {"period": 1.0}}})
+        la = self.launch(name, ["config:=" + cfg, "exp:=" + name, "respawn_compensator:=true"])
+        fb = ft.Latest(la.ns + "/feedback_controller/command", FeedbackCommand)
+        status = ft.Latest(la.ns + "/compensator/status", LearningStatus, keep_all=True)
+        cp = os.path.join(pdir, name + "_checkpoint.json")
+        fb.wait(lambda ms: ms[-1].step >= 3000 and not ms[-1].fb_only_fallback, TIMEOUT,
+                "3000 steps with the compensator in the loop")
+        self.assertTrue(os.path.isfile(cp))
+        pid = pid_of(la.ns + "/compensator")
+        os.kill(pid, signal.SIGKILL)
+        with open(cp) as f:
+            j = json.load(f)
+        k = fb.last().step
+        print("compensator killed at about step %d; checkpoint %s: law %s, theta %s"
+              % (k, cp, j["law"], j["blocks"]["theta"]["data"]), flush=True)
+        fb.wait(lambda ms: ms[-1].fb_only_fallback, TIMEOUT, "FB only while the compensator is down")
+        t_end = time.monotonic() + TIMEOUT
+        while True:  # respawned: a new process
+            try:
+                if pid_of(la.ns + "/compensator") != pid:
+                    break
+            except Exception:
+                pass
+            self.assertLess(time.monotonic(), t_end, "the compensator was not respawned")
+            time.sleep(0.2)
+        resumed = status.wait(lambda ms: any(m.resumed_from_checkpoint for m in ms), TIMEOUT,
+                              "the respawned compensator's status")
+        first = next(m for m in status.msgs if m.resumed_from_checkpoint)
+        print("respawned; resumed at step %d with theta %s" % (first.step, list(first.theta)), flush=True)
+        self.assertEqual(list(first.theta), j["blocks"]["theta"]["data"])  # bit for bit (floats from JSON)
+        back = fb.wait(lambda ms: ms[-1].step > first.step and not ms[-1].fb_only_fallback, TIMEOUT,
+                       "the feedforward back in the loop")
+        print("feedforward back in the loop at step %d (ff of step %d)" % (back.step, back.ff_step), flush=True)
+        later = status.wait(lambda ms: ms[-1].resumed_from_checkpoint and ms[-1].step >= first.step + 500, TIMEOUT,
+                            "500 steps of learning after the resume")
+        moved = max(abs(a - b) for a, b in zip(later.theta, first.theta))
+        print("learning resumed: step %d, max |theta - theta at resume| = %.3g" % (later.step, moved), flush=True)
+        self.assertGreater(moved, 0.0)
+        self.assertEqual(resumed.resumed_from, cp)
+        done = ft.wait_done(la.ns, TIMEOUT)
+        with open(done["summary"]) as f:
+            s = json.load(f)
+        print("summary: steps %d, peer_lost %s" % (s["steps"], s.get("peer_lost")), flush=True)
+        la.p.wait(timeout=120)
+
+    # -------------------------------------------------------------------------------------------
+    def case_master_restart(self):
+        """The master killed mid-run and started again on its port: the run goes on over the
+        connections the nodes already have, and finishes with trace and summary; what the new
+        master knows of the graph afterwards is printed (roscpp registers again only what it
+        advertises or subscribes after the restart)."""
+        for mode in ("lockstep", "realtime"):
+            name = "master_" + mode
+            port = 11311 + 1000 + (os.getpid() % 5000) + (0 if mode == "lockstep" else 1)
+            uri = "http://127.0.0.1:%d" % port
+            env = dict(os.environ, ROS_MASTER_URI=uri, ROS_IP="127.0.0.1")
+            env.pop("ROS_HOSTNAME", None)
+            horizon = 12.0 if mode == "lockstep" else 8.0
+            cfg = write_config(ft.scratch_dir(name + ".yaml"), horizon, mode,
+                               lockstep={"max_rate": 1500.0} if mode == "lockstep" else None)
+            master = subprocess.Popen(["rosmaster", "--core", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
+                                      stderr=subprocess.STDOUT)
+            old_environ = dict(os.environ)
+            os.environ.update(env)
+            try:
+                la = self.launch(name, ["config:=" + cfg, "exp:=" + name])
+            finally:
+                os.environ.clear()
+                os.environ.update(old_environ)
+            m = la.wait_log(r"graph connected, starting", TIMEOUT, "the start of the run")
+            self.assertIsNotNone(m)
+            t_start = time.monotonic()
+            deadline = time.monotonic() + 3.0  # about a quarter of the run (wall) without the master
+            while time.monotonic() < deadline:
+                self.assertIsNone(la.p.poll())
+                time.sleep(0.1)
+            master.kill()
+            master.wait()
+            t_kill = time.monotonic() - t_start
+            master = subprocess.Popen(["rosmaster", "--core", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
+                                      stderr=subprocess.STDOUT)
+            try:
+                summary = os.path.join(la.out, "summary.json")
+                t_end = time.monotonic() + TIMEOUT
+                while not os.path.isfile(summary):
+                    self.assertLess(time.monotonic(), t_end, "%s: no summary.json after the master restart" % mode)
+                    time.sleep(0.2)
+                t_done = time.monotonic() - t_start
+                nodes = subprocess.run(["rosnode", "list"], env=env, capture_output=True, text=True, timeout=60).stdout.split()
+                with open(summary) as f:
+                    s = json.load(f)
+                print("%s: master killed %.1f s into the run and restarted; run finished %.1f s in: %d of %d steps, "
+                      "skipped rows %s; nodes registered with the new master: %s"
+                      % (mode, t_kill, t_done, s["steps"], int(round(horizon / 1e-3)), s.get("skipped_rows"),
+                         nodes or "none"), flush=True)
+                self.assertEqual(s["steps"], int(round(horizon / 1e-3)))
+                if mode == "lockstep":  # the same numbers as without the fault
+                    off = ft.run_offline(cfg)
+                    na, nb, d, _ = ft.compare_traces(os.path.join(la.out, "trace.csv"), os.path.join(off, "trace.csv"))
+                    print("lockstep: %d rows, fel_sim %d, max |diff| %.3g" % (na, nb, d), flush=True)
+                    self.assertEqual(na, nb)
+                    self.assertLessEqual(d, 1e-9)
+                la.p.wait(timeout=120)
+            finally:
+                master.kill()
+                master.wait()
+
+
+if __name__ == "__main__":
+    import rostest
+    rospy.init_node("test_graph_faults", anonymous=True)
+    rostest.rosrun(ft.PKG, "test_graph_faults", GraphFaults)
