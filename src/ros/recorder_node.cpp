@@ -309,7 +309,7 @@ void RecorderNode::assemble(bool give_up) {
     if (fb.fb_only_fallback && !in_fallback_) {  // the controller went on without the compensator
       peer_lost_.push_back({{"node", "compensator"}, {"step", k}, {"t", static_cast<double>(k) * sim_.Ts},
                             {"by", "feedback_controller"}, {"then", "FB only (u_ff = 0, fb_reference = r)"}});
-      ROS_WARN("%s: step %llu: the feedback controller runs FB only (compensator lost); recorded as peer_lost",
+      ROS_WARN("%s: step %llu: the feedback controller runs FB only (compensator silent or lost); recorded as peer_lost",
                pnh_.getNamespace().c_str(), k);
     }
     in_fallback_ = fb.fb_only_fallback;

@@ -41,6 +41,7 @@ import fel_rostest as ft  # noqa: E402
 import rospy  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from feedback_error_learning.msg import FeedbackCommand, LearningStatus, LoopStatus  # noqa: E402
+from std_msgs.msg import String  # noqa: E402
 from test_recorder import bag_info  # noqa: E402
 
 TIMEOUT = 300.0
@@ -136,7 +137,14 @@ class GraphFaults(unittest.TestCase):
     def launch(self, name, args):
         la = Launch(name, args)
         self.launches.append(la)
+        # the recorder's latched done message, subscribed before the run can end (with
+        # exit_when_done the recorder is gone soon after it)
+        la.done = ft.Latest(la.ns + "/recorder/done", String)
         return la
+
+    @staticmethod
+    def wait_done(la):
+        return json.loads(la.done.wait(lambda ms: True, TIMEOUT, la.ns + "/recorder/done").data)
 
     def test_case(self):
         case = rospy.get_param("~case")
@@ -163,7 +171,7 @@ class GraphFaults(unittest.TestCase):
         self.assertEqual(list(m.u), list(m.u_fb))  # u_ff = 0
         diag.wait(diag_has(diag, "feedback_controller: feedback", 1, "compensator lost"), 60,
                   "the controller's WARN on /diagnostics")
-        done = ft.wait_done(la.ns, TIMEOUT)
+        done = self.wait_done(la)
         with open(done["summary"]) as f:
             s = json.load(f)
         n = loop.last().num_steps
@@ -215,7 +223,7 @@ class GraphFaults(unittest.TestCase):
         self.assertIn("feedback controller is lost", st.stop_reason)
         self.assertFalse(st.diverged)
         diag.wait(diag_has(diag, "plant: loop", 2, "feedback controller is lost"), 60, "the plant's ERROR on /diagnostics")
-        done = ft.wait_done(la.ns, TIMEOUT)
+        done = self.wait_done(la)
         with open(done["summary"]) as f:
             s = json.load(f)
         print("summary: steps %d, stop_reason %r, peer_lost %s" % (s["steps"], s.get("stop_reason"), s.get("peer_lost")),
@@ -240,7 +248,7 @@ class GraphFaults(unittest.TestCase):
     def case_realtime_controller_lost(self):
         name = "rt_ctl_lost"
         cfg = write_config(ft.scratch_dir(name + ".yaml"), 6.0, "realtime",
-                           realtime={"command_timeout": 50, "on_command_loss": "zero"})
+                           realtime={"command_timeout": 300, "on_command_loss": "zero"})
         diag = ft.Latest("/diagnostics", DiagnosticArray, keep_all=True)
         la = self.launch(name, ["config:=" + cfg, "exp:=" + name])
         loop = ft.Latest(la.ns + "/plant/loop_status", LoopStatus)
@@ -254,7 +262,7 @@ class GraphFaults(unittest.TestCase):
         self.assertEqual(st.lost_peer, "feedback_controller")
         self.assertGreater(st.lost_at, last.step - 1)
         diag.wait(diag_has(diag, "plant: loop", 2, "holding the zero input"), 60, "the plant's ERROR on /diagnostics")
-        done = ft.wait_done(la.ns, TIMEOUT)
+        done = self.wait_done(la)
         with open(done["summary"]) as f:
             s = json.load(f)
         end = loop.last()
@@ -335,7 +343,7 @@ class GraphFaults(unittest.TestCase):
         print("learning resumed: step %d, max |theta - theta at resume| = %.3g" % (later.step, moved), flush=True)
         self.assertGreater(moved, 0.0)
         self.assertEqual(resumed.resumed_from, cp)
-        done = ft.wait_done(la.ns, TIMEOUT)
+        done = self.wait_done(la)
         with open(done["summary"]) as f:
             s = json.load(f)
         print("summary: steps %d, peer_lost %s" % (s["steps"], s.get("peer_lost")), flush=True)

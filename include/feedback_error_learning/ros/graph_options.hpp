@@ -32,7 +32,7 @@ struct GraphOptions {
   /// controller may itself be waiting this long for the compensator).
   double peer_timeout = 10.0;
   int compensator_timeout = 20;    ///< [steps] realtime: no fresh u_ff for this long -> FB only
-  int command_timeout = 100;       ///< [steps] realtime: no command for this long -> the plant applies on_command_loss
+  int command_timeout = 500;       ///< [steps] realtime: no command for this long -> the plant applies on_command_loss
   std::string on_command_loss = "zero";  ///< realtime: zero | last: the input the plant holds once the command is lost
   RealtimeSetup realtime;          ///< realtime: priority, lock_memory, cpu_affinity (applied in realtime mode only)
   std::vector<std::string> nodes;  ///< graph/nodes: the nodes taking part (for the start-up gate)
