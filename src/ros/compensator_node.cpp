@@ -296,8 +296,10 @@ void CompensatorNode::onFeedback(const ros::MessageEvent<msg::FeedbackCommand co
   }
   // realtime: a loop running without us (nothing computed, no reference of step 0 to start
   // from: respawned into it) is joined at the step after this command's.
-  if (started_ && next_ == 0 && !awaiting_ && m->step > 0 && (refs_.empty() || refs_.begin()->first > 0)) {
-    rejoin(m->step + 1);
+  // The references it has start where its subscription connected (the reference publishes
+  // ahead of the plant), so it joins at the later of the two.
+  if (started_ && next_ == 0 && !awaiting_ && m->step > 0 && !refs_.empty() && refs_.begin()->first > 0) {
+    rejoin(std::max<unsigned long long>(m->step + 1, refs_.begin()->first));
     if (next_ < n_) computeStep(true);
     return;
   }

@@ -224,7 +224,10 @@ void FeedbackControllerNode::onPlant(const ros::MessageEvent<msg::PlantOutput co
   }
   if (!started_) return;
   // realtime: the latest feedforward held; FB only when the compensator fell silent.
-  const bool fresh = latest_ff_ && m->step <= latest_ff_->step + static_cast<unsigned long long>(opt_.compensator_timeout);
+  // fresh: not older than compensator_timeout steps, and not of a later step (a compensator
+  // rejoining a running loop starts where its references start, ahead of the plant)
+  const bool fresh = latest_ff_ && latest_ff_->step <= m->step &&
+                     m->step <= latest_ff_->step + static_cast<unsigned long long>(opt_.compensator_timeout);
   if (fresh) {
     if (latest_ff_->step != m->step) ++ff_late_;
     if (fallback_) ROS_WARN("%s: compensator back at step %llu", pnh_.getNamespace().c_str(),

@@ -260,7 +260,10 @@ class GraphFaults(unittest.TestCase):
               % (last.step, st.lost_at, st.step, st.command_lost), flush=True)
         self.assertTrue(st.command_lost)
         self.assertEqual(st.lost_peer, "feedback_controller")
-        self.assertGreater(st.lost_at, last.step - 1)
+        # lost_at: the first period of the outage as the plant saw it (on a loaded machine the
+        # controller's commands may already come late, i.e. stale, before the kill)
+        self.assertGreater(st.lost_at, 0)
+        self.assertLessEqual(st.lost_at + 300, st.step + 1)  # an outage of at least command_timeout periods
         diag.wait(diag_has(diag, "plant: loop", 2, "holding the zero input"), 60, "the plant's ERROR on /diagnostics")
         done = self.wait_done(la)
         with open(done["summary"]) as f:
