@@ -144,7 +144,18 @@ class GraphFaults(unittest.TestCase):
 
     @staticmethod
     def wait_done(la):
-        return json.loads(la.done.wait(lambda ms: True, TIMEOUT, la.ns + "/recorder/done").data)
+        """The recorder's done message or, when the recorder shut down before it reached us
+        (exit_when_done: it exits right after publishing), the launch's end with summary.json."""
+        t_end = time.monotonic() + TIMEOUT
+        summary = os.path.join(la.out, "summary.json")
+        while time.monotonic() < t_end:
+            m = la.done.last()
+            if m is not None:
+                return json.loads(m.data)
+            if la.p.poll() is not None and os.path.isfile(summary):
+                return {"summary": summary, "trace": os.path.join(la.out, "trace.csv")}
+            time.sleep(0.2)
+        raise AssertionError("timed out after %.0f s waiting for %s/recorder/done" % (TIMEOUT, la.ns))
 
     def test_case(self):
         case = rospy.get_param("~case")
