@@ -213,6 +213,9 @@ void CompensatorNode::publishStatus() {
     m->gain_names.push_back(g.name);
     m->gains.push_back(g.value);
   }
+  m->resumed_from_checkpoint = !resumed_from_.empty();
+  m->resumed_at = resumed_at_;
+  m->resumed_from = resumed_from_;
   m->guard_tripped = comp_.guardTripped();
   m->guard_cause = comp_.guard().cause();
   m->guard_trips = comp_.guard().trips().size();
@@ -283,7 +286,9 @@ void CompensatorNode::onReference(const ros::MessageEvent<msg::Reference const>&
   refs_[m->step] = m;
   if (opt_.lockstep()) {
     process();
-  } else if (started_ && !awaiting_ && next_ < n_) {
+    return;
+  }
+  if (started_ && !awaiting_ && next_ < n_) {
     computeStep(true);
   }
 }
@@ -296,6 +301,15 @@ void CompensatorNode::onFeedback(const ros::MessageEvent<msg::FeedbackCommand co
     fb_at_.mark(m->step, ros::WallTime::now());
     fbs_[m->step] = m;
     process();
+    return;
+  }
+  // realtime: a loop running without us (nothing computed, no reference of step 0 to start
+  // from: respawned into it) is joined at the step after this command's.
+  // The references it has start where its subscription connected (the reference publishes
+  // ahead of the plant), so it joins at the later of the two.
+  if (started_ && next_ == 0 && !awaiting_ && m->step > 0 && !refs_.empty() && refs_.begin()->first > 0) {
+    rejoin(std::max<unsigned long long>(m->step + 1, refs_.begin()->first));
+    if (next_ < n_) computeStep(true);
     return;
   }
   // realtime: the teaching signal of step j; catch up missed steps with it held.

@@ -31,7 +31,14 @@ struct GraphOptions {
   /// nodes (the recorder's arrival stamps of non-loop topics, tf lookups), so 1 ms of sim time per
   /// /clock is not needed and each one is a message to every node.
   int clock_decimation = 10;
+  /// [s wall] lockstep: a node waiting this long for a peer's message of the current step
+  /// gives the peer up: the controller goes on FB only without the compensator's feedforward;
+  /// the plant stops (exit 3) without the controller's command after twice this time (the
+  /// controller may itself be waiting this long for the compensator).
+  double peer_timeout = 10.0;
   int compensator_timeout = 20;    ///< [steps] realtime: no fresh u_ff for this long -> FB only
+  int command_timeout = 500;       ///< [steps] realtime: no command for this long -> the plant applies on_command_loss
+  std::string on_command_loss = "zero";  ///< realtime: zero | last: the input the plant holds once the command is lost
   RealtimeSetup realtime;          ///< realtime: priority, lock_memory, cpu_affinity (applied in realtime mode only)
   std::vector<std::string> nodes;  ///< graph/nodes: the nodes taking part (for the start-up gate)
   /// graph/extra_consumers: full names of nodes outside the graph (e.g. a `rosbag record`) that
