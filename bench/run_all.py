@@ -274,8 +274,12 @@ def laws(t, build, quick):
     if not os.path.exists(exe):
         t.add("laws", "bench_laws", "not built (needs libbenchmark-dev)")
         return
-    args = [exe, "--benchmark_format=json"] + (["--benchmark_min_time=0.1s"] if quick else [])
-    data = json.loads(run(args, timeout=1800).stdout)
+    # bench_laws prints through its own console reporter; the JSON goes to a file
+    out = os.path.join(tempfile.mkdtemp(prefix="fel_bench_laws_"), "laws.json")
+    args = [exe, "--benchmark_out=" + out, "--benchmark_out_format=json"] + (["--benchmark_min_time=0.1"] if quick else [])
+    run(args, timeout=1800)
+    with open(out) as f:
+        data = json.load(f)
     base = {}
     for b in data["benchmarks"]:
         name, ns = b["name"], b["real_time"] * {"ns": 1, "us": 1e3, "ms": 1e6}[b["time_unit"]]
