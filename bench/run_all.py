@@ -156,9 +156,10 @@ class RssSampler(threading.Thread):
                         cmd = f.read().split(b"\0")
                     with open("/proc/%s/environ" % pid, "rb") as f:
                         env = f.read()
-                    if (b"ROS_NAMESPACE=/" + self.ns.encode() + b"/") not in env:
+                    # roslaunch sets ROS_NAMESPACE=/<ns> or /<ns>/ (versions differ)
+                    if not re.search(b"(^|\0)ROS_NAMESPACE=/" + re.escape(self.ns.encode()) + b"/?\0", env):
                         continue
-                    name = next((c[7:].decode() for c in cmd if c.startswith(b"__name:=")), None)
+                    name = next((c[8:].decode() for c in cmd if c.startswith(b"__name:=")), None)
                     if not name:
                         continue
                     with open("/proc/%s/status" % pid) as f:

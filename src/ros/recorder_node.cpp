@@ -379,7 +379,12 @@ void RecorderNode::onTimer(const ros::WallTimerEvent&) {
                pnh_.getNamespace().c_str(), loop_->steps - next_row_, grace);
       assemble(true);
     }
-    if (next_row_ >= loop_->steps) finalize();
+    // The compensator's status of the last step (its final Θ for summary.json) may come after the
+    // last row: at the horizon, wait for it a bounded time (a lost compensator never sends it).
+    const bool at_horizon = !loop_->diverged && loop_->stop_reason.empty() && loop_->steps >= loop_->num_steps;
+    const bool status_final = !status_ || status_->step + 1 >= loop_->steps;
+    const bool status_wait_over = (now - finished_seen_).toSec() > (loop_->mode == "realtime" ? 1.0 : 5.0);
+    if (next_row_ >= loop_->steps && (status_final || !at_horizon || status_wait_over)) finalize();
   }
   if (wallPeriodDue(last_diag_, 1.0)) diag_->force_update();
 }

@@ -28,6 +28,10 @@ CASES = [
     ("plant_node", "plant", "simulation.realtime.priority", "120", False),
     ("feedback_controller_node", "feedback_controller", "simulation.realtime.cpu_affinity", "{plant: [64]}", False),
     ("compensator_node", "compensator", "simulation.realtime.cpu_affinity", "{no_such_node: [0]}", False),
+    ("plant_node", "plant", "simulation.clock_decimation", "0", False),
+    ("feedback_controller_node", "feedback_controller", "simulation.lockstep.peer_timeout", "-1", False),
+    ("plant_node", "plant", "simulation.realtime.command_timeout", "0", False),
+    ("plant_node", "plant", "simulation.realtime.on_command_loss", "hold", False),
     ("recorder_node", "recorder", "recorder.bag_name", "../escape.bag", False),
     ("recorder_node", "recorder", "recorder.no_such_key", "1", False),
 ]
