@@ -227,7 +227,10 @@ class GraphFaults(unittest.TestCase):
         waited = time.monotonic() - t_kill
         print("controller killed; plant stopped %.2f s later at step %d of %d: %s"
               % (waited, st.steps, st.num_steps, st.stop_reason), flush=True)
-        self.assertGreaterEqual(waited, 2.0)  # 2 x peer_timeout
+        # 2 x peer_timeout, counted by the plant from its last command, which came before t_kill
+        # (by the test's reaction time; measured 1.1 ms once): 50 ms of slack for that, while
+        # a plant that gave up after one peer_timeout (1 s) still fails.
+        self.assertGreaterEqual(waited, 2.0 - 0.05)
         self.assertLess(st.steps, st.num_steps)
         self.assertEqual(st.lost_peer, "feedback_controller")
         self.assertEqual(st.lost_at, st.steps)
