@@ -58,17 +58,7 @@ void CompensatorNode::rejoin(unsigned long long k) {
   // The loop is running without us (respawned, or started late): the scheduled events before
   // step k are applied as the run applied them, then the checkpoint (the last good parameters of
   // the process that died) is loaded into its law, and learning goes on from step k.
-  while (next_event_ < sim_.events.size() && std::llround(sim_.events[next_event_].t / sim_.Ts) < static_cast<long long>(k)) {
-    const ScheduledEvent& e = sim_.events[next_event_++];
-    switch (e.kind) {
-      case ScheduledEvent::Kind::kPlantParameter:
-      case ScheduledEvent::Kind::kControllerParameter: continue;
-      case ScheduledEvent::Kind::kLawParameter: comp_.law(e.law).setGain(e.name, e.value); break;
-      case ScheduledEvent::Kind::kSwitchLaw: comp_.requestLaw(e.name, e.reset); break;
-      case ScheduledEvent::Kind::kLearningEnabled: comp_.setLearningEnabled(e.value != 0.0); break;
-      case ScheduledEvent::Kind::kResetLaw: comp_.resetLaw(e.name); break;
-    }
-  }
+  applyEventsThrough(static_cast<long long>(k) - 1);
   next_ = k;
   last_update_ = k;
   resumed_at_ = k;

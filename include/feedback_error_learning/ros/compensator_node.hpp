@@ -82,6 +82,7 @@ class CompensatorNode {
   void onTimer(const ros::WallTimerEvent&);
   void process();                                    // lockstep: every step whose inputs are there
   bool computeStep(bool publish);                    // output of step next_; false without r_k
+  void applyEventsThrough(long long step);           // the compensator's scheduled events up to `step`
   void update(const feedback_error_learning::FeedbackCommand& fb);  // update of step await_k_
   void publishStatus();
   /// The tuning server's parameters: the active law's gains with the accepted changes that
