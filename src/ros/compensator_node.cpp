@@ -305,7 +305,7 @@ void CompensatorNode::onFeedback(const ros::MessageEvent<msg::FeedbackCommand co
   // The references it has start where its subscription connected (the reference publishes
   // ahead of the plant), so it joins at the later of the two.
   if (started_ && next_ == 0 && !awaiting_ && m->step > 0 && !refs_.empty() && refs_.begin()->first > 0) {
-    reconfig::joinNames(std::max<unsigned long long>(m->step + 1, refs_.begin()->first));
+    rejoin(std::max<unsigned long long>(m->step + 1, refs_.begin()->first));
     if (next_ < n_) computeStep(true);
     return;
   }

@@ -3,6 +3,7 @@
 // recorder/start and recorder/stop services.
 #include "feedback_error_learning/config/experiment.hpp"
 #include "feedback_error_learning/config/io/files.hpp"
+#include "feedback_error_learning/ros/conversions.hpp"
 #include "feedback_error_learning/ros/recorder_node.hpp"
 
 namespace fel {
