@@ -67,6 +67,20 @@ class Latest:
             return self.msgs[-1]
 
 
+def wait_until(cond, timeout, what, poll=0.05):
+    """Polls cond() until it returns something truthy and returns that; AssertionError naming
+    `what` after `timeout` wall seconds. For conditions no topic announces (a log line, a file,
+    a process); a topic is waited for with Latest.wait."""
+    t_end = time.monotonic() + timeout
+    while True:
+        v = cond()
+        if v:
+            return v
+        if time.monotonic() >= t_end:
+            raise AssertionError("timed out after %.0f s waiting for %s" % (timeout, what))
+        time.sleep(poll)  # the poll interval of a wait with a deadline, not a settling time
+
+
 def wait_done(ns, timeout):
     """The recorder's latched done message (JSON with trace, summary, bag paths)."""
     d = Latest("/%s/recorder/done" % ns.strip("/"), String)

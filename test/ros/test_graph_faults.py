@@ -100,13 +100,8 @@ class Launch:
             return f.read()
 
     def wait_log(self, pattern, timeout, what):
-        t_end = time.monotonic() + timeout
-        while time.monotonic() < t_end:
-            m = re.search(pattern, self.text())
-            if m:
-                return m
-            time.sleep(0.2)
-        raise AssertionError("timed out after %.0f s waiting for %s in %s" % (timeout, what, self.log_path))
+        return ft.wait_until(lambda: re.search(pattern, self.text()), timeout,
+                             "%s in %s" % (what, self.log_path), poll=0.2)
 
     def stop(self):
         if self.p.poll() is None:
@@ -146,16 +141,16 @@ class GraphFaults(unittest.TestCase):
     def wait_done(la):
         """The recorder's done message or, when the recorder shut down before it reached us
         (exit_when_done: it exits right after publishing), the launch's end with summary.json."""
-        t_end = time.monotonic() + TIMEOUT
         summary = os.path.join(la.out, "summary.json")
-        while time.monotonic() < t_end:
+
+        def done():
             m = la.done.last()
             if m is not None:
                 return json.loads(m.data)
             if la.p.poll() is not None and os.path.isfile(summary):
                 return {"summary": summary, "trace": os.path.join(la.out, "trace.csv")}
-            time.sleep(0.2)
-        raise AssertionError("timed out after %.0f s waiting for %s/recorder/done" % (TIMEOUT, la.ns))
+            return None
+        return ft.wait_until(done, TIMEOUT, "%s/recorder/done" % la.ns, poll=0.2)
 
     def test_case(self):
         case = rospy.get_param("~case")
@@ -337,15 +332,12 @@ class GraphFaults(unittest.TestCase):
         print("compensator killed at about step %d; checkpoint %s: law %s, theta %s"
               % (k, cp, j["law"], j["blocks"]["theta"]["data"]), flush=True)
         fb.wait(lambda ms: ms[-1].fb_only_fallback, TIMEOUT, "FB only while the compensator is down")
-        t_end = time.monotonic() + TIMEOUT
-        while True:  # respawned: a new process
+        def respawned():  # a new process
             try:
-                if pid_of(la.ns + "/compensator") != pid:
-                    break
+                return pid_of(la.ns + "/compensator") != pid
             except Exception:
-                pass
-            self.assertLess(time.monotonic(), t_end, "the compensator was not respawned")
-            time.sleep(0.2)
+                return False
+        ft.wait_until(respawned, TIMEOUT, "the compensator to be respawned", poll=0.2)
         resumed = status.wait(lambda ms: any(m.resumed_from_checkpoint for m in ms), TIMEOUT,
                               "the respawned compensator's status")
         first = next(m for m in status.msgs if m.resumed_from_checkpoint)
@@ -404,10 +396,8 @@ class GraphFaults(unittest.TestCase):
                                       stderr=subprocess.STDOUT)
             try:
                 summary = os.path.join(la.out, "summary.json")
-                t_end = time.monotonic() + TIMEOUT
-                while not os.path.isfile(summary):
-                    self.assertLess(time.monotonic(), t_end, "%s: no summary.json after the master restart" % mode)
-                    time.sleep(0.2)
+                ft.wait_until(lambda: os.path.isfile(summary), TIMEOUT,
+                              "%s: summary.json after the master restart" % mode, poll=0.2)
                 t_done = time.monotonic() - t_start
                 nodes = subprocess.run(["rosnode", "list"], env=env, capture_output=True, text=True, timeout=60).stdout.split()
                 with open(summary) as f:

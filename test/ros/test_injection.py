@@ -69,10 +69,8 @@ class Injection(unittest.TestCase):
         loop_pub = rospy.Publisher(ns + "/plant/loop_status", LoopStatus, queue_size=1000)
         status_pub = rospy.Publisher(ns + "/compensator/status", LearningStatus, queue_size=1000)
         # Every consumer has connected to the injector (the graph's nodes subscribe at start).
-        deadline = time.monotonic() + 60
-        while any(p.get_num_connections() < len(TOPICS[t][1]) + 1 for t, p in pubs.items()):  # + this node
-            self.assertLess(time.monotonic(), deadline, "consumers did not connect to the injector")
-            time.sleep(0.05)
+        ft.wait_until(lambda: all(p.get_num_connections() >= len(TOPICS[t][1]) + 1 for t, p in pubs.items()),  # + this node
+                      60, "the consumers to connect to the injector")
         ls = loop.wait(lambda ms: ms[-1].running and ms[-1].step >= 500, timeout, "the run to pass step 500")
         n = ls.num_steps
 
