@@ -7,7 +7,6 @@ loop topics: the start-up gate waited for its subscriptions before the first ste
 import os
 import subprocess
 import sys
-import time
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -28,10 +27,8 @@ class ExternalRecorder(unittest.TestCase):
         steps = done["steps"]
         self.assertEqual(steps, 4000)
         subprocess.run(["rosnode", "kill", ns + "/bag"], check=True, timeout=60, capture_output=True)
-        t_end = time.monotonic() + 120
-        while not os.path.isfile(bag) and time.monotonic() < t_end:  # rosbag renames x.bag.active on close
-            time.sleep(0.2)
-        self.assertTrue(os.path.isfile(bag), "rosbag record did not close %s" % bag)
+        # rosbag renames x.bag.active on close
+        ft.wait_until(lambda: os.path.isfile(bag), 120, "rosbag record to close %s" % bag, poll=0.2)
         counts = bag_info(bag)
         print("external bag %s: %s (%d steps)" % (bag, counts, steps), flush=True)
         for t in LOOP:
