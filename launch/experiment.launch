@@ -22,7 +22,7 @@
   <arg name="viz" default="$(arg rviz)" doc="start the visualizer (tf2 frames, joint states, markers) and robot_state_publisher; on with rviz:=true"/>
   <arg name="viz_origin" default="[0.0, 0.0, 0.0]" doc="the experiment's frame NS/world in world [m] (side by side: different origins)"/>
   <arg name="output" default="screen" doc="screen | log: where every node's output goes"/>
-  <arg name="respawn_compensator" default="false" doc="restart the compensator when it dies (separate nodes only); the restarted one loads its checkpoint and rejoins a realtime loop (lockstep goes on FB only). Off by default: a compensator that fails on its configuration would be restarted for ever"/>
+  <arg name="respawn_compensator" default="false" doc="restart the compensator when it dies (separate nodes only); the restarted one loads its checkpoint and rejoins the loop (lockstep: through the join handshake with the controller). Off by default: a compensator that fails on its configuration would be restarted for ever"/>
   <arg name="extra_consumers" default="[]" doc="nodes outside the graph (e.g. [bag] for a rosbag record named bag in the namespace) that subscribe to the four loop topics; lockstep starts once they are connected, so they miss nothing"/>
 
   <!-- Every node stamps with t_k = k Ts, published by the plant on /clock. -->

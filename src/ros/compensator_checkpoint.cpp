@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The compensator node's checkpoints (compensator_node.hpp): the active law's learned
-// parameters written to <parameter_dir>/<checkpoint.name> every checkpoint.period of sim time
-// and at shutdown, atomically (parameter_file.hpp: versioned, with a checksum). Not written
-// while the divergence guard is tripped, so the file on disk is the last good one.
+// parameters and the compensator's dynamic state (Compensator::state(): the prefilter's, the
+// law's filters and gain matrices, the step counters) with the step they are for, written to
+// <parameter_dir>/<checkpoint.name> every checkpoint.period of sim time and at shutdown,
+// atomically (parameter_file.hpp: version 3, with a checksum). Not written while the divergence
+// guard is tripped, so the file on disk is the last good one.
 #include <algorithm>
 #include <cmath>
 
@@ -45,7 +47,10 @@ void CompensatorNode::writeCheckpoint(const char* why) {
   if (blocks.empty()) return;  // fb_only: nothing learned
   try {
     config::makeDirs(parameter_dir_);
-    config::saveParameters(checkpoint_path_, comp_.activeId(), blocks);
+    // the state after the update of step last_update_: the state of step last_update_ + 1
+    const StateBlocks state = comp_.state();
+    config::saveParameters(checkpoint_path_, comp_.activeId(), blocks, &state,
+                           static_cast<long long>(comp_.steps()));
     ++checkpoints_written_;
     ROS_DEBUG("%s: %s checkpoint of %s at step %llu: %s", pnh_.getNamespace().c_str(), why, comp_.activeId().c_str(),
               last_update_, checkpoint_path_.c_str());
@@ -58,19 +63,46 @@ void CompensatorNode::rejoin(unsigned long long k) {
   // The loop is running without us (respawned, or started late): the scheduled events before
   // step k are applied as the run applied them, then the checkpoint (the last good parameters of
   // the process that died) is loaded into its law, and learning goes on from step k.
+  // The checkpoint's dynamic state (version 3 files: the prefilter's, the law's filters and
+  // gain) is restored when its law is the one in force at k; the prefilter then steps over the
+  // steps from the checkpoint's to k with the reference computed here (the reference is a
+  // function of t alone), so that w_k is the uninterrupted run's.
   applyEventsThrough(static_cast<long long>(k) - 1);
+  comp_.applyPending();  // a switch the events queued is in force before the state is restored
   next_ = k;
   last_update_ = k;
   resumed_at_ = k;
   std::string law;
   try {
-    const auto blocks = config::loadParameters(checkpoint_path_, &law);
+    StateBlocks state;
+    long long at = -1;
+    const auto blocks = config::loadParameters(checkpoint_path_, &law, &state, &at);
     if (!comp_.hasLaw(law)) throw std::runtime_error("law '" + law + "' is not configured");
     if (law != comp_.activeId()) comp_.requestLaw(law, false);  // in force from step k's output
     comp_.law(law).setParameters(blocks);
     resumed_from_ = checkpoint_path_;
+    std::string restored = "no state in the file (version 1 or 2): the filters start from rest";
+    if (!state.empty() && at >= 0 && static_cast<unsigned long long>(at) <= k && law == comp_.activeId()) {
+      try {
+        comp_.setState(state);  // after setParameters: the gain's matrices exactly as saved
+        ReferenceSample r;
+        for (unsigned long long j = static_cast<unsigned long long>(at); j < k; ++j) {
+          reference_.sampleInto(static_cast<double>(j) * sim_.Ts, r);
+          comp_.skipStep(r);
+        }
+        resumed_state_at_ = static_cast<unsigned long long>(at);
+        restored = "state of step " + std::to_string(at) + " restored, the prefilter advanced over the " +
+                   std::to_string(k - static_cast<unsigned long long>(at)) + " steps to " + std::to_string(k);
+      } catch (const std::exception& e) {
+        restored = std::string("state not restored (") + e.what() + "): the filters start from rest";
+      }
+    } else if (!state.empty()) {
+      restored = "state not restored (of step " + std::to_string(at) + ", law " + law +
+                 "; the law in force is " + comp_.activeId() + "): the filters start from rest";
+    }
     ROS_WARN("%s: rejoining a running loop at step %llu: learned parameters of law %s loaded from the checkpoint %s; "
-             "learning resumes from them", pnh_.getNamespace().c_str(), k, law.c_str(), checkpoint_path_.c_str());
+             "%s; learning resumes from them", pnh_.getNamespace().c_str(), k, law.c_str(), checkpoint_path_.c_str(),
+             restored.c_str());
   } catch (const std::exception& e) {
     ROS_WARN("%s: rejoining a running loop at step %llu without a checkpoint (%s): the law starts from its configured "
              "parameters", pnh_.getNamespace().c_str(), k, e.what());

@@ -31,6 +31,7 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
   sim_ = ex.sim;
   opt_ = GraphOptions::parse(r["simulation"], nh_);
   comp_ = std::move(ex.compensator);
+  reference_ = ex.reference;
   const config::ConfigNode c = r.has("compensator") ? r["compensator"] : config::ConfigNode(YAML::Node(YAML::NodeType::Map), "compensator");
   parameter_dir_ = config::expandHome(c.get("parameter_dir", (config::rosHome() + "/fel_parameters").c_str()));
   status_decimation_ = c.get("status_decimation", status_decimation_);
@@ -49,6 +50,10 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
   input_.init(nh_, pnh_, "compensator");
   ref_sub_ = nh_.subscribe("reference/output", 0, &CompensatorNode::onReference, this, hints);
   fb_sub_ = nh_.subscribe("feedback_controller/command", 0, &CompensatorNode::onFeedback, this, hints);
+  if (opt_.lockstep()) {  // the rejoin handshake (a respawned compensator)
+    join_pub_ = pnh_.advertise<std_msgs::UInt64>("join_request", 1, true);
+    join_sub_ = nh_.subscribe("feedback_controller/join", 1, &CompensatorNode::onJoin, this);
+  }
 
   ros::NodeHandle srv_nh(pnh_);
   srv_nh.setCallbackQueue(&srv_queue_);
@@ -73,6 +78,10 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
     const LawStatus s = comp_.active().status();
     if (!started_)
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for subscribers: " + gate_.waiting());
+    else if (joining_)
+      st.summaryf(diagnostic_msgs::DiagnosticStatus::WARN,
+                  "respawned into a running lockstep loop: asked the controller to join (references from step %llu)",
+                  join_floor_);
     else if (comp_.guardTripped())
       st.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR,
                   "divergence guard tripped at step %llu (%s): learning frozen, parameters rolled back, u_ff "
@@ -93,6 +102,10 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
     st.add("guard trips", comp_.guard().trips().size());
     st.add("checkpoints written", checkpoints_written_);
     st.add("checkpoint file", checkpoint_path_);
+    if (!resumed_from_.empty()) {
+      st.add("rejoined at step", resumed_at_);
+      st.add("resumed from", resumed_from_);
+    }
     input_.diagnose(st);
   });
   publishStatus();
@@ -253,11 +266,23 @@ unsigned long long CompensatorNode::highestStep(unsigned long long lowest) const
   return std::min(last, lowest + static_cast<unsigned long long>(opt_.reference_window) + 1);
 }
 
+bool CompensatorNode::unstarted() const {
+  return next_ == 0 && !awaiting_ && comp_.steps() == 0 && !refs_.count(0);
+}
+
 InputFault CompensatorNode::checkReference(const msg::Reference& m) const {
   const int ch = comp_.numChannels();
   for (const auto* v : {&m.r, &m.r_dot, &m.r_ddot}) {
     const InputFault f = checkVector(*v, ch);
     if (f != InputFault::kNone) return f;
+  }
+  // lockstep, respawned into a running loop: every reference from the first one it gets (the
+  // reference runs up to reference_window + 1 ahead of the plant, so this is beyond step 0's
+  // window) is held until the join step is known.
+  if (opt_.lockstep() && unstarted() && (joining_ || m.step > highestStep(0))) {
+    if (m.step >= n_) return InputFault::kFuture;
+    if (joining_ && m.step < join_floor_) return InputFault::kOld;
+    return refs_.count(m.step) ? InputFault::kDuplicate : InputFault::kNone;
   }
   return checkStep(m.step, next_, highestStep(next_), refs_.count(m.step) > 0);
 }
@@ -282,6 +307,21 @@ void CompensatorNode::onReference(const ros::MessageEvent<msg::Reference const>&
   if (!input_.admit(ev, "reference/output", "reference", checkReference(*m))) return;
   refs_[m->step] = m;
   if (opt_.lockstep()) {
+    if (!joining_ && unstarted() && m->step > highestStep(0)) {
+      joining_ = true;
+      join_floor_ = m->step;
+      ROS_WARN("%s: the lockstep loop runs without this compensator (its first reference is of step %llu): "
+               "asking the feedback controller to join", pnh_.getNamespace().c_str(), join_floor_);
+    }
+    if (joining_) {
+      if (started_ && !join_asked_) {
+        std_msgs::UInt64 q;
+        q.data = join_floor_;
+        join_pub_.publish(q);
+        join_asked_ = true;
+      }
+      return;
+    }
     process();
     return;
   }
@@ -293,6 +333,10 @@ void CompensatorNode::onReference(const ros::MessageEvent<msg::Reference const>&
 void CompensatorNode::onFeedback(const ros::MessageEvent<msg::FeedbackCommand const>& ev) {
   const msg::FeedbackCommand::ConstPtr m = ev.getConstMessage();
   std::lock_guard<std::mutex> lock(m_);
+  // lockstep, respawned into a running loop: the FB-only commands before the join step (they
+  // may still come after the controller's answer) are not ours to learn from
+  if (opt_.lockstep() && (joining_ || (unstarted() && m->step > 0) || (resumed_at_ > 0 && m->step < resumed_at_)))
+    return;
   if (!input_.admit(ev, "feedback_controller/command", "feedback_controller", checkFeedback(*m))) return;
   if (opt_.lockstep()) {
     fb_at_.mark(m->step, ros::WallTime::now());
@@ -321,6 +365,19 @@ void CompensatorNode::onFeedback(const ros::MessageEvent<msg::FeedbackCommand co
   if (next_ < n_) computeStep(true);
 }
 
+void CompensatorNode::onJoin(const std_msgs::UInt64::ConstPtr& m) {
+  std::lock_guard<std::mutex> lock(m_);
+  const unsigned long long k = m->data;
+  // a latched answer to an earlier process's request names a step before our references
+  if (!joining_ || !join_asked_ || k < join_floor_ || !refs_.count(k)) return;
+  joining_ = false;
+  refs_.erase(refs_.begin(), refs_.lower_bound(k));
+  ROS_WARN("%s: the feedback controller lets this compensator join the lockstep loop at step %llu",
+           pnh_.getNamespace().c_str(), k);
+  rejoin(k);
+  process();
+}
+
 void CompensatorNode::onTimer(const ros::WallTimerEvent&) {
   {
     std::lock_guard<std::mutex> lock(m_);
@@ -328,6 +385,12 @@ void CompensatorNode::onTimer(const ros::WallTimerEvent&) {
       started_ = true;
       if (opt_.lockstep()) process();
       else if (!awaiting_) computeStep(true);
+    }
+    if (started_ && joining_ && !join_asked_) {
+      std_msgs::UInt64 q;
+      q.data = join_floor_;
+      join_pub_.publish(q);
+      join_asked_ = true;
     }
   }
   if (wallPeriodDue(last_diag_, 1.0)) diag_->force_update();

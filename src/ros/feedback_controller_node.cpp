@@ -42,11 +42,19 @@ FeedbackControllerNode::FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHand
   ff_sub_ = nh_.subscribe("compensator/feedforward", 0, &FeedbackControllerNode::onFeedforward, this, hints);
   // r_k: realtime for the FB-only fallback; lockstep for FB only once the compensator is lost
   ref_sub_ = nh_.subscribe("reference/output", 0, &FeedbackControllerNode::onReference, this, hints);
+  if (opt_.lockstep()) {  // the rejoin handshake of a respawned compensator
+    join_pub_ = pnh_.advertise<std_msgs::UInt64>("join", 1, true);
+    join_sub_ = nh_.subscribe("compensator/join_request", 1, &FeedbackControllerNode::onJoinRequest, this);
+  }
   diag_ = std::make_unique<diagnostic_updater::Updater>(nh_, pnh_, pnh_.getNamespace());
   diag_->setHardwareID("feedback controller " + controller_->type());
   diag_->add("feedback", [this](diagnostic_updater::DiagnosticStatusWrapper& st) {
     if (!started_)
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for subscribers: " + gate_.waiting());
+    else if (fallback_ && opt_.lockstep() && joining_)
+      st.summaryf(diagnostic_msgs::DiagnosticStatus::WARN,
+                  "compensator lost at step %llu, rejoining at step %llu: FB only (u_ff = 0, fb_reference = r) "
+                  "until then, %llu steps so far", lost_at_, join_at_, fallback_steps_);
     else if (fallback_ && opt_.lockstep())
       st.summaryf(diagnostic_msgs::DiagnosticStatus::WARN,
                   "compensator lost at step %llu (no feedforward for simulation.lockstep.peer_timeout = %g s): "
@@ -55,13 +63,22 @@ FeedbackControllerNode::FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHand
     else if (fallback_)
       st.summaryf(diagnostic_msgs::DiagnosticStatus::WARN,
                   "compensator silent: FB only (u_ff = 0, fb_reference = r) for %llu steps", fallback_steps_);
+    else if (rejoins_ && opt_.lockstep())
+      st.summaryf(diagnostic_msgs::DiagnosticStatus::OK,
+                  "running; compensator rejoined at step %llu after FB only from step %llu (%llu FB-only steps)",
+                  rejoined_at_, lost_at_, fallback_steps_);
     else
       st.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
     st.add("mode", opt_.mode);
     st.add("steps computed", computed_);
     st.add("late feedforward (realtime)", ff_late_);
     st.add("FB-only steps", fallback_steps_);
-    if (opt_.lockstep() && fallback_) st.add("compensator lost at step", lost_at_);
+    if (opt_.lockstep() && (fallback_ || rejoins_)) st.add("compensator lost at step", lost_at_);
+    if (opt_.lockstep() && joining_) st.add("compensator joins at step", join_at_);
+    if (opt_.lockstep() && rejoins_) {
+      st.add("compensator rejoined at step", rejoined_at_);
+      st.add("compensator rejoins", rejoins_);
+    }
     input_.diagnose(st);
   });
   events_pub_ = pnh_.advertise<msg::LiveEvent>("events", 100, true);
@@ -175,7 +192,8 @@ void FeedbackControllerNode::compute(const msg::PlantOutput& ym, const Vec& fb_r
 void FeedbackControllerNode::process() {
   if (!started_) return;
   for (;;) {
-    if (fallback_ && opt_.lockstep()) {  // lockstep without the compensator: y_k and r_k suffice
+    // lockstep without the compensator: y_k and r_k suffice (up to the step a rejoining one joins at)
+    if (fallback_ && opt_.lockstep() && !(joining_ && next_ >= join_at_)) {
       auto yi = ys_.find(next_);
       auto ri = refs_.find(next_);
       if (yi == ys_.end() || ri == refs_.end()) return;
@@ -183,7 +201,7 @@ void FeedbackControllerNode::process() {
       ++fallback_steps_;
       ys_.erase(yi);
       refs_.erase(refs_.begin(), std::next(ri));
-      ffs_.clear();
+      ffs_.erase(ffs_.begin(), ffs_.upper_bound(next_));  // a rejoining compensator's come from join_at_
       ++next_;
       last_progress_ = ros::WallTime::now();
       continue;
@@ -192,6 +210,14 @@ void FeedbackControllerNode::process() {
     auto fi = ffs_.find(next_);
     if (yi == ys_.end() || fi == ffs_.end()) return;
     const auto& ff = *fi->second;
+    if (fallback_) {  // lockstep: the feedforward of the join step came, the compensator is back
+      fallback_ = joining_ = false;
+      rejoined_at_ = next_;
+      ++rejoins_;
+      ROS_WARN("%s: compensator rejoined at step %llu: feedforward back in the loop after FB only from step %llu "
+               "(%llu FB-only steps)", pnh_.getNamespace().c_str(), next_, lost_at_, next_ - lost_at_);
+      diag_->force_update();
+    }
     ros::WallTime ty, tf;
     const bool timed = y_at_.find(next_, ty) && ff_at_.find(next_, tf);
     compute(*yi->second, toVec(ff.fb_reference), toVec(ff.fb_reference_dot), toVec(ff.u_ff), ff.step, false);
@@ -267,7 +293,11 @@ void FeedbackControllerNode::onFeedforward(const ros::MessageEvent<msg::Feedforw
   if (f == InputFault::kNone) f = checkVector(m->fb_reference_dot, channels_, true);
   if (f == InputFault::kNone) f = checkVector(m->u_ff, inputs_);
   if (f == InputFault::kNone) f = checkVector(m->w, channels_, true);
-  if (f == InputFault::kNone) f = checkStepOf(m->step, ffs_.count(m->step) > 0);
+  if (f == InputFault::kNone) {  // the join step's may come before the FB-only steps up to it are done
+    const bool join_step = opt_.lockstep() && joining_ && m->step == join_at_ && m->step >= next_;
+    f = join_step ? (ffs_.count(m->step) ? InputFault::kDuplicate : InputFault::kNone)
+                  : checkStepOf(m->step, ffs_.count(m->step) > 0);
+  }
   if (!input_.admit(ev, "compensator/feedforward", "compensator", f)) return;
   if (opt_.lockstep()) {
     ff_at_.mark(m->step, ros::WallTime::now());
@@ -295,6 +325,37 @@ void FeedbackControllerNode::onReference(const ros::MessageEvent<msg::Reference 
   refs_[m->step] = m;
 }
 
+void FeedbackControllerNode::onJoinRequest(const ros::MessageEvent<std_msgs::UInt64 const>& ev) {
+  // A compensator respawned into this lockstep loop: it holds the references from step
+  // `first` on. It joins at the next step the controller has not computed, or at `first` when
+  // that is later; the steps before it stay FB only.
+  const unsigned long long first = ev.getConstMessage()->data;
+  std::lock_guard<std::mutex> lock(m_);
+  if (!input_.admit(ev, "compensator/join_request", "compensator",
+                    first >= n_ ? InputFault::kFuture : InputFault::kNone))
+    return;
+  const unsigned long long k = std::max(next_, first);
+  if (k >= n_) return;
+  if (!fallback_) {  // a new compensator process: the old one is gone (ROS shut it down, or it died)
+    fallback_ = true;
+    lost_at_ = next_;
+    ROS_WARN("%s: a new compensator process announced itself at step %llu before peer_timeout ran out: the old "
+             "one is lost, FB only (u_ff = 0, fb_reference = r) from step %llu", pnh_.getNamespace().c_str(), next_,
+             next_);
+  }
+  joining_ = true;
+  join_at_ = k;
+  ffs_.erase(ffs_.lower_bound(k), ffs_.end());  // the old process's: only the new one's from step k
+  std_msgs::UInt64 a;
+  a.data = k;
+  join_pub_.publish(a);
+  ROS_WARN("%s: a respawned compensator asks to rejoin (its references from step %llu); the controller is at step "
+           "%llu: it joins at step %llu (FB only until then, then y_%llu waits at most peer_timeout = %g s for its "
+           "feedforward)", pnh_.getNamespace().c_str(), first, next_, k, k, opt_.peer_timeout);
+  process();  // the FB-only steps up to k that are ready
+  diag_->force_update();
+}
+
 void FeedbackControllerNode::onTimer(const ros::WallTimerEvent&) {
   if (!started_ && gate_.open()) {
     std::lock_guard<std::mutex> lock(m_);
@@ -312,6 +373,18 @@ void FeedbackControllerNode::onTimer(const ros::WallTimerEvent&) {
                "(simulation.lockstep.peer_timeout = %g s): compensator lost, FB only (u_ff = 0, fb_reference = r) "
                "from step %llu to the end of the run",
                pnh_.getNamespace().c_str(), next_, waited, opt_.peer_timeout, next_);
+      process();
+      diag_->force_update();
+    }
+  }
+  if (started_ && opt_.lockstep() && fallback_ && joining_) {  // the join step waits a bounded time
+    std::lock_guard<std::mutex> lock(m_);
+    const double waited = (ros::WallTime::now() - last_progress_).toSec();
+    if (next_ == join_at_ && ys_.count(next_) && !ffs_.count(next_) && waited > opt_.peer_timeout) {
+      joining_ = false;
+      ROS_WARN("%s: no feedforward of the join step %llu from the rejoining compensator for %.1f s "
+               "(simulation.lockstep.peer_timeout = %g s): FB only goes on", pnh_.getNamespace().c_str(), next_,
+               waited, opt_.peer_timeout);
       process();
       diag_->force_update();
     }

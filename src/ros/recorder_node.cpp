@@ -274,6 +274,14 @@ void RecorderNode::assemble(bool give_up) {
       ROS_WARN("%s: step %llu: the feedback controller runs FB only (compensator silent or lost); recorded as peer_lost",
                pnh_.getNamespace().c_str(), k);
     }
+    if (!fb.fb_only_fallback && in_fallback_ && !peer_lost_.empty()) {  // the feedforward is back in the loop
+      nlohmann::json& p = peer_lost_.back();
+      const unsigned long long from = p["step"].get<unsigned long long>();
+      p["rejoined_at"] = k;
+      p["fb_only_steps"] = k - from;
+      ROS_WARN("%s: step %llu: the feedforward is back in the loop after %llu FB-only steps; recorded as rejoined_at",
+               pnh_.getNamespace().c_str(), k, k - from);
+    }
     in_fallback_ = fb.fb_only_fallback;
     StepSignals s;
     s.k = k;

@@ -16,7 +16,12 @@ parameter ~case:
 - recorder_killed (lockstep, record:=true): the bag is left as <name>.bag.active; `rosbag reindex`
   makes it readable and it holds the loop topics up to about the kill.
 - compensator_restart (realtime, respawn): the respawned compensator loads its checkpoint (Theta
-  at resume equals the file's, bit for bit) and the controller takes its feedforward again.
+  at resume equals the file's, bit for bit, and its state: w from the resume on equals fel_sim's)
+  and the controller takes its feedforward again.
+- lockstep_compensator_restart (lockstep, respawn): the respawned compensator asks to join, the
+  controller (FB only since it lost it) answers with the join step K, the feedforward of step K
+  is in the loop; Theta at resume equals the checkpoint's bit for bit, w from K on equals
+  fel_sim's, summary.json peer_lost has rejoined_at = K, every step is in the trace.
 - master_restart (lockstep, then realtime, each on its own master): the master killed mid-run and
   started again; the run finishes with trace and summary (lockstep: equal to fel_sim's).
 
@@ -40,8 +45,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import fel_rostest as ft  # noqa: E402
 import rospy  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
-from feedback_error_learning.msg import FeedbackCommand, LearningStatus, LoopStatus  # noqa: E402
-from std_msgs.msg import String  # noqa: E402
+from feedback_error_learning.msg import FeedbackCommand, FeedforwardCommand, LearningStatus, LoopStatus  # noqa: E402
+from std_msgs.msg import String, UInt64  # noqa: E402
 from test_recorder import bag_info  # noqa: E402
 
 TIMEOUT = 300.0
@@ -318,12 +323,14 @@ class GraphFaults(unittest.TestCase):
         cfg = write_config(ft.scratch_dir(name + ".yaml"), 12.0, "realtime",
                            extra={"compensator": {"parameter_dir": pdir, "checkpoint": {"period": 1.0}}})
         la = self.launch(name, ["config:=" + cfg, "exp:=" + name, "respawn_compensator:=true"])
+        loop = ft.Latest(la.ns + "/plant/loop_status", LoopStatus)
         fb = ft.Latest(la.ns + "/feedback_controller/command", FeedbackCommand)
         status = ft.Latest(la.ns + "/compensator/status", LearningStatus, keep_all=True)
         cp = os.path.join(pdir, name + "_checkpoint.json")
         fb.wait(lambda ms: ms[-1].step >= 3000 and not ms[-1].fb_only_fallback, TIMEOUT,
                 "3000 steps with the compensator in the loop")
         self.assertTrue(os.path.isfile(cp))
+        ffs = ft.Latest(la.ns + "/compensator/feedforward", FeedforwardCommand, keep_all=True)
         pid = pid_of(la.ns + "/compensator")
         os.kill(pid, signal.SIGKILL)
         with open(cp) as f:
@@ -352,10 +359,135 @@ class GraphFaults(unittest.TestCase):
         print("learning resumed: step %d, max |theta - theta at resume| = %.3g" % (later.step, moved), flush=True)
         self.assertGreater(moved, 0.0)
         self.assertEqual(resumed.resumed_from, cp)
+        later600 = status.wait(lambda ms: ms[-1].resumed_from_checkpoint and ms[-1].step >= first.step + 600, TIMEOUT,
+                               "600 steps of learning after the resume")
+        print("theta moved by up to %.3g over the %d steps after the resume"
+              % (max(abs(a - b) for a, b in zip(later600.theta, first.theta)), later600.step - first.step), flush=True)
         done = self.wait_done(la)
         with open(done["summary"]) as f:
             s = json.load(f)
-        print("summary: steps %d, peer_lost %s" % (s["steps"], s.get("peer_lost")), flush=True)
+        n = loop.last().num_steps
+        print("summary: steps %d of %d, skipped rows %s, peer_lost %s"
+              % (s["steps"], n, s.get("skipped_rows"), s.get("peer_lost")), flush=True)
+        self.assertEqual(s["steps"], n)
+        self.assertEqual(j["version"], 3)
+        back_rows = [p for p in s.get("peer_lost", []) if p.get("rejoined_at", 0) > first.resumed_at - 1]
+        self.assertTrue(back_rows, s.get("peer_lost"))
+        # w from the resume on equals fel_sim's: the prefilter's state came back and was advanced
+        # (realtime rows may hold an older feedforward, so the feedforward messages themselves)
+        off = ft.run_offline(cfg)
+        h, b = ft.read_trace(os.path.join(off, "trace.csv"))
+        ws = [i for i, c in enumerate(h) if c.startswith("w_")]
+        ob = {round(r[0] * 1000): r for r in b}
+        with ffs.cv:
+            after = [(list(m.w), [ob[m.step][i] for i in ws]) for m in ffs.msgs
+                     if m.step >= first.resumed_at and m.step in ob]
+        dw = max((abs(x - y) for w, q in after for x, y in zip(w, q)), default=0.0)
+        print("figures: killed at about step %d, resumed at step %d, feedforward back at step %d; %d feedforward "
+              "messages from the resume on a trace row, max |w - w of fel_sim| there %.3g"
+              % (k, first.resumed_at, back.step, len(after), dw), flush=True)
+        self.assertGreater(len(after), 0)
+        self.assertEqual(dw, 0.0)
+        la.p.wait(timeout=120)
+
+    # -------------------------------------------------------------------------------------------
+    def check_rejoined_trace(self, cfg, trace, k_lost, k_join):
+        """The trace of a run whose compensator was lost at k_lost and rejoined at k_join: every
+        row fel_sim has; the rows before k_lost equal fel_sim's (lockstep); u_ff = 0 on the FB-only
+        rows and back from k_join; w from k_join on equals fel_sim's (the prefilter's state came
+        back from the checkpoint and was advanced to k_join). Returns the figures."""
+        off = ft.run_offline(cfg)
+        h, a = ft.read_trace(trace)
+        _, b = ft.read_trace(os.path.join(off, "trace.csv"))
+        self.assertEqual(len(a), len(b))
+        uff = [i for i, c in enumerate(h) if c.startswith("u_ff_")]
+        ws = [i for i, c in enumerate(h) if c.startswith("w_")]
+        ts = 1e-3
+        fb_rows = [r for r in a if k_lost * ts - 1e-9 <= r[0] < k_join * ts - 1e-9]
+        after = [(r, q) for r, q in zip(a, b) if r[0] >= k_join * ts - 1e-9]
+        before = [(r, q) for r, q in zip(a, b) if r[0] < k_lost * ts - 1e-9]
+        f = {"rows": len(a), "offline rows": len(b),
+             "max |diff| before the loss": max_diff(h, [r for r, _ in before], [q for _, q in before]),
+             "FB-only rows with u_ff != 0": sum(1 for r in fb_rows if any(r[j] != 0.0 for j in uff)),
+             "FB-only rows": len(fb_rows),
+             "rows after the join": len(after),
+             "rows after the join with u_ff != 0": sum(1 for r, _ in after if any(r[j] != 0.0 for j in uff)),
+             "max |w - w of fel_sim| after the join": max((abs(r[j] - q[j]) for r, q in after for j in ws), default=0.0)}
+        print("trace: %s" % f, flush=True)
+        self.assertEqual(f["FB-only rows with u_ff != 0"], 0)
+        self.assertGreater(f["rows after the join"], 0)
+        self.assertEqual(f["rows after the join with u_ff != 0"], f["rows after the join"])
+        self.assertEqual(f["max |w - w of fel_sim| after the join"], 0.0)
+        return f
+
+    def case_lockstep_compensator_restart(self):
+        name = "ls_comp_restart"
+        pdir = ft.scratch_dir("graph_faults", name + "_parameters")
+        shutil.rmtree(pdir, ignore_errors=True)
+        cfg = write_config(ft.scratch_dir(name + ".yaml"), 12.0, "lockstep", lockstep={"peer_timeout": 2.0},
+                           extra={"compensator": {"parameter_dir": pdir, "checkpoint": {"period": 1.0}}})
+        diag = ft.Latest("/diagnostics", DiagnosticArray, keep_all=True)
+        la = self.launch(name, ["config:=" + cfg, "exp:=" + name, "respawn_compensator:=true"])
+        loop = ft.Latest(la.ns + "/plant/loop_status", LoopStatus)
+        fb = ft.Latest(la.ns + "/feedback_controller/command", FeedbackCommand)
+        status = ft.Latest(la.ns + "/compensator/status", LearningStatus, keep_all=True)
+        join = ft.Latest(la.ns + "/feedback_controller/join", UInt64)
+        cp = os.path.join(pdir, name + "_checkpoint.json")
+        fb.wait(lambda ms: ms[-1].step >= 3000, TIMEOUT, "step 3000")
+        pid = pid_of(la.ns + "/compensator")
+        os.kill(pid, signal.SIGKILL)
+        t_kill = time.monotonic()
+        k_kill = fb.last().step
+        with open(cp) as f:
+            j = json.load(f)
+        print("compensator killed (SIGKILL) at about step %d; checkpoint %s: version %d, law %s, step %s, "
+              "state blocks %s, theta %s" % (k_kill, cp, j["version"], j["law"], j.get("step"),
+                                             sorted(j.get("state", {})), j["blocks"]["theta"]["data"]), flush=True)
+        self.assertEqual(j["version"], 3)
+        self.assertIn("prefilter.xi_w", j["state"])
+        lost = fb.wait(lambda ms: ms[-1].fb_only_fallback, TIMEOUT, "the FB-only continuation")
+        print("FB only from step %d, %.2f s after the kill" % (lost.step, time.monotonic() - t_kill), flush=True)
+
+        def respawned():  # a new process
+            try:
+                return pid_of(la.ns + "/compensator") != pid
+            except Exception:
+                return False
+        ft.wait_until(respawned, TIMEOUT, "the compensator to be respawned", poll=0.2)
+        status.wait(lambda ms: any(m.resumed_from_checkpoint for m in ms), TIMEOUT, "the respawned compensator's status")
+        first = next(m for m in status.msgs if m.resumed_from_checkpoint)
+        k_join = first.resumed_at
+        print("respawned; asked to join, the controller answered step %d; resumed at step %d with theta %s"
+              % (join.last().data, k_join, list(first.theta)), flush=True)
+        self.assertEqual(join.last().data, k_join)
+        self.assertEqual(list(first.theta), j["blocks"]["theta"]["data"])  # bit for bit (floats from JSON)
+        self.assertEqual(first.resumed_from, cp)
+        back = fb.wait(lambda ms: ms[-1].step >= k_join and not ms[-1].fb_only_fallback, TIMEOUT,
+                       "the feedforward back in the loop")
+        self.assertEqual(back.ff_step, back.step)  # lockstep: the feedforward of the same step
+        print("feedforward back in the loop at step %d (command of step %d: ff of step %d)"
+              % (k_join, back.step, back.ff_step), flush=True)
+        diag.wait(diag_has(diag, "feedback_controller: feedback", 0, "compensator rejoined at step %d" % k_join), 60,
+                  "the controller's rejoin on /diagnostics")
+        later = status.wait(lambda ms: ms[-1].resumed_from_checkpoint and ms[-1].step >= k_join + 600, TIMEOUT,
+                            "600 steps of learning after the rejoin")
+        moved = max(abs(a - b) for a, b in zip(later.theta, first.theta))
+        print("learning resumed: step %d, max |theta - theta at resume| = %.3g" % (later.step, moved), flush=True)
+        self.assertGreater(moved, 0.0)
+        done = self.wait_done(la)
+        with open(done["summary"]) as f:
+            s = json.load(f)
+        n = loop.last().num_steps
+        print("summary: steps %d of %d, peer_lost %s" % (s["steps"], n, s.get("peer_lost")), flush=True)
+        self.assertEqual(s["steps"], n)
+        self.assertEqual(len(s["peer_lost"]), 1, s["peer_lost"])
+        p = s["peer_lost"][0]
+        self.assertEqual((p["node"], p["step"], p["rejoined_at"]), ("compensator", lost.step, k_join))
+        f = self.check_rejoined_trace(cfg, done["trace"], lost.step, k_join)
+        self.assertEqual(f["max |diff| before the loss"], 0.0)
+        print("figures: killed at about step %d, FB only from step %d, rejoined at step %d: %d steps FB only; "
+              "%d of %d steps, %d trace rows of %d" % (k_kill, lost.step, k_join, k_join - lost.step, s["steps"], n,
+                                                       f["rows"], f["offline rows"]), flush=True)
         la.p.wait(timeout=120)
 
     # -------------------------------------------------------------------------------------------

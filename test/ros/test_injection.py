@@ -192,7 +192,7 @@ class Injection(unittest.TestCase):
         print("checkpoint %s: version %s, %s, law %s, theta %s; the recorder's final status (%s updates): theta %s"
               % (cp, j["version"], j["checksum"], j["law"], j["blocks"]["theta"]["data"],
                  summary["final_status"].get("updates"), theta["data"]), flush=True)
-        self.assertEqual(j["version"], 2)
+        self.assertEqual(j["version"], 3)
         if mode != "realtime":
             # The final Theta as fel_sim gives it (the lockstep run equals it): the recorder's
             # final status can be the one of a status_decimation step before the end, when the

@@ -161,7 +161,7 @@ class Switching(Services):
             with open(saved.path) as f:
                 j = json.load(f)
             # version 2 (issue #11): the content carries an FNV-1a checksum
-            self.assertEqual((j["format"], j["version"], j["law"]), ("feedback_error_learning/parameters", 2, first))
+            self.assertEqual((j["format"], j["version"], j["law"]), ("feedback_error_learning/parameters", 3, first))
             self.assertTrue(j["checksum"].startswith("fnv1a64:"), j)
             print("saved: %s (%s)" % (saved.path, saved.message), flush=True)
         # freeze / resume learning and reset the active law, each at its announced step

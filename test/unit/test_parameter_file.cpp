@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Parameter files and atomic writes (issue #11, item 4 "nothing lost"): version 2 files carry a
-// checksum; truncated, corrupted, foreign and oversized files are refused naming the file and
+// Parameter files and atomic writes (issue #11, item 4 "nothing lost"): version 2 and 3 files
+// carry a checksum (version 3: a checkpoint's step and state too); truncated, corrupted, foreign and oversized files are refused naming the file and
 // what is wrong; the temporary file is created exclusively and never through a planted link.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -12,6 +12,7 @@
 
 #include "feedback_error_learning/config/io/files.hpp"
 #include "feedback_error_learning/config/io/parameter_file.hpp"
+#include "feedback_error_learning/core/laws/law_state.hpp"
 
 using namespace fel;
 namespace fs = std::filesystem;
@@ -61,7 +62,7 @@ TEST(ParameterFile, RoundTripsWithVersionAndChecksum) {
   const fs::path d = scratch("roundtrip"), f = d / "p.json";
   config::saveParameters(f.string(), "pit_fel", blocks());
   const auto j = nlohmann::json::parse(slurp(f));
-  EXPECT_EQ(j["version"], 2);
+  EXPECT_EQ(j["version"], 3);
   EXPECT_EQ(j["checksum"].get<std::string>(), config::parameterChecksum(j));
   std::string law;
   const auto b = config::loadParameters(f.string(), &law);
@@ -73,8 +74,66 @@ TEST(ParameterFile, RoundTripsWithVersionAndChecksum) {
   v1["version"] = 1;
   spit(d / "v1.json", v1.dump());
   EXPECT_EQ(refusal(d / "v1.json"), "");
+  // Version 2 (checksum, no step or state: the files written before the state was checkpointed).
+  nlohmann::json v2 = j;
+  v2["version"] = 2;
+  v2["checksum"] = config::parameterChecksum(v2);
+  spit(d / "v2.json", v2.dump());
+  StateBlocks st{{"stale", Mat::Ones(1, 1)}};
+  long long step = 7;
+  EXPECT_EQ((config::loadParameters((d / "v2.json").string(), &law, &st, &step).at("theta") - blocks().at("theta"))
+                .cwiseAbs()
+                .maxCoeff(),
+            0.0);
+  EXPECT_TRUE(st.empty());
+  EXPECT_EQ(step, -1);
   for (const auto& e : fs::directory_iterator(d))
     EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << "left behind: " << e.path();
+}
+
+TEST(ParameterFile, ACheckpointsStateAndStepRoundTrip) {
+  const fs::path d = scratch("checkpoint"), f = d / "c.json";
+  StateBlocks st{{"prefilter.xi_w", Mat(Vec::LinSpaced(2, 0.1, 1.0 / 7.0))}, {"law.updates", Mat::Constant(1, 1, 4321)},
+                 {"law.gain.A", Mat(0, 0)}};
+  config::saveParameters(f.string(), "pit_fel", blocks(), &st, 4321);
+  const auto j = nlohmann::json::parse(slurp(f));
+  EXPECT_EQ(j["version"], 3);
+  EXPECT_EQ(j["step"], 4321);
+  std::string law;
+  StateBlocks back;
+  long long step = -1;
+  config::loadParameters(f.string(), &law, &back, &step);
+  EXPECT_EQ(step, 4321);
+  ASSERT_EQ(back.size(), st.size());
+  for (const auto& kv : st) {
+    ASSERT_EQ(back.at(kv.first).rows(), kv.second.rows()) << kv.first;
+    ASSERT_EQ(back.at(kv.first).cols(), kv.second.cols()) << kv.first;
+    EXPECT_TRUE(back.at(kv.first) == kv.second) << kv.first << " bit for bit";
+  }
+  // A corrupted state is refused by the checksum; a hand-edited one (version 1) naming the field.
+  std::string text = slurp(f);
+  const auto pos = text.find("4321", text.find("\"state\""));
+  ASSERT_NE(pos, std::string::npos);
+  text[pos] = '5';
+  spit(d / "corrupted.json", text);
+  std::string msg = refusal(d / "corrupted.json");
+  std::printf("corrupted state -> %s\n", msg.c_str());
+  EXPECT_NE(msg.find((d / "corrupted.json").string()), std::string::npos) << msg;
+  EXPECT_NE(msg.find("checksum"), std::string::npos) << msg;
+  nlohmann::json bad = j;
+  bad["state"]["law.updates"]["data"] = nlohmann::json::array({1, 2});
+  bad["checksum"] = config::parameterChecksum(bad);
+  spit(d / "bad_state.json", bad.dump());
+  msg = refusal(d / "bad_state.json");
+  std::printf("bad state block -> %s\n", msg.c_str());
+  EXPECT_NE(msg.find("state.law.updates"), std::string::npos) << msg;
+  bad = j;
+  bad["step"] = -3;
+  bad["checksum"] = config::parameterChecksum(bad);
+  spit(d / "bad_step.json", bad.dump());
+  msg = refusal(d / "bad_step.json");
+  std::printf("bad step -> %s\n", msg.c_str());
+  EXPECT_NE(msg.find("step: must be"), std::string::npos) << msg;
 }
 
 TEST(ParameterFile, DamagedFilesAreRefusedNamingTheFileAndTheFault) {

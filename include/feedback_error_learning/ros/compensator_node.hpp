@@ -28,8 +28,14 @@
 /// missing the missed steps are caught up with the latest teaching signal held. A compensator
 /// that receives FeedbackCommand j > 0 before it has computed anything, with no reference of
 /// step 0 (respawned into a running loop), rejoins at step j + 1 with the parameters of its
-/// checkpoint file (rejoin()). lockstep cannot be rejoined: the
-/// controller has gone on FB only after simulation.lockstep.peer_timeout.
+/// checkpoint file (rejoin()). lockstep: a compensator respawned into a running loop (nothing
+/// computed, references of steps beyond the window of step 0 come in) holds every reference
+/// from the first it gets and asks to join on `~join_request` (std_msgs/UInt64, latched: that
+/// first step); the controller, FB only since it lost the compensator, answers on
+/// `feedback_controller/join` with the join step K; the compensator then rejoins at K (events
+/// before K, the checkpoint's parameters and state, its prefilter advanced over the steps it
+/// missed with the reference it computes itself) and the loop goes on in lockstep from K.
+/// The commands of the FB-only steps before K are ignored.
 /// Service requests are validated in the service thread and applied between two steps.
 /// Every input message is checked before use (InputGate): lengths against the configured
 /// dimensions, NaN / Inf, its step (lockstep: within the window the graph can produce), and its
@@ -40,6 +46,7 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <std_srvs/SetBool.h>
+#include <std_msgs/UInt64.h>
 #include <std_srvs/Trigger.h>
 
 #include <functional>
@@ -99,6 +106,10 @@ class CompensatorNode {
   /// realtime: joins a loop already at step k (a respawned compensator): the events before k,
   /// then the checkpoint file if present and valid; learning resumes from it. Caller holds m_.
   void rejoin(unsigned long long k);
+  /// lockstep: the controller's answer to ~join_request: the step to join at.
+  void onJoin(const std_msgs::UInt64::ConstPtr& m);
+  /// lockstep: nothing computed yet and no reference of step 0 (a fresh or respawned process).
+  bool unstarted() const;
 
   bool onSetLaw(feedback_error_learning::SetLearningLaw::Request& req,
                 feedback_error_learning::SetLearningLaw::Response& res);
@@ -123,6 +134,11 @@ class CompensatorNode {
   unsigned long long checkpoints_written_ = 0;
   unsigned long long resumed_at_ = 0;    // the step this process rejoined the loop at
   std::string resumed_from_;             // the checkpoint it loaded then
+  unsigned long long resumed_state_at_ = 0;  // the step of the checkpoint's state (0: none restored)
+  bool joining_ = false;                 // lockstep: respawned into a running loop, join asked for
+  bool join_asked_ = false;
+  unsigned long long join_floor_ = 0;    // the first reference held (the earliest step it can join at)
+  Reference reference_;                  // r_k for the steps a rejoining compensator missed
   unsigned long long n_ = 0;
   size_t next_event_ = 0;
 
@@ -152,8 +168,8 @@ class CompensatorNode {
   LatencyStats compute_;   // lockstep: u_k in -> u_ff_{k+1} out (the update with step k, then the output)
 
   InputGate input_;
-  ros::Publisher ff_pub_, status_pub_, events_pub_;
-  ros::Subscriber ref_sub_, fb_sub_;
+  ros::Publisher ff_pub_, status_pub_, events_pub_, join_pub_;
+  ros::Subscriber ref_sub_, fb_sub_, join_sub_;
   ros::CallbackQueue srv_queue_;
   std::unique_ptr<ros::AsyncSpinner> srv_spinner_;
   std::vector<ros::ServiceServer> services_;

@@ -18,6 +18,13 @@
 /// of step k, the compensator is given up: from step k to the end of the run u_ff = 0 and
 /// fb_reference = r_k (reference/output is subscribed in both modes), ROS_WARN, diagnostics
 /// WARN, FeedbackCommand.fb_only_fallback (the recorder writes `peer_lost` into summary.json).
+/// lockstep rejoin: a compensator respawned into the running loop announces itself on
+/// `compensator/join_request` (std_msgs/UInt64: the first step of the references it holds);
+/// the controller, FB only, answers on `~join` (std_msgs/UInt64, latched) with the join step
+/// K = max(next step, that first step), computes FB only up to K - 1, then holds y_K for the
+/// feedforward of step K (at most simulation.lockstep.peer_timeout; without it FB only goes on
+/// and a later request may try again). From step K the feedforward is back in the loop
+/// (fb_only_fallback false); ROS_WARN, /diagnostics "compensator rejoined at step K".
 /// Live tuning: a dynamic_reconfigure server `~gains` (ReconfigureServer) with the controller's
 /// run-time gains (FeedbackController::gains(): pid Kp, Ki, Kd; parallel_pid per channel;
 /// static_gain K; none for tf, pd, pi); an accepted change holds from the next step computed,
@@ -35,6 +42,8 @@
 #include <map>
 #include <memory>
 #include <mutex>
+
+#include <std_msgs/UInt64.h>
 
 #include "feedback_error_learning/FeedforwardCommand.h"
 #include "feedback_error_learning/PlantOutput.h"
@@ -60,6 +69,7 @@ class FeedbackControllerNode {
   void onPlant(const ros::MessageEvent<feedback_error_learning::PlantOutput const>& ev);
   void onFeedforward(const ros::MessageEvent<feedback_error_learning::FeedforwardCommand const>& ev);
   void onReference(const ros::MessageEvent<feedback_error_learning::Reference const>& ev);
+  void onJoinRequest(const ros::MessageEvent<std_msgs::UInt64 const>& ev);  // lockstep rejoin
   InputFault checkStepOf(unsigned long long step, bool buffered) const;
   void onTimer(const ros::WallTimerEvent&);
   void process();  // lockstep: computes every step whose inputs are complete
@@ -82,6 +92,8 @@ class FeedbackControllerNode {
   unsigned long long next_ = 0, computed_ = 0, ff_late_ = 0, fallback_steps_ = 0;
   bool started_ = false, fallback_ = false;  // fallback_: FB only (realtime: while silent; lockstep: once lost)
   unsigned long long lost_at_ = 0;           // lockstep: the first step computed without the compensator
+  bool joining_ = false;                     // lockstep: a respawned compensator joins at join_at_
+  unsigned long long join_at_ = 0, rejoined_at_ = 0, rejoins_ = 0;
   ros::WallTime last_progress_;              // lockstep: when the last step was computed
   std::map<unsigned long long, feedback_error_learning::PlantOutput::ConstPtr> ys_;
   std::map<unsigned long long, feedback_error_learning::FeedforwardCommand::ConstPtr> ffs_;
@@ -91,11 +103,11 @@ class FeedbackControllerNode {
   // after the earlier (split by which was later) and the compute time from it to u_k out
   StepTimes y_at_, ff_at_;
   LatencyStats ff_after_y_, y_after_ff_, compute_;
-  ros::Publisher pub_, events_pub_;
+  ros::Publisher pub_, events_pub_, join_pub_;
   ros::CallbackQueue srv_queue_;
   std::unique_ptr<ReconfigureServer> tuning_;
   std::unique_ptr<ros::AsyncSpinner> srv_spinner_;
-  ros::Subscriber plant_sub_, ff_sub_, ref_sub_;
+  ros::Subscriber plant_sub_, ff_sub_, ref_sub_, join_sub_;
   ros::WallTimer timer_;
   std::unique_ptr<diagnostic_updater::Updater> diag_;
   ros::WallTime last_diag_;

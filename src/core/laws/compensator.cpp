@@ -198,4 +198,33 @@ void Compensator::update(const LawInput& in, const LawOutput& out, const LawFeed
   else if (guard_.checkpointDue(steps_)) guard_.checkpoint(active_, a.parameters());
 }
 
+StateBlocks Compensator::state() const {
+  StateBlocks s;
+  StateWriter w(s, "");
+  w.scalar("steps", static_cast<double>(steps_));
+  w.vec("prefilter.xi_w", prefilter_.state());
+  for (const auto& kv : active().state()) s["law." + kv.first] = kv.second;
+  return s;
+}
+
+void Compensator::setState(const StateBlocks& s) {
+  const StateReader r(s, "compensator");
+  const double steps = r.scalar("steps");
+  if (!(steps >= 0.0)) throw Error("compensator: state block 'steps' must be >= 0");
+  const Vec xi = r.vec("prefilter.xi_w", prefilter_.numStates());
+  StateBlocks law;
+  for (const auto& kv : s)
+    if (kv.first.compare(0, 4, "law.") == 0) law[kv.first.substr(4)] = kv.second;
+    else if (kv.first != "steps" && kv.first != "prefilter.xi_w")
+      throw Error("compensator: unknown state block '" + kv.first + "'");
+  active().setState(law);  // validates before it changes anything
+  if (xi.size()) prefilter_.setState(xi);
+  steps_ = static_cast<unsigned long long>(steps);
+}
+
+void Compensator::skipStep(const ReferenceSample& ref) {
+  prefilter_.step(ref.r);
+  ++steps_;
+}
+
 }  // namespace fel

@@ -37,6 +37,27 @@ void LearningLaw::setParameters(const std::map<std::string, Mat>& p) {
   if (!p.empty()) throw Error("law '" + id() + "' has no parameter block '" + p.begin()->first + "'");
 }
 
+StateBlocks LearningLaw::state() const {
+  StateBlocks s;
+  StateWriter w(s, "");
+  w.scalar("updates", static_cast<double>(updates_));
+  saveState(w);
+  return s;
+}
+
+void LearningLaw::setState(const StateBlocks& s) {
+  auto load = [&s](LearningLaw& l) {
+    const StateReader r(s, "law '" + l.id() + "'");
+    const double u = r.scalar("updates");
+    if (!(u >= 0.0)) throw Error("law '" + l.id() + "': state block 'updates' must be >= 0");
+    l.loadState(r);
+    r.finish();
+    l.updates_ = static_cast<unsigned long long>(u);
+  };
+  load(*clone());  // validates: a refused state changes nothing
+  load(*this);
+}
+
 void LearningLaw::setGain(const std::string& name, double) {
   std::string known;
   for (const auto& g : gains()) known += (known.empty() ? "" : ", ") + g.name;

@@ -76,6 +76,18 @@ class Compensator {
   /// Sets the prefilter's state (the end of a continuous-time run).
   void setPrefilterState(const Vec& xi_w) { prefilter_.setState(xi_w); }
 
+  /// The dynamic state a checkpoint needs beyond the learned parameters: "steps", the
+  /// prefilter's "prefilter.xi_w" and the active law's state() under "law.". With the active
+  /// law's parameters() and this, a fresh Compensator of the same configuration given
+  /// activate(law), setParameters() and setState() goes on bit for bit. The divergence guard's
+  /// own checkpoint is not part of it (it takes a new one from the restored parameters).
+  StateBlocks state() const;
+  /// @throws Error naming the block (missing, unknown, wrong size); then nothing is changed.
+  void setState(const StateBlocks& s);
+  /// A step the compensator did not take part in (a respawned compensator catching up to the
+  /// loop): the prefilter steps with r_k, as update() would step it; no law is stepped.
+  void skipStep(const ReferenceSample& ref);
+
   /// The law input at step k for reference sample `ref`.
   LawInput input(double t, const ReferenceSample& ref) const;
   /// In-place input() (no allocation once `in` is sized).

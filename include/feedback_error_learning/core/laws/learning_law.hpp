@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "feedback_error_learning/core/laws/law_state.hpp"
 #include "feedback_error_learning/core/tunable.hpp"
 #include "feedback_error_learning/core/types.hpp"
 
@@ -100,6 +101,15 @@ class LearningLaw {
   ///         is changed.
   virtual void setParameters(const std::map<std::string, Mat>& p);
 
+  /// The law's dynamic state: what, with parameters(), a checkpoint needs for the law to go on
+  /// exactly as the uninterrupted one (its signal filters, the gain's internal matrices,
+  /// counters; "updates" for every law). A law restored with setParameters(parameters()) then
+  /// setState(state()) gives the same next steps bit for bit.
+  StateBlocks state() const;
+  /// @throws Error naming the block when one is missing, unknown or of the wrong size; then
+  ///         nothing is changed.
+  void setState(const StateBlocks& s);
+
   /// The learning gains that may change while the law runs (fixed gain: alpha; variable /
   /// forgetting: sigma, lambda; NN: eta, alpha = momentum, epsilon, n_epsilon), with their
   /// current values and the ranges the law's validation accepts. The default has none.
@@ -133,6 +143,10 @@ class LearningLaw {
   ///@}
 
  protected:
+  /// The law's own blocks of state() / setState() (the default: none). loadState may throw
+  /// (StateReader); setState() calls it on a clone first, so a refused state changes nothing.
+  virtual void saveState(StateWriter&) const {}
+  virtual void loadState(const StateReader&) {}
   bool learning_enabled_ = true;
   unsigned long long updates_ = 0;
 };

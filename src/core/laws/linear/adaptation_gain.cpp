@@ -435,4 +435,21 @@ void AdaptationGain::errorModelDerivative(const Eigen::Ref<const Vec>& q, const 
   if (p_.type == GainType::kForgetting && p_.lambda > 0.0) dq.noalias() -= p_.lambda * q;
 }
 
+void AdaptationGain::saveState(const StateWriter& w) const {
+  StateWriter o = w;
+  o.mat("A", A_);
+  o.mat("B", B_);
+  o.mat("P", P_);
+  o.vec("theta_s", ps_);
+  o.scalar("since_resync", since_resync_);
+}
+
+void AdaptationGain::loadState(const StateReader& r) {
+  A_ = r.mat("A", A_.rows(), A_.cols());
+  B_ = r.mat("B", B_.rows(), B_.cols());
+  P_ = r.mat("P", P_.rows(), P_.cols());
+  ps_ = r.vec("theta_s", ps_.size());
+  since_resync_ = static_cast<int>(r.scalar("since_resync"));
+}
+
 }  // namespace fel

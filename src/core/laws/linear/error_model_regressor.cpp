@@ -38,6 +38,20 @@ void ErrorModelRegressor::setState(const Vec& x) {
   has_prev_ = false;
 }
 
+void ErrorModelRegressor::saveState(const StateWriter& w) const {
+  StateWriter o = w;
+  o.vec("x", x_);
+  o.vec("prev", has_prev_ ? prev_ : Vec::Zero(inputs()));
+  o.scalar("has_prev", has_prev_ ? 1.0 : 0.0);
+}
+
+void ErrorModelRegressor::loadState(const StateReader& r) {
+  x_ = r.vec("x", numStates());
+  const Vec p = r.vec("prev", inputs());
+  has_prev_ = r.scalar("has_prev") != 0.0;
+  if (has_prev_) prev_ = p;
+}
+
 const Vec& ErrorModelRegressor::advance(const Vec& v) {
   require(v.size() == inputs(), "regressor: input has the wrong size");
   if (has_prev_) {

@@ -186,6 +186,26 @@ std::map<std::string, Mat> LinearFelLaw::parameters() const {
   return p;
 }
 
+void LinearFelLaw::saveState(StateWriter& w) const {
+  w.mat("theta", theta_);
+  w.vec("v1", v1_.state());
+  w.vec("v2", v2_.state());
+  if (!reg_.empty()) reg_.saveState(w.sub("regressor."));
+  gain_.saveState(w.sub("gain."));
+  w.scalar("last_eps", last_eps_);
+}
+
+void LinearFelLaw::loadState(const StateReader& r) {
+  theta_ = r.mat("theta", theta_.rows(), theta_.cols());
+  if (v1_.numStates()) v1_.setState(r.vec("v1", v1_.numStates()));
+  else r.vec("v1", 0);
+  if (v2_.numStates()) v2_.setState(r.vec("v2", v2_.numStates()));
+  else r.vec("v2", 0);
+  if (!reg_.empty()) reg_.loadState(r.sub("regressor."));
+  gain_.loadState(r.sub("gain."));
+  last_eps_ = r.scalar("last_eps");
+}
+
 void LinearFelLaw::setParameters(const std::map<std::string, Mat>& p) {
   const int k = static_cast<int>(theta_.cols());
   for (const auto& kv : p) {

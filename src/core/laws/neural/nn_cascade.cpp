@@ -180,4 +180,31 @@ void NnCascadeLaw::loadTrained(const std::map<std::string, Mat>& p) {
   nn1_.loadTrained(p);
 }
 
+void NnCascadeLaw::saveState(StateWriter& w) const {
+  for (const auto& kv : nn1_.state()) w.mat("nn1." + kv.first, kv.second);
+  w.scalar("e_prev", e_prev_);
+  w.scalar("edot_prev", edot_prev_);
+  w.vec("xe", xe_);
+  Vec h(static_cast<Eigen::Index>(us_hist_.size()));
+  for (size_t i = 0; i < us_hist_.size(); ++i) h(static_cast<Eigen::Index>(i)) = us_hist_[i];
+  w.vec("us_hist", h);
+  w.scalar("last_un", last_un_);
+  w.scalar("last_us", last_us_);
+  w.scalar("have_prev", have_prev_ ? 1.0 : 0.0);
+}
+
+void NnCascadeLaw::loadState(const StateReader& r) {
+  StateBlocks n1;
+  for (const auto& kv : nn1_.state()) n1[kv.first] = r.mat("nn1." + kv.first, kv.second.rows(), kv.second.cols());
+  nn1_.setState(n1);
+  e_prev_ = r.scalar("e_prev");
+  edot_prev_ = r.scalar("edot_prev");
+  xe_ = r.vec("xe", xe_.size());
+  const Vec h = r.vec("us_hist", static_cast<long>(us_hist_.size()));
+  for (size_t i = 0; i < us_hist_.size(); ++i) us_hist_[i] = h(static_cast<Eigen::Index>(i));
+  last_un_ = r.scalar("last_un");
+  last_us_ = r.scalar("last_us");
+  have_prev_ = r.scalar("have_prev") != 0.0;
+}
+
 }  // namespace fel

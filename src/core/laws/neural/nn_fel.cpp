@@ -203,4 +203,14 @@ void NnFelLaw::loadTrained(const std::map<std::string, Mat>& p) {
   initial_ = net_;
 }
 
+void NnFelLaw::saveState(StateWriter& w) const {
+  w.scalar("last_updates", last_updates_);
+  w.scalar("last_teach", last_teach_);
+}
+
+void NnFelLaw::loadState(const StateReader& r) {
+  last_updates_ = static_cast<int>(r.scalar("last_updates"));
+  last_teach_ = r.scalar("last_teach");
+}
+
 }  // namespace fel

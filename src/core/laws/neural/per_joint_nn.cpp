@@ -169,4 +169,18 @@ void PerJointNnLaw::setGain(const std::string& name, double value) {
   joints_ = std::move(copy);
 }
 
+void PerJointNnLaw::saveState(StateWriter& w) const {
+  for (size_t i = 0; i < joints_.size(); ++i)
+    for (const auto& kv : joints_[i].state()) w.mat("joint" + std::to_string(i) + "." + kv.first, kv.second);
+}
+
+void PerJointNnLaw::loadState(const StateReader& r) {
+  for (size_t i = 0; i < joints_.size(); ++i) {
+    StateBlocks b;
+    for (const auto& kv : joints_[i].state())
+      b[kv.first] = r.mat("joint" + std::to_string(i) + "." + kv.first, kv.second.rows(), kv.second.cols());
+    joints_[i].setState(b);
+  }
+}
+
 }  // namespace fel

@@ -29,6 +29,8 @@
 /// The law owns Theta; the gain owns the information matrices and updates Theta in place.
 #pragma once
 
+#include "feedback_error_learning/core/laws/law_state.hpp"
+
 #include <string>
 #include <vector>
 
@@ -114,6 +116,10 @@ class AdaptationGain {
   /// After Theta was set from outside: B = Theta A, so that Theta = B A^{-1} stays true.
   /// @throws Error (key "theta") when Theta is not in the structure.
   void followTheta(Mat& theta);
+  /// The internal state for checkpoints: A, B, P, theta_s and the resync counter, as they are
+  /// (a restored gain goes on bit for bit; setInformation() would recompute P).
+  void saveState(const StateWriter& w) const;
+  void loadState(const StateReader& r);
 
   /// @name Continuous time (simulation.integrator: continuous)
   /// The gain's ODE state q: Theta itself (fixed gain: vec(Theta), or theta_s), or the scaled

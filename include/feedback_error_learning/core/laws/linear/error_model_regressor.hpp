@@ -14,6 +14,7 @@
 /// delay of the loop (doc/reproduction/random_search.md, the regressor-hold reading).
 #pragma once
 
+#include "feedback_error_learning/core/laws/law_state.hpp"
 #include "feedback_error_learning/core/lti/state_space.hpp"
 #include "feedback_error_learning/core/lti/transfer_function.hpp"
 
@@ -42,6 +43,9 @@ class ErrorModelRegressor {
   const Vec& state() const { return x_; }
   /// Sets it; the next advance() then starts from x (no previous input).
   void setState(const Vec& x);
+  /// The whole dynamic state (x, the previous input and whether there is one) for checkpoints.
+  void saveState(const StateWriter& w) const;
+  void loadState(const StateReader& r);
 
  private:
   StateSpace ss_;

@@ -88,6 +88,11 @@ class LinearFelLaw : public LearningLaw {
   /// "theta" (always); "A", "B" (information matrix, variable / forgetting gain).
   std::map<std::string, Mat> parameters() const override;
   void setParameters(const std::map<std::string, Mat>& p) override;
+ protected:
+  /// theta, the V filters, the error-model regressor, the gain's matrices, the last |eps|.
+  void saveState(StateWriter& w) const override;
+  void loadState(const StateReader& r) override;
+ public:
   /// The adaptation gain's run-time gains (fixed: alpha; variable: sigma; forgetting: sigma,
   /// lambda), see AdaptationGain::Params::gains().
   std::vector<TunableGain> gains() const override { return gain_.params().gains(); }

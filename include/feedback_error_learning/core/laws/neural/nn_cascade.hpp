@@ -56,6 +56,13 @@ class NnCascadeLaw : public LearningLaw {
   void setGain(const std::string& name, double value) override;
   std::unique_ptr<LearningLaw> clone() const override { return std::make_unique<NnCascadeLaw>(*this); }
 
+ protected:
+  /// NN1's state under "nn1.", the error and its derivatives, the u_s history.
+  void saveState(StateWriter& w) const override;
+  void loadState(const StateReader& r) override;
+
+ public:
+
   /// Loads trained weights (blocks "W", "V", ... of a single network) into NN1.
   void loadTrained(const std::map<std::string, Mat>& p);
   const NnFelLaw& lower() const { return nn1_; }

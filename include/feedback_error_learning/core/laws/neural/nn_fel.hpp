@@ -92,6 +92,13 @@ class NnFelLaw : public LearningLaw {
   void setGain(const std::string& name, double value) override;
   std::unique_ptr<LearningLaw> clone() const override { return std::make_unique<NnFelLaw>(*this); }
 
+ protected:
+  /// The weights' momentum is in parameters() (dW, dV); the state: the last update's counts.
+  void saveState(StateWriter& w) const override;
+  void loadState(const StateReader& r) override;
+
+ public:
+
   /// Loads trained weights as the new initial weights (what reset() returns to); in the
   /// integrated mode with reset_v_on_load, V (and dV) := 0 (Morita Sec. 5.2, text of Fig. 5.3:
   /// of the loaded weights, v alone starts at 0).

@@ -47,6 +47,13 @@ class PerJointNnLaw : public LearningLaw {
   void setGain(const std::string& name, double value) override;
   std::unique_ptr<LearningLaw> clone() const override { return std::make_unique<PerJointNnLaw>(*this); }
 
+ protected:
+  /// Each joint's network state under "joint<i>.".
+  void saveState(StateWriter& w) const override;
+  void loadState(const StateReader& r) override;
+
+ public:
+
   /// Trained weights as the new initial weights of every copy (NnFelLaw::loadTrained per copy).
   void loadTrained(const std::map<std::string, Mat>& p);
   const NnFelLaw& joint(int j) const { return joints_.at(static_cast<size_t>(j)); }
