@@ -168,13 +168,16 @@ class GraphFaults(unittest.TestCase):
         diag = ft.Latest("/diagnostics", DiagnosticArray, keep_all=True)
         la = self.launch(name, ["config:=" + cfg, "exp:=" + name])
         loop = ft.Latest(la.ns + "/plant/loop_status", LoopStatus)
-        fb = ft.Latest(la.ns + "/feedback_controller/command", FeedbackCommand)
+        # every command: the FB-only steps run fast, the first one is looked up, not the latest
+        fb = ft.Latest(la.ns + "/feedback_controller/command", FeedbackCommand, keep_all=True)
         fb.wait(lambda ms: ms[-1].step >= 3000, TIMEOUT, "step 3000")
         pid = pid_of(la.ns + "/compensator")
         os.kill(pid, signal.SIGKILL)
         t_kill = time.monotonic()
         k_kill = fb.last().step
-        m = fb.wait(lambda ms: ms[-1].fb_only_fallback, TIMEOUT, "the FB-only continuation")
+        fb.wait(lambda ms: ms[-1].fb_only_fallback, TIMEOUT, "the FB-only continuation")
+        with fb.cv:
+            m = next(c for c in fb.msgs if c.fb_only_fallback)
         waited = time.monotonic() - t_kill
         print("compensator killed (SIGKILL) at about step %d; FB only from step %d after %.2f s wall "
               "(peer_timeout 2 s)" % (k_kill, m.step, waited), flush=True)
@@ -429,7 +432,7 @@ class GraphFaults(unittest.TestCase):
         diag = ft.Latest("/diagnostics", DiagnosticArray, keep_all=True)
         la = self.launch(name, ["config:=" + cfg, "exp:=" + name, "respawn_compensator:=true"])
         loop = ft.Latest(la.ns + "/plant/loop_status", LoopStatus)
-        fb = ft.Latest(la.ns + "/feedback_controller/command", FeedbackCommand)
+        fb = ft.Latest(la.ns + "/feedback_controller/command", FeedbackCommand, keep_all=True)
         status = ft.Latest(la.ns + "/compensator/status", LearningStatus, keep_all=True)
         join = ft.Latest(la.ns + "/feedback_controller/join", UInt64)
         cp = os.path.join(pdir, name + "_checkpoint.json")
@@ -445,7 +448,9 @@ class GraphFaults(unittest.TestCase):
                                              sorted(j.get("state", {})), j["blocks"]["theta"]["data"]), flush=True)
         self.assertEqual(j["version"], 3)
         self.assertIn("prefilter.xi_w", j["state"])
-        lost = fb.wait(lambda ms: ms[-1].fb_only_fallback, TIMEOUT, "the FB-only continuation")
+        fb.wait(lambda ms: ms[-1].fb_only_fallback, TIMEOUT, "the FB-only continuation")
+        with fb.cv:
+            lost = next(c for c in fb.msgs if c.fb_only_fallback)
         print("FB only from step %d, %.2f s after the kill" % (lost.step, time.monotonic() - t_kill), flush=True)
 
         def respawned():  # a new process
@@ -462,9 +467,15 @@ class GraphFaults(unittest.TestCase):
         self.assertEqual(join.last().data, k_join)
         self.assertEqual(list(first.theta), j["blocks"]["theta"]["data"])  # bit for bit (floats from JSON)
         self.assertEqual(first.resumed_from, cp)
-        back = fb.wait(lambda ms: ms[-1].step >= k_join and not ms[-1].fb_only_fallback, TIMEOUT,
-                       "the feedforward back in the loop")
-        self.assertEqual(back.ff_step, back.step)  # lockstep: the feedforward of the same step
+        fb.wait(lambda ms: ms[-1].step >= k_join and not ms[-1].fb_only_fallback, TIMEOUT,
+                "the feedforward back in the loop")
+        with fb.cv:
+            back = next(c for c in fb.msgs if c.step == k_join)
+            fb_only = sum(1 for c in fb.msgs if c.fb_only_fallback)
+            self.assertTrue(all(c.fb_only_fallback for c in fb.msgs if lost.step <= c.step < k_join))
+        self.assertFalse(back.fb_only_fallback)
+        self.assertEqual(back.ff_step, k_join)  # lockstep: the feedforward of the same step
+        self.assertEqual(fb_only, k_join - lost.step)
         print("feedforward back in the loop at step %d (command of step %d: ff of step %d)"
               % (k_join, back.step, back.ff_step), flush=True)
         diag.wait(diag_has(diag, "feedback_controller: feedback", 0, "compensator rejoined at step %d" % k_join), 60,
