@@ -181,7 +181,7 @@ class Injection(unittest.TestCase):
             self.assertEqual(na, nb)
             self.assertLessEqual(d_sel, 1e-9)
         # 3. The periodic checkpoint (every 5 s of sim time): the last one, at the last step, holds
-        #    the final Theta and loads (version 2, checksum checked by the node).
+        #    the final Theta and loads (version 3, checksum checked by the node).
         from feedback_error_learning.srv import LoadParameters
         pdir = rospy.get_param(ns + "/compensator/parameter_dir")
         cp_name = ns.strip("/") + "_checkpoint.json"
