@@ -66,7 +66,17 @@ void CompensatorNode::rejoin(unsigned long long k) {
   // The checkpoint's dynamic state (version 3 files: the prefilter's, the law's filters and
   // gain) is restored when its law is the one in force at k; the prefilter then steps over the
   // steps from the checkpoint's to k with the reference computed here (the reference is a
-  // function of t alone), so that w_k is the uninterrupted run's.
+  // function of t alone), so that w_k is the uninterrupted run's. Without a state, the
+  // prefilter steps from rest (its state at step 0) over steps 0 .. k - 1 the same way.
+  auto advance = [this, k](unsigned long long from) {
+    ReferenceSample r;
+    for (unsigned long long j = from; j < k; ++j) {
+      reference_.sampleInto(static_cast<double>(j) * sim_.Ts, r);
+      comp_.skipStep(r);
+    }
+  };
+  const std::string from_rest = "the law's filters start from rest, the prefilter advanced from rest over steps 0 to " +
+                                std::to_string(k);
   applyEventsThrough(static_cast<long long>(k) - 1);
   comp_.applyPending();  // a switch the events queued is in force before the state is restored
   next_ = k;
@@ -81,31 +91,31 @@ void CompensatorNode::rejoin(unsigned long long k) {
     if (law != comp_.activeId()) comp_.requestLaw(law, false);  // in force from step k's output
     comp_.law(law).setParameters(blocks);
     resumed_from_ = checkpoint_path_;
-    std::string restored = "no state in the file (version 1 or 2): the filters start from rest";
+    std::string restored = "no state in the file (version 1 or 2): " + from_rest;
+    bool have_state = false;
     if (!state.empty() && at >= 0 && static_cast<unsigned long long>(at) <= k && law == comp_.activeId()) {
       try {
         comp_.setState(state);  // after setParameters: the gain's matrices exactly as saved
-        ReferenceSample r;
-        for (unsigned long long j = static_cast<unsigned long long>(at); j < k; ++j) {
-          reference_.sampleInto(static_cast<double>(j) * sim_.Ts, r);
-          comp_.skipStep(r);
-        }
+        have_state = true;
+        advance(static_cast<unsigned long long>(at));
         resumed_state_at_ = static_cast<unsigned long long>(at);
         restored = "state of step " + std::to_string(at) + " restored, the prefilter advanced over the " +
                    std::to_string(k - static_cast<unsigned long long>(at)) + " steps to " + std::to_string(k);
       } catch (const std::exception& e) {
-        restored = std::string("state not restored (") + e.what() + "): the filters start from rest";
+        restored = std::string("state not restored (") + e.what() + "): " + from_rest;
       }
     } else if (!state.empty()) {
       restored = "state not restored (of step " + std::to_string(at) + ", law " + law +
-                 "; the law in force is " + comp_.activeId() + "): the filters start from rest";
+                 "; the law in force is " + comp_.activeId() + "): " + from_rest;
     }
+    if (!have_state) advance(0);
     ROS_WARN("%s: rejoining a running loop at step %llu: learned parameters of law %s loaded from the checkpoint %s; "
              "%s; learning resumes from them", pnh_.getNamespace().c_str(), k, law.c_str(), checkpoint_path_.c_str(),
              restored.c_str());
   } catch (const std::exception& e) {
+    advance(0);
     ROS_WARN("%s: rejoining a running loop at step %llu without a checkpoint (%s): the law starts from its configured "
-             "parameters", pnh_.getNamespace().c_str(), k, e.what());
+             "parameters; %s", pnh_.getNamespace().c_str(), k, e.what(), from_rest.c_str());
   }
   publishStatus();
 }
