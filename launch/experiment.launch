@@ -30,6 +30,9 @@
 
   <group ns="$(arg ns)">
     <remap from="/clock" to="$(arg clock)"/>
+    <!-- Checked by the package's own reader first (size, aliases, syntax): roslaunch runs the
+         command while it parses this file, before the rosparam below, and stops on its error. -->
+    <param name="config_check" command="$(find feedback_error_learning)/scripts/fel_check_config.py $(arg config)"/>
     <rosparam command="load" file="$(arg config)"/>
     <param name="simulation/mode" value="$(arg mode)" if="$(eval arg('mode') not in ('', 'yaml'))"/>
     <param name="simulation/horizon" value="$(arg horizon)" type="double" if="$(eval arg('horizon') not in ('', 'yaml'))"/>

@@ -84,6 +84,30 @@ class BadParameters(unittest.TestCase):
         self.assertNotEqual(rc, 0, out)
         self.assertIn(fel_sim_error(key, value), out)
 
+    def test_alias_bomb_stops_roslaunch_before_its_reader_expands_it(self):
+        # Seven levels of ten aliases: 10^7 nodes with the aliases expanded, ten times the
+        # reader's bound. roslaunch's own YAML reader keeps the aliases as shared objects but
+        # expands them when it sends the parameters to the master; experiment.launch checks the
+        # file with the package's reader first (fel_check_config.py -> fel_sim check).
+        lines = ["l0: &l0 [0, 0, 0, 0, 0, 0, 0, 0, 0, 0]"]
+        for i in range(1, 7):
+            lines.append("l%d: &l%d [%s]" % (i, i, ", ".join(["*l%d" % (i - 1)] * 10)))
+        bomb = os.path.join(ft.scratch_dir("bad_yaml"), "alias_bomb.yaml")
+        os.makedirs(os.path.dirname(bomb), exist_ok=True)
+        with open(bomb, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        roslaunch = roslib.packages.find_node("roslaunch", "roslaunch") or ["roslaunch"]
+        r = subprocess.run([roslaunch[0], ft.PKG, "experiment.launch", "config:=" + bomb, "ns:=bomb"],
+                           capture_output=True, text=True, timeout=120)
+        out = r.stdout + r.stderr
+        print("roslaunch of a %d-byte alias bomb: exit %d; %s" % (os.path.getsize(bomb), r.returncode,
+              [l for l in out.splitlines() if "alias bomb" in l]), flush=True)
+        self.assertNotEqual(r.returncode, 0, out)
+        self.assertIn(bomb + ": has more than 1000000 YAML nodes with its aliases expanded", out)
+        self.assertIn("config_check", out)  # stopped at the check, while roslaunch parsed the file
+        # Nothing of the file reached the master.
+        self.assertFalse(rospy.has_param("/bomb/l0"))
+
 
 if __name__ == "__main__":
     import rostest
