@@ -236,6 +236,9 @@ foreach(f ${FEL_SCRIPT_FILES})
   endif()
 endforeach()
 catkin_install_python(PROGRAMS ${FEL_PY_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# experiment.launch runs the YAML check by path ($(find feedback_error_learning)/scripts/...),
+# which in an install space is the share directory.
+install(PROGRAMS scripts/fel_check_config.py DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
 
 # ---------------------------------------------------------------------------------------------
 # Tests: unit (gtest on the core), reproduction (thesis claims), ros (rostest)
