@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "feedback_error_learning/ros/compensator_node.hpp"
+#include "feedback_error_learning/ros/master_watch.hpp"
 #include "feedback_error_learning/ros/feedback_controller_node.hpp"
 #include "feedback_error_learning/ros/plant_node.hpp"
 #include "feedback_error_learning/ros/recorder_node.hpp"
@@ -24,6 +25,7 @@ class AdapterNodelet : public nodelet::Nodelet {
   void onInit() override {
     try {
       adapter_ = std::make_unique<T>(getNodeHandle(), getPrivateNodeHandle());
+      MasterWatch::startOnce();  // one per manager process: registers it again with a restarted master
     } catch (const std::exception& e) {
       NODELET_FATAL("%s: error: %s", getName().c_str(), e.what());
       throw;

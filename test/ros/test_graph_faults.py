@@ -18,7 +18,9 @@ parameter ~case:
 - compensator_restart (realtime, respawn): the respawned compensator loads its checkpoint (Theta
   at resume equals the file's, bit for bit) and the controller takes its feedforward again.
 - master_restart (lockstep, then realtime, each on its own master): the master killed mid-run and
-  started again; the run finishes with trace and summary (lockstep: equal to fel_sim's).
+  started again; every node registers again (topics, services, parameters; a service answers
+  through the new master) while the run goes on, and it finishes with trace and summary
+  (lockstep: equal to fel_sim's).
 
 Every wait has a wall-clock timeout; each case prints its figures.
 """
@@ -362,15 +364,15 @@ class GraphFaults(unittest.TestCase):
     def case_master_restart(self):
         """The master killed mid-run and started again on its port: the run goes on over the
         connections the nodes already have, and finishes with trace and summary; what the new
-        master knows of the graph afterwards is printed (roscpp registers again only what it
-        advertises or subscribes after the restart)."""
+        master knows of the graph afterwards is checked: every node, its topics and the
+        namespace's parameters are registered again (graph::MasterWatch)."""
         for mode in ("lockstep", "realtime"):
             name = "master_" + mode
             port = 11311 + 1000 + (os.getpid() % 5000) + (0 if mode == "lockstep" else 1)
             uri = "http://127.0.0.1:%d" % port
             env = dict(os.environ, ROS_MASTER_URI=uri, ROS_IP="127.0.0.1")
             env.pop("ROS_HOSTNAME", None)
-            horizon = 12.0 if mode == "lockstep" else 8.0
+            horizon = 12.0 if mode == "lockstep" else 15.0  # room for the checks while it runs
             cfg = write_config(ft.scratch_dir(name + ".yaml"), horizon, mode,
                                lockstep={"max_rate": 1500.0} if mode == "lockstep" else None)
             master = subprocess.Popen(["rosmaster", "--core", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
@@ -395,11 +397,37 @@ class GraphFaults(unittest.TestCase):
             master = subprocess.Popen(["rosmaster", "--core", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
                                       stderr=subprocess.STDOUT)
             try:
+                # Each process registers again within a period (1 s) of seeing the new master's pid.
+                expected = set("/%s/%s" % (name, n) for n in ("plant", "reference", "feedback_controller", "compensator",
+                                                             "recorder"))
+                t_back = time.monotonic()
+                ft.wait_until(lambda: expected <= set(subprocess.run(["rosnode", "list"], env=env, capture_output=True,
+                                                                     text=True, timeout=60).stdout.split()),
+                              TIMEOUT, "%s: the nodes registered again with the new master" % mode, poll=0.2)
+                t_back = time.monotonic() - t_back
+                nodes = subprocess.run(["rosnode", "list"], env=env, capture_output=True, text=True, timeout=60).stdout.split()
+                topics = subprocess.run(["rostopic", "list"], env=env, capture_output=True, text=True,
+                                        timeout=60).stdout.split()
+                params = subprocess.run(["rosparam", "get", "/%s/simulation/mode" % name], env=env, capture_output=True,
+                                        text=True, timeout=60).stdout.strip()
+                print("%s: nodes registered again %.1f s after the new master started; %d topics; "
+                      "/%s/simulation/mode = %s" % (mode, t_back, len(topics), name, params), flush=True)
+                services = subprocess.run(["rosservice", "list"], env=env, capture_output=True, text=True,
+                                          timeout=60).stdout.split()
+                print("%s: %d services registered again" % (mode, len(services)), flush=True)
+                self.assertIn("/%s/plant/output" % name, topics)
+                self.assertIn("/%s/compensator/set_learning_law" % name, services)
+                # A service looked up through the new master answers (list_laws changes nothing).
+                call = subprocess.run(["rosservice", "call", "/%s/compensator/list_laws" % name], env=env,
+                                      capture_output=True, text=True, timeout=60)
+                print("%s: list_laws through the new master: exit %d" % (mode, call.returncode), flush=True)
+                self.assertEqual(call.returncode, 0, call.stderr)
+                self.assertIn("active_law: ", call.stdout)
+                self.assertEqual(params, mode)
                 summary = os.path.join(la.out, "summary.json")
                 ft.wait_until(lambda: os.path.isfile(summary), TIMEOUT,
                               "%s: summary.json after the master restart" % mode, poll=0.2)
                 t_done = time.monotonic() - t_start
-                nodes = subprocess.run(["rosnode", "list"], env=env, capture_output=True, text=True, timeout=60).stdout.split()
                 with open(summary) as f:
                     s = json.load(f)
                 print("%s: master killed %.1f s into the run and restarted; run finished %.1f s in: %d of %d steps, "

@@ -7,6 +7,8 @@
 
 #include <exception>
 
+#include "feedback_error_learning/ros/master_watch.hpp"
+
 namespace fel {
 namespace graph {
 
@@ -20,6 +22,7 @@ int runNode(int argc, char** argv, const char* name) {
   ros::NodeHandle nh, pnh("~");
   try {
     T node(nh, pnh);
+    MasterWatch::startOnce();  // registers the node again with a restarted master
     ros::spin();
     return node.exitCode();
   } catch (const std::exception& e) {
