@@ -1,6 +1,7 @@
 # Build-time guard for DESIGN §2: the core includes only the standard library, Eigen, its own
 # headers and the header-only Boost.Odeint (the continuous-time solver) with the two uBLAS
-# containers its stiff stepper (rosenbrock4) works on; nothing else of Boost. Debian installs the ROS headers in /usr/include, so include paths alone cannot keep
+# containers its stiff stepper (rosenbrock4) works on; nothing else of Boost. One POSIX header,
+# <sys/mman.h>, for the huge-page advice of the metric histories (core/sim/metrics.cpp, Linux only). Debian installs the ROS headers in /usr/include, so include paths alone cannot keep
 # ROS out of the core; this check fails the build instead, naming file and line.
 #   cmake -DROOTS="dir1;dir2" -P check_core_includes.cmake     (or -DFILES="f1;f2")
 set(_files ${FILES})
@@ -17,7 +18,8 @@ foreach(f ${_files})
     if(h MATCHES "^feedback_error_learning/core/" OR h MATCHES "^(unsupported/)?Eigen/"
        OR h MATCHES "^[a-z_]+$"
        OR h MATCHES "^boost/numeric/odeint(\\.hpp|/.+)$"
-       OR h MATCHES "^boost/numeric/ublas/(vector|matrix)\\.hpp$")
+       OR h MATCHES "^boost/numeric/ublas/(vector|matrix)\\.hpp$"
+       OR h STREQUAL "sys/mman.h")
       continue()
     endif()
     list(APPEND _bad "${f}: #include <${h}>")

@@ -4,9 +4,36 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
+#include <new>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace fel {
+
+namespace {
+constexpr std::size_t kHugePage = std::size_t{2} << 20;
+constexpr std::size_t kHugeFrom = std::size_t{1} << 20;  // bytes: at most half a huge page wasted
+}  // namespace
+
+void* historyAllocate(std::size_t bytes) {
+  if (bytes < kHugeFrom) return ::operator new(bytes);
+  const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+  void* p = nullptr;
+  if (posix_memalign(&p, kHugePage, rounded) != 0) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  madvise(p, rounded, MADV_HUGEPAGE);  // advice only: a refusal leaves ordinary pages
+#endif
+  return p;
+}
+
+void historyDeallocate(void* p, std::size_t bytes) noexcept {
+  if (bytes < kHugeFrom) ::operator delete(p);
+  else std::free(p);
+}
 
 void MetricSpec::validate() const {
   require(!name.empty(), "simulation.metrics: every metric needs a name");

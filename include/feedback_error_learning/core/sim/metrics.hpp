@@ -3,12 +3,39 @@
 /// Error metrics over a sampled signal history (the samples are held over Ts).
 #pragma once
 
+#include <cstddef>
+#include <new>
 #include <string>
 #include <vector>
 
 #include "feedback_error_learning/core/types.hpp"
 
 namespace fel {
+
+/// The allocator of the per-step histories. A long run's histories are tens of MB written
+/// once, front to back, one step at a time: with 4 KiB pages every 512th value of a signal
+/// takes a page fault (on a virtual machine a first touch of a page costs microseconds, more
+/// than the rest of the step), so buffers of 1 MiB and more are 2 MiB aligned and advised as
+/// transparent huge pages (Linux madvise; elsewhere, or when the kernel declines, ordinary
+/// pages). Smaller buffers come from operator new.
+void* historyAllocate(std::size_t bytes);
+void historyDeallocate(void* p, std::size_t bytes) noexcept;
+template <class T>
+struct HistoryAllocator {
+  using value_type = T;
+  HistoryAllocator() = default;
+  template <class U>
+  HistoryAllocator(const HistoryAllocator<U>&) {}
+  T* allocate(std::size_t n) {
+    if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_alloc();
+    return static_cast<T*>(historyAllocate(n * sizeof(T)));
+  }
+  void deallocate(T* p, std::size_t n) noexcept { historyDeallocate(p, n * sizeof(T)); }
+  template <class U>
+  bool operator==(const HistoryAllocator<U>&) const { return true; }
+  template <class U>
+  bool operator!=(const HistoryAllocator<U>&) const { return false; }
+};
 
 /// One metric request, e.g. {name: "l2", kind: kL2, signal: "e", channel: -1 (all)}.
 struct MetricSpec {
@@ -72,7 +99,7 @@ class SignalHistory {
   double Ts_ = 0.0;
   Samples kind_ = Samples::kHeld;
   size_t n_ = 0;
-  std::vector<double> data_;
+  std::vector<double, HistoryAllocator<double>> data_;
 };
 
 /// A metric as a run reports it (the engine and the ROS recorder alike): +inf when the run
