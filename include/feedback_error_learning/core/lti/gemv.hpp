@@ -13,11 +13,17 @@
 
 namespace fel {
 
+namespace detail {
+/// The large blocks' path, out of line so that the small path inlines into its callers.
+void gemvAddLarge(const Mat& A, const Vec& x, Vec& y);
+void gemvLarge(const Mat& A, const Vec& x, Vec& y);
+}  // namespace detail
+
 /// y += A x. @pre x.size() == A.cols(), y.size() == A.rows(), x and y do not overlap.
-inline void gemvAdd(const Mat& A, const Vec& x, Vec& y) {
+inline __attribute__((always_inline)) void gemvAdd(const Mat& A, const Vec& x, Vec& y) {
   const Eigen::Index rows = A.rows(), cols = A.cols();
   if (rows * cols > 256) {
-    y.noalias() += A * x;
+    detail::gemvAddLarge(A, x, y);
     return;
   }
   if (rows == 1) {
@@ -34,10 +40,27 @@ inline void gemvAdd(const Mat& A, const Vec& x, Vec& y) {
   }
 }
 
-/// y = A x (y is resized).
-inline void gemv(const Mat& A, const Vec& x, Vec& y) {
-  y.setZero(A.rows());
-  gemvAdd(A, x, y);
+/// y = A x (y is resized): the same numbers as y.setZero(A.rows()) followed by gemvAdd, each
+/// entry written once as 0.0 + (A x)_i (no memset).
+inline __attribute__((always_inline)) void gemv(const Mat& A, const Vec& x, Vec& y) {
+  const Eigen::Index rows = A.rows(), cols = A.cols();
+  if (rows * cols > 256) {
+    detail::gemvLarge(A, x, y);
+    return;
+  }
+  if (y.size() != rows) y.resize(rows);
+  if (rows == 1) {
+    y(0) = 0.0 + 1.0 * A.row(0).dot(x);
+    return;
+  }
+  const double* a = A.data();
+  const double* xs = x.data();
+  double* ys = y.data();
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    double c = 0.0;
+    for (Eigen::Index j = 0; j < cols; ++j) c += a[i + j * rows] * xs[j];
+    ys[i] = 0.0 + c;
+  }
 }
 
 }  // namespace fel
