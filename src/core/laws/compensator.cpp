@@ -176,7 +176,7 @@ void Compensator::outputInto(const LawInput& in, LawOutput& out) {
     return;
   }
   a.outputInto(in, out);
-  if (!guard_.enabled()) return;
+  if (!guard_.enabled() || guard_.feedforwardWithin(guard_.params().boundsFor(active_), out.u_ff)) return;
   const std::string cause = guard_.checkFeedforward(active_, out.u_ff);
   if (cause.empty()) return;
   tripGuard(in.t, cause);
@@ -193,9 +193,15 @@ void Compensator::update(const LawInput& in, const LawOutput& out, const LawFeed
   prefilter_.step(in.r);
   ++steps_;
   if (!guard_.enabled() || guard_.tripped()) return;
-  const std::string cause = guard_.checkParameters(active_, a.parameterMaxAbs(), a.epsilonNorm());
-  if (!cause.empty()) tripGuard(in.t, cause);
-  else if (guard_.checkpointDue(steps_)) guard_.checkpoint(active_, a.parameters());
+  const double theta_max = a.parameterMaxAbs(), eps = a.epsilonNorm();
+  if (!guard_.parametersWithin(guard_.params().boundsFor(active_), theta_max, eps)) {
+    const std::string cause = guard_.checkParameters(active_, theta_max, eps);
+    if (!cause.empty()) {
+      tripGuard(in.t, cause);
+      return;
+    }
+  }
+  if (guard_.checkpointDue(steps_)) guard_.checkpoint(active_, a.parameters());
 }
 
 }  // namespace fel

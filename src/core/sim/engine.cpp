@@ -13,6 +13,27 @@ namespace fel {
 namespace {
 const char* const kSignals[] = {"r", "w", "fb_reference", "u_ff", "e", "u_fb", "u", "y"};
 enum SignalIndex { kR, kW, kFbRef, kUff, kE, kUfb, kU, kY };
+
+// The per-step copies and sums of the engine's small dynamic vectors, entry by entry (Eigen's
+// general assignment costs tens of instructions for a vector of one or two entries); the same
+// numbers as d = s, d = a - b, d = a + b.
+inline void copyInto(Vec& d, const Vec& s) {
+  const Eigen::Index n = s.size();
+  if (d.size() != n) d.resize(n);
+  const double* si = s.data();
+  double* di = d.data();
+  for (Eigen::Index i = 0; i < n; ++i) di[i] = si[i];
+}
+inline void diffInto(Vec& d, const Vec& a, const Vec& b) {
+  const Eigen::Index n = a.size();
+  if (d.size() != n) d.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) d.data()[i] = a.data()[i] - b.data()[i];
+}
+inline void sumInto(Vec& d, const Vec& a, const Vec& b) {
+  const Eigen::Index n = a.size();
+  if (d.size() != n) d.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) d.data()[i] = a.data()[i] + b.data()[i];
+}
 }
 
 SimulationParams::Integrator SimulationParams::parseIntegrator(const std::string& s) {
@@ -103,8 +124,16 @@ Simulation::Simulation(SimulationParams p, std::unique_ptr<Plant> plant, Referen
 }
 
 bool SimulationParams::diverged(const Vec& e, const Vec& u, const Vec& y) const {
+  // Entry by entry (no Eigen reductions on the per-step path): an entry that is not finite or
+  // above the bound in magnitude.
   const double bound = divergence_bound;
-  auto bad = [bound](const Vec& v) { return !v.allFinite() || (v.size() && v.cwiseAbs().maxCoeff() > bound); };
+  auto bad = [bound](const Vec& v) {
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+      const double a = std::abs(v[i]);
+      if (!std::isfinite(a) || a > bound) return true;
+    }
+    return false;
+  };
   return bad(e) || bad(u) || bad(y);
 }
 
@@ -135,27 +164,27 @@ bool Simulation::stepOnce() {
   const LawInput& in = in_;
   compensator_.outputInto(in, out_);
   const LawOutput& out = out_;
-  s.w = in.w;
-  s.fb_reference = out.fb_reference;
-  s.u_ff = out.u_ff;
+  copyInto(s.w, in.w);
+  copyInto(s.fb_reference, out.fb_reference);
+  copyInto(s.u_ff, out.u_ff);
   ControllerInput& ci = ci_;
-  ci.e = out.fb_reference - s.y;
+  diffInto(ci.e, out.fb_reference, s.y);
   // y' only where derivative feedback uses it; e_dot keeps its storage from step to step.
   bool has_e_dot = false;
   if (controller_->usesErrorRate() && out.fb_reference_dot.size() == ci.e.size()) {
     plant_->outputRateInto(y_dot_);
     if (y_dot_.size() == ci.e.size()) {
-      ci.e_dot = out.fb_reference_dot - y_dot_;
+      diffInto(ci.e_dot, out.fb_reference_dot, y_dot_);
       has_e_dot = true;
     }
   }
   if (!has_e_dot) ci.e_dot.resize(0);
-  ci.y = s.y;
-  ci.u_ff = s.u_ff;
-  s.e = ci.e;
+  copyInto(ci.y, s.y);
+  copyInto(ci.u_ff, s.u_ff);
+  copyInto(s.e, ci.e);
   controller_->outputInto(ci, s.u_fb);
-  s.u = s.u_fb + s.u_ff;
-  s.x = plant_->state();
+  sumInto(s.u, s.u_fb, s.u_ff);
+  copyInto(s.x, plant_->state());
 
   record(s);
 
@@ -165,10 +194,10 @@ bool Simulation::stepOnce() {
     ++k_;
     return false;
   }
-  fb_.e = s.e;  // same sizes every step: no allocation
-  fb_.u_fb = s.u_fb;
-  fb_.u = s.u;
-  fb_.y = s.y;
+  copyInto(fb_.e, s.e);  // same sizes every step: no allocation
+  copyInto(fb_.u_fb, s.u_fb);
+  copyInto(fb_.u, s.u);
+  copyInto(fb_.y, s.y);
   compensator_.update(in, out, fb_, p_.Ts);
   controller_->step(ci);
   plant_->step(s.u, p_.Ts);

@@ -15,6 +15,7 @@
 /// work, not per-step work.
 #pragma once
 
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -62,6 +63,24 @@ class LearningGuard {
   /// leave the bounds of `law`; empty when all is within. No allocation when within.
   std::string checkParameters(const std::string& law, double theta_max, double eps);
   std::string checkFeedforward(const std::string& law, const Vec& u_ff);
+  /// The per-step forms (no string): true when within `b` (= boundsFor(law)), with the same
+  /// margins kept; when false, checkParameters / checkFeedforward give the cause.
+  bool parametersWithin(const GuardBounds& b, double theta_max, double eps) {
+    const bool theta_ok = std::isfinite(theta_max), eps_ok = std::isfinite(eps);
+    if (theta_ok && theta_max > max_theta_) max_theta_ = theta_max;
+    if (eps_ok && eps > max_eps_) max_eps_ = eps;
+    return theta_ok && !(theta_max > b.theta) && eps_ok && !(eps > b.epsilon);
+  }
+  bool feedforwardWithin(const GuardBounds& b, const Vec& u_ff) {
+    double m = 0.0;
+    for (Eigen::Index i = 0; i < u_ff.size(); ++i) {
+      const double a = std::abs(u_ff[i]);
+      if (!std::isfinite(a)) return false;
+      if (a > m) m = a;
+    }
+    if (m > max_uff_) max_uff_ = m;
+    return !(m > b.u_ff);
+  }
 
   /// Records a trip; the caller rolls back and freezes.
   void trip(unsigned long long step, double t, const std::string& law, const std::string& cause);

@@ -31,6 +31,15 @@ struct HistoryAllocator {
     return static_cast<T*>(historyAllocate(n * sizeof(T)));
   }
   void deallocate(T* p, std::size_t n) noexcept { historyDeallocate(p, n * sizeof(T)); }
+  /// resize() without a value (push) leaves the entries uninitialised: push writes them.
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... A>
+  void construct(U* p, A&&... a) {
+    ::new (static_cast<void*>(p)) U(static_cast<A&&>(a)...);
+  }
   template <class U>
   bool operator==(const HistoryAllocator<U>&) const { return true; }
   template <class U>
