@@ -75,6 +75,6 @@ compensator: {prefilter: [1, 4, 4], law: fb_only}
   std::printf("baseline hand loop: %8.1f ns/step   (check %.6g)\n", 1e9 * base / dn, std::sqrt(acc * 1e-3));
   std::printf("engine (fb_only):   %8.1f ns/step   (l2_e %.6g)\n", 1e9 * eng / dn, res.metrics[0].second);
   std::printf("ratio engine / baseline: %.1f\n", eng / base);
-  std::printf("simulated seconds per wall second: %.0f\n", horizon / eng);
+  std::printf("simulated seconds per CPU second: %.0f\n", horizon / eng);
   return 0;
 }

@@ -266,7 +266,7 @@ def engine(t, build, horizon):
     out = run([os.path.join(build, LIB, "bench_engine"), str(horizon)]).stdout
     base = float(re.search(r"baseline hand loop:\s+([\d.]+)", out).group(1))
     eng = float(re.search(r"engine \(fb_only\):\s+([\d.]+)", out).group(1))
-    t.add("engine", "Simulation, FB only, %g s at 1 ms" % horizon, "%.1f ns per step" % eng,
+    t.add("engine", "Simulation, FB only, %g s at 1 ms (fastest of 5, CPU time)" % horizon, "%.1f ns per step" % eng,
           "hand-written loop %.1f ns" % base, "%.1f x" % (eng / base))
 
 

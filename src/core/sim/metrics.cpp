@@ -76,12 +76,7 @@ SignalHistory::SignalHistory(int channels, double Ts, size_t reserve, Samples ki
 }
 
 void SignalHistory::push(const Vec& v) {
-  // One resize (within the reserved capacity: a bump of the end) and plain stores.
-  const size_t base = data_.size();
-  data_.resize(base + static_cast<size_t>(m_));
-  double* d = data_.data() + base;
-  const int given = static_cast<int>(v.size());
-  for (int i = 0; i < m_; ++i) d[i] = i < given ? v.data()[i] : 0.0;
+  for (int i = 0; i < m_; ++i) data_.push_back(i < v.size() ? v(i) : 0.0);
   ++n_;
 }
 
