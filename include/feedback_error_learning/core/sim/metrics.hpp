@@ -31,7 +31,8 @@ struct HistoryAllocator {
     return static_cast<T*>(historyAllocate(n * sizeof(T)));
   }
   void deallocate(T* p, std::size_t n) noexcept { historyDeallocate(p, n * sizeof(T)); }
-  /// resize() without a value (push) leaves the entries uninitialised: push writes them.
+  /// Construction as std::allocator's; without a value an entry is default-initialised (left
+  /// unwritten), so a resize() would not touch the pages (push() uses push_back: a value).
   template <class U>
   void construct(U* p) noexcept {
     ::new (static_cast<void*>(p)) U;
