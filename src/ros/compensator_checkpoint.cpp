@@ -40,17 +40,28 @@ void CompensatorNode::parseCheckpoint(const config::ConfigNode& n) {
 }
 
 void CompensatorNode::writeCheckpoint(const char* why) {
-  if (comp_.guardTripped()) return;  // the file keeps the last good parameters
-  const std::map<std::string, Mat> blocks = comp_.active().parameters();
-  if (blocks.empty()) return;  // fb_only: nothing learned
+  std::map<std::string, Mat> blocks;
+  std::string law;
+  if (snapshotCheckpoint(blocks, law) && writeCheckpointFile(blocks, law, why)) ++checkpoints_written_;
+}
+
+bool CompensatorNode::snapshotCheckpoint(std::map<std::string, Mat>& blocks, std::string& law) const {
+  if (comp_.guardTripped()) return false;  // the file keeps the last good parameters
+  blocks = comp_.active().parameters();
+  law = comp_.activeId();
+  return !blocks.empty();  // fb_only: nothing learned
+}
+
+bool CompensatorNode::writeCheckpointFile(const std::map<std::string, Mat>& blocks, const std::string& law,
+                                          const char* why) const {
   try {
     config::makeDirs(parameter_dir_);
-    config::saveParameters(checkpoint_path_, comp_.activeId(), blocks);
-    ++checkpoints_written_;
-    ROS_DEBUG("%s: %s checkpoint of %s at step %llu: %s", pnh_.getNamespace().c_str(), why, comp_.activeId().c_str(),
-              last_update_, checkpoint_path_.c_str());
+    config::saveParameters(checkpoint_path_, law, blocks);
+    ROS_DEBUG("%s: %s checkpoint of %s: %s", pnh_.getNamespace().c_str(), why, law.c_str(), checkpoint_path_.c_str());
+    return true;
   } catch (const std::exception& e) {
     ROS_ERROR_THROTTLE(10.0, "%s: %s checkpoint not written: %s", pnh_.getNamespace().c_str(), why, e.what());
+    return false;
   }
 }
 

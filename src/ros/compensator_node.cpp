@@ -13,12 +13,17 @@
 #include "feedback_error_learning/config/io/parameter_file.hpp"
 #include "feedback_error_learning/config/registry.hpp"
 #include "feedback_error_learning/ros/conversions.hpp"
+#include "feedback_error_learning/ros/hot_path.hpp"
 #include "feedback_error_learning/ros/param_bridge.hpp"
 
 namespace fel {
 namespace graph {
 
 namespace msg = feedback_error_learning;
+
+namespace {
+const std::string kReferenceTopic = "reference/output", kCommandTopic = "feedback_controller/command";
+}  // namespace
 
 CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   // The compensator's laws may need the whole loop (LawContext), so the experiment is loaded as
@@ -39,6 +44,9 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
   std::stable_sort(sim_.events.begin(), sim_.events.end(),
                    [](const ScheduledEvent& a, const ScheduledEvent& b) { return a.t < b.t; });
   n_ = sim_.numSteps();
+  // references come at most the window ahead (lockstep); realtime with room for catching up
+  refs_.reset(2 * static_cast<size_t>(opt_.reference_window) + 4096);
+  fbs_.reset(static_cast<size_t>(opt_.reference_window) + 16);
 
   ff_pub_ = pnh_.advertise<msg::FeedforwardCommand>(
       "feedforward", 0, gate_.track("compensator/feedforward", nh_.getNamespace(), opt_.nodes, opt_.extra_consumers),
@@ -98,12 +106,18 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
   publishStatus();
   announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
   applyRealtimeOptions(opt_, "compensator", pnh_.getNamespace());  // this thread spins the callbacks
+  lane_.start([this] { onLaneWork(); });  // after the realtime setup: keeps its CPUs, runs SCHED_OTHER
+  ros::NodeHandle slow_nh(nh_);
+  slow_nh.setCallbackQueue(lane_.queue());
+  slow_timer_ = slow_nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diag_->force_update(); });
   timer_ = nh_.createWallTimer(ros::WallDuration(0.05), &CompensatorNode::onTimer, this);
   ROS_INFO("%s: laws %s, active %s", pnh_.getNamespace().c_str(), config::joinNames(comp_.lawIds()).c_str(),
            comp_.activeId().c_str());
 }
 
 CompensatorNode::~CompensatorNode() {
+  slow_timer_.stop();
+  lane_.stop();
   if (srv_spinner_) srv_spinner_->stop();
   std::lock_guard<std::mutex> lock(m_);
   if (checkpoint_on_shutdown_ && started_) writeCheckpoint("shutdown");
@@ -126,39 +140,44 @@ void CompensatorNode::applyEventsThrough(long long step) {
 }
 
 bool CompensatorNode::computeStep(bool publish) {
-  auto ri = refs_.find(next_);
-  if (ri == refs_.end()) return false;
+  const auto* ri = refs_.find(next_);
+  if (!ri) return false;
   const unsigned long long k = next_;
+  // a periodic status still waiting for the lane describes the steps before this one: it is
+  // built now when this step changes what it reports (an event, a request)
+  if (status_due_ && (!pending_.empty() || (next_event_ < sim_.events.size() &&
+                                            std::llround(sim_.events[next_event_].t / sim_.Ts) <= static_cast<long long>(k))))
+    publishStatus();
   // engine step 0: the events of step k (the plant applies its own), then service requests.
   applyEventsThrough(static_cast<long long>(k));
   for (auto& f : pending_) f();
   pending_.clear();
   pending_gains_.clear();
   pending_enabled_ = -1;
-  ReferenceSample s;
-  s.r = toVec(ri->second->r);
-  s.r_dot = toVec(ri->second->r_dot);
-  s.r_ddot = toVec(ri->second->r_ddot);
+  ReferenceSample& s = ref_sample_;  // keeps its storage from step to step
+  copyInto((*ri)->r, s.r);
+  copyInto((*ri)->r_dot, s.r_dot);
+  copyInto((*ri)->r_ddot, s.r_ddot);
   const double t = static_cast<double>(k) * sim_.Ts;
-  in_ = comp_.input(t, s);
-  out_ = comp_.output(in_);  // applies a queued law switch first
+  comp_.inputInto(t, s, in_);
+  comp_.outputInto(in_, out_);  // applies a queued law switch first
   if (comp_.activeId() != tuned_law_) {  // the tuning server now describes the new law's gains
     tuned_law_ = comp_.activeId();
     tuning_->publish(tuningParams(), "law " + tuned_law_ + " from step " + std::to_string(k));
   }
   reportGuard();
   if (publish) {
-    msg::FeedforwardCommandPtr m(new msg::FeedforwardCommand);
+    msg::FeedforwardCommandPtr m = ff_pool_.acquire();  // a reused message: every field is set
     m->header.stamp = stampOf(k, sim_.Ts);
     m->step = k;
     m->law = comp_.activeId();
-    m->fb_reference = toStd(out_.fb_reference);
-    m->fb_reference_dot = toStd(out_.fb_reference_dot);
-    m->u_ff = toStd(out_.u_ff);
-    m->w = toStd(in_.w);
-    ff_pub_.publish(m);
+    copyInto(out_.fb_reference, m->fb_reference);
+    copyInto(out_.fb_reference_dot, m->fb_reference_dot);
+    copyInto(out_.u_ff, m->u_ff);
+    copyInto(in_.w, m->w);
+    publishUncounted(ff_pub_, m);
   }
-  refs_.erase(refs_.begin(), std::next(ri));
+  refs_.eraseBelow(k + 1);
   awaiting_ = true;
   await_k_ = k;
   ++next_;
@@ -166,7 +185,11 @@ bool CompensatorNode::computeStep(bool publish) {
 }
 
 void CompensatorNode::update(const msg::FeedbackCommand& fb) {
-  const LawFeedback f{toVec(fb.e), toVec(fb.u_fb), toVec(fb.u), toVec(fb.y)};
+  LawFeedback& f = fb_;  // keeps its storage from step to step
+  copyInto(fb.e, f.e);
+  copyInto(fb.u_fb, f.u_fb);
+  copyInto(fb.u, f.u);
+  copyInto(fb.y, f.y);
   comp_.update(in_, out_, f, sim_.Ts);
   awaiting_ = false;
   reportGuard();
@@ -174,8 +197,34 @@ void CompensatorNode::update(const msg::FeedbackCommand& fb) {
   ufb2_ += f.u_fb.squaredNorm();
   ++window_;
   last_update_ = await_k_;
-  if (checkpoint_steps_ && (await_k_ + 1) % checkpoint_steps_ == 0) writeCheckpoint("periodic");
-  if (window_ >= static_cast<unsigned long long>(status_decimation_) || await_k_ + 1 >= n_) publishStatus();
+  if (checkpoint_steps_ && (await_k_ + 1) % checkpoint_steps_ == 0 && !checkpoint_due_) {
+    checkpoint_due_ = true;  // written by the lane (onLaneWork): file I/O off the data thread
+    lane_.kick();
+  }
+  if (await_k_ + 1 >= n_) {
+    publishStatus();  // the last one at once (the recorder's summary)
+  } else if (window_ >= static_cast<unsigned long long>(status_decimation_) && !status_due_) {
+    status_due_ = true;  // built and published by the lane (onStatusDue): status() allocates
+    lane_.kick();
+  }
+}
+
+void CompensatorNode::onLaneWork() {
+  msg::LearningStatusPtr s;
+  std::map<std::string, Mat> blocks;
+  std::string law;
+  bool write = false;
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    if (status_due_) s = makeStatus();  // (not due: built already, a change came first)
+    if (checkpoint_due_) write = snapshotCheckpoint(blocks, law);
+    checkpoint_due_ = false;
+  }
+  if (s) status_pub_.publish(s);
+  if (write && writeCheckpointFile(blocks, law, "periodic")) {
+    std::lock_guard<std::mutex> lock(m_);
+    ++checkpoints_written_;
+  }
 }
 
 void CompensatorNode::reportGuard() {
@@ -189,7 +238,10 @@ void CompensatorNode::reportGuard() {
   publishStatus();  // every trip reaches the recorder's summary
 }
 
-void CompensatorNode::publishStatus() {
+void CompensatorNode::publishStatus() { status_pub_.publish(makeStatus()); }
+
+msg::LearningStatusPtr CompensatorNode::makeStatus() {
+  status_due_ = false;
   const LawStatus s = comp_.active().status();
   msg::LearningStatusPtr m(new msg::LearningStatus);
   m->header.stamp = stampOf(last_update_, sim_.Ts);
@@ -220,9 +272,9 @@ void CompensatorNode::publishStatus() {
     m->guard_trip_step = comp_.guard().trips().back().step;
     m->guard_trip_law = comp_.guard().trips().back().law;
   }
-  status_pub_.publish(m);
   e2_ = ufb2_ = 0.0;
   window_ = 0;
+  return m;
 }
 
 void CompensatorNode::process() {
@@ -231,11 +283,11 @@ void CompensatorNode::process() {
   bool timed = false;
   for (;;) {
     if (awaiting_) {
-      auto fi = fbs_.find(await_k_);
-      if (fi == fbs_.end()) return;
+      const auto* fi = fbs_.find(await_k_);
+      if (!fi) return;
       timed = fb_at_.find(await_k_, trigger);
-      update(*fi->second);
-      fbs_.erase(fbs_.begin(), std::next(fi));
+      update(**fi);
+      fbs_.eraseBelow(await_k_ + 1);
       if (next_ >= n_)
         ROS_INFO("%s: timing compensator: u_k in -> u_ff_{k+1} out: %s", pnh_.getNamespace().c_str(),
                  describeMicros(compute_).c_str());
@@ -259,7 +311,7 @@ InputFault CompensatorNode::checkReference(const msg::Reference& m) const {
     const InputFault f = checkVector(*v, ch);
     if (f != InputFault::kNone) return f;
   }
-  return checkStep(m.step, next_, highestStep(next_), refs_.count(m.step) > 0);
+  return checkStep(m.step, next_, highestStep(next_), refs_.has(m.step));
 }
 
 InputFault CompensatorNode::checkFeedback(const msg::FeedbackCommand& m) const {
@@ -273,14 +325,15 @@ InputFault CompensatorNode::checkFeedback(const msg::FeedbackCommand& m) const {
   // lockstep: the feedback of a step already published and not yet learned from
   const unsigned long long done = comp_.steps();
   if (next_ == 0 || m.step >= next_) return m.step < done ? InputFault::kOld : InputFault::kFuture;
-  return checkStep(m.step, done, next_ - 1, fbs_.count(m.step) > 0 || (done > 0 && m.step == done - 1));
+  return checkStep(m.step, done, next_ - 1, fbs_.has(m.step) || (done > 0 && m.step == done - 1));
 }
 
 void CompensatorNode::onReference(const ros::MessageEvent<msg::Reference const>& ev) {
+  HotPath hot;
   const msg::Reference::ConstPtr m = ev.getConstMessage();
   std::lock_guard<std::mutex> lock(m_);
-  if (!input_.admit(ev, "reference/output", "reference", checkReference(*m))) return;
-  refs_[m->step] = m;
+  if (!input_.admit(ev, kReferenceTopic, "reference", checkReference(*m))) return;
+  refs_.put(m->step, m);
   if (opt_.lockstep()) {
     process();
     return;
@@ -291,12 +344,13 @@ void CompensatorNode::onReference(const ros::MessageEvent<msg::Reference const>&
 }
 
 void CompensatorNode::onFeedback(const ros::MessageEvent<msg::FeedbackCommand const>& ev) {
+  HotPath hot;
   const msg::FeedbackCommand::ConstPtr m = ev.getConstMessage();
   std::lock_guard<std::mutex> lock(m_);
-  if (!input_.admit(ev, "feedback_controller/command", "feedback_controller", checkFeedback(*m))) return;
+  if (!input_.admit(ev, kCommandTopic, "feedback_controller", checkFeedback(*m))) return;
   if (opt_.lockstep()) {
     fb_at_.mark(m->step, ros::WallTime::now());
-    fbs_[m->step] = m;
+    fbs_.put(m->step, m);
     process();
     return;
   }
@@ -304,8 +358,9 @@ void CompensatorNode::onFeedback(const ros::MessageEvent<msg::FeedbackCommand co
   // from: respawned into it) is joined at the step after this command's.
   // The references it has start where its subscription connected (the reference publishes
   // ahead of the plant), so it joins at the later of the two.
-  if (started_ && next_ == 0 && !awaiting_ && m->step > 0 && !refs_.empty() && refs_.begin()->first > 0) {
-    rejoin(std::max<unsigned long long>(m->step + 1, refs_.begin()->first));
+  unsigned long long first_ref = 0;
+  if (started_ && next_ == 0 && !awaiting_ && m->step > 0 && refs_.lowest(first_ref) && first_ref > 0) {
+    rejoin(std::max<unsigned long long>(m->step + 1, first_ref));
     if (next_ < n_) computeStep(true);
     return;
   }
@@ -330,7 +385,6 @@ void CompensatorNode::onTimer(const ros::WallTimerEvent&) {
       else if (!awaiting_) computeStep(true);
     }
   }
-  if (wallPeriodDue(last_diag_, 1.0)) diag_->force_update();
 }
 
 }  // namespace graph

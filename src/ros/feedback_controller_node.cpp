@@ -9,12 +9,18 @@
 #include "feedback_error_learning/LiveEvent.h"
 #include "feedback_error_learning/config/experiment.hpp"
 #include "feedback_error_learning/ros/conversions.hpp"
+#include "feedback_error_learning/ros/hot_path.hpp"
 #include "feedback_error_learning/ros/param_bridge.hpp"
 
 namespace fel {
 namespace graph {
 
 namespace msg = feedback_error_learning;
+
+namespace {
+const std::string kPlantTopic = "plant/output", kFeedforwardTopic = "compensator/feedforward",
+                  kReferenceTopic = "reference/output";
+}  // namespace
 
 FeedbackControllerNode::FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   enterWorkingDirectory(nh_);
@@ -44,26 +50,13 @@ FeedbackControllerNode::FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHand
   ref_sub_ = nh_.subscribe("reference/output", 0, &FeedbackControllerNode::onReference, this, hints);
   diag_ = std::make_unique<diagnostic_updater::Updater>(nh_, pnh_, pnh_.getNamespace());
   diag_->setHardwareID("feedback controller " + controller_->type());
-  diag_->add("feedback", [this](diagnostic_updater::DiagnosticStatusWrapper& st) {
-    if (!started_)
-      st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for subscribers: " + gate_.waiting());
-    else if (fallback_ && opt_.lockstep())
-      st.summaryf(diagnostic_msgs::DiagnosticStatus::WARN,
-                  "compensator lost at step %llu (no feedforward for simulation.lockstep.peer_timeout = %g s): "
-                  "FB only (u_ff = 0, fb_reference = r) for %llu steps",
-                  lost_at_, opt_.peer_timeout, fallback_steps_);
-    else if (fallback_)
-      st.summaryf(diagnostic_msgs::DiagnosticStatus::WARN,
-                  "compensator silent: FB only (u_ff = 0, fb_reference = r) for %llu steps", fallback_steps_);
-    else
-      st.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
-    st.add("mode", opt_.mode);
-    st.add("steps computed", computed_);
-    st.add("late feedforward (realtime)", ff_late_);
-    st.add("FB-only steps", fallback_steps_);
-    if (opt_.lockstep() && fallback_) st.add("compensator lost at step", lost_at_);
-    input_.diagnose(st);
-  });
+  diag_->add("feedback", this, &FeedbackControllerNode::diagnose);
+  // the buffers hold at most the reference window ahead of the step computed (checkStepOf)
+  const size_t window = static_cast<size_t>(opt_.reference_window) + 16;
+  ys_.reset(window);
+  ffs_.reset(window);
+  refs_.reset(window);
+  zero_ff_ = Vec::Zero(inputs_);
   events_pub_ = pnh_.advertise<msg::LiveEvent>("events", 100, true);
   ros::NodeHandle tune_nh(pnh_, "gains");
   tune_nh.setCallbackQueue(&srv_queue_);
@@ -75,10 +68,38 @@ FeedbackControllerNode::FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHand
   srv_spinner_->start();
   announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
   applyRealtimeOptions(opt_, "feedback_controller", pnh_.getNamespace());  // this thread spins the callbacks
+  lane_.start([this] { diag_->force_update(); });  // after the realtime setup: keeps its CPUs, runs SCHED_OTHER
+  ros::NodeHandle slow_nh(nh_);
+  slow_nh.setCallbackQueue(lane_.queue());
+  slow_timer_ = slow_nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diag_->force_update(); });
   timer_ = nh_.createWallTimer(ros::WallDuration(0.05), &FeedbackControllerNode::onTimer, this);
 }
 
+void FeedbackControllerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
+  std::lock_guard<std::mutex> lock(m_);  // the lane's thread: the counters are the data thread's
+  if (!started_)
+    st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for subscribers: " + gate_.waiting());
+  else if (fallback_ && opt_.lockstep())
+    st.summaryf(diagnostic_msgs::DiagnosticStatus::WARN,
+                "compensator lost at step %llu (no feedforward for simulation.lockstep.peer_timeout = %g s): "
+                "FB only (u_ff = 0, fb_reference = r) for %llu steps",
+                lost_at_, opt_.peer_timeout, fallback_steps_);
+  else if (fallback_)
+    st.summaryf(diagnostic_msgs::DiagnosticStatus::WARN,
+                "compensator silent: FB only (u_ff = 0, fb_reference = r) for %llu steps", fallback_steps_);
+  else
+    st.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
+  st.add("mode", opt_.mode);
+  st.add("steps computed", computed_);
+  st.add("late feedforward (realtime)", ff_late_);
+  st.add("FB-only steps", fallback_steps_);
+  if (opt_.lockstep() && fallback_) st.add("compensator lost at step", lost_at_);
+  input_.diagnose(st);
+}
+
 FeedbackControllerNode::~FeedbackControllerNode() {
+  slow_timer_.stop();
+  lane_.stop();
   if (srv_spinner_) srv_spinner_->stop();
 }
 
@@ -150,24 +171,26 @@ void FeedbackControllerNode::compute(const msg::PlantOutput& ym, const Vec& fb_r
     pending_.clear();
     tuning_->publish(tuningParams(), "in force from step " + std::to_string(ym.step));
   }
-  const Vec y = toVec(ym.y), y_dot = toVec(ym.y_dot);
-  ControllerInput ci;
-  ci.e = fb_reference - y;
-  if (fb_reference_dot.size() == ci.e.size() && y_dot.size() == ci.e.size()) ci.e_dot = fb_reference_dot - y_dot;
-  ci.y = y;        // for controllers that need more than e (disturbance observer), as the engine
+  copyInto(ym.y, y_buf_);
+  copyInto(ym.y_dot, y_dot_buf_);
+  ControllerInput& ci = ci_;  // keeps its storage from step to step
+  ci.e = fb_reference - y_buf_;
+  if (fb_reference_dot.size() == ci.e.size() && y_dot_buf_.size() == ci.e.size()) ci.e_dot = fb_reference_dot - y_dot_buf_;
+  else ci.e_dot.resize(0);
+  ci.y = y_buf_;   // for controllers that need more than e (disturbance observer), as the engine
   ci.u_ff = u_ff;
-  const Vec u_fb = controller_->output(ci);
-  const Vec u = u_fb + u_ff;
-  msg::FeedbackCommandPtr c(new msg::FeedbackCommand);
+  controller_->outputInto(ci, u_fb_);
+  u_ = u_fb_ + u_ff;
+  msg::FeedbackCommandPtr c = cmd_pool_.acquire();  // a reused message: every field is set
   c->header.stamp = stampOf(ym.step, sim_.Ts);
   c->step = ym.step;
-  c->e = toStd(ci.e);
-  c->u_fb = toStd(u_fb);
-  c->u = toStd(u);
+  copyInto(ci.e, c->e);
+  copyInto(u_fb_, c->u_fb);
+  copyInto(u_, c->u);
   c->y = ym.y;
   c->ff_step = ff_step;
   c->fb_only_fallback = fallback;
-  pub_.publish(c);
+  publishUncounted(pub_, c);
   controller_->step(ci);
   ++computed_;
 }
@@ -176,32 +199,37 @@ void FeedbackControllerNode::process() {
   if (!started_) return;
   for (;;) {
     if (fallback_ && opt_.lockstep()) {  // lockstep without the compensator: y_k and r_k suffice
-      auto yi = ys_.find(next_);
-      auto ri = refs_.find(next_);
-      if (yi == ys_.end() || ri == refs_.end()) return;
-      compute(*yi->second, toVec(ri->second->r), Vec(), Vec::Zero(inputs_), next_, true);
+      const auto* yi = ys_.find(next_);
+      const auto* ri = refs_.find(next_);
+      if (!yi || !ri) return;
+      copyInto((*ri)->r, fb_ref_);
+      empty_.resize(0);
+      compute(**yi, fb_ref_, empty_, zero_ff_, next_, true);
       ++fallback_steps_;
-      ys_.erase(yi);
-      refs_.erase(refs_.begin(), std::next(ri));
+      ys_.erase(next_);
+      refs_.eraseBelow(next_ + 1);
       ffs_.clear();
       ++next_;
       last_progress_ = ros::WallTime::now();
       continue;
     }
-    auto yi = ys_.find(next_);
-    auto fi = ffs_.find(next_);
-    if (yi == ys_.end() || fi == ffs_.end()) return;
-    const auto& ff = *fi->second;
+    const auto* yi = ys_.find(next_);
+    const auto* fi = ffs_.find(next_);
+    if (!yi || !fi) return;
+    const auto& ff = **fi;
     ros::WallTime ty, tf;
     const bool timed = y_at_.find(next_, ty) && ff_at_.find(next_, tf);
-    compute(*yi->second, toVec(ff.fb_reference), toVec(ff.fb_reference_dot), toVec(ff.u_ff), ff.step, false);
+    copyInto(ff.fb_reference, fb_ref_);
+    copyInto(ff.fb_reference_dot, fb_ref_dot_);
+    copyInto(ff.u_ff, u_ff_);
+    compute(**yi, fb_ref_, fb_ref_dot_, u_ff_, ff.step, false);
     if (timed) {  // u_k is out: the step's wait and compute, from the later of its two inputs
       (tf > ty ? ff_after_y_ : y_after_ff_).record(std::abs((tf - ty).toSec()));
       compute_.record((ros::WallTime::now() - std::max(ty, tf)).toSec());
     }
-    ys_.erase(yi);
-    ffs_.erase(fi);
-    refs_.erase(refs_.begin(), refs_.upper_bound(next_));  // r_k is needed only without the compensator
+    ys_.erase(next_);
+    ffs_.erase(next_);
+    refs_.eraseBelow(next_ + 1);  // r_k is needed only without the compensator
     ++next_;
     last_progress_ = ros::WallTime::now();
     if (next_ == n_)
@@ -220,16 +248,17 @@ InputFault FeedbackControllerNode::checkStepOf(unsigned long long step, bool buf
 }
 
 void FeedbackControllerNode::onPlant(const ros::MessageEvent<msg::PlantOutput const>& ev) {
+  HotPath hot;
   const msg::PlantOutput::ConstPtr m = ev.getConstMessage();
   std::lock_guard<std::mutex> lock(m_);
   InputFault f = checkVector(m->y, channels_);
   if (f == InputFault::kNone) f = checkVector(m->y_dot, channels_, true);
   if (f == InputFault::kNone) f = checkVector(m->x, states_, true);
-  if (f == InputFault::kNone) f = checkStepOf(m->step, ys_.count(m->step) > 0);
-  if (!input_.admit(ev, "plant/output", "plant", f)) return;
+  if (f == InputFault::kNone) f = checkStepOf(m->step, ys_.has(m->step));
+  if (!input_.admit(ev, kPlantTopic, "plant", f)) return;
   if (opt_.lockstep()) {
     y_at_.mark(m->step, ros::WallTime::now());
-    ys_[m->step] = m;
+    ys_.put(m->step, m);
     process();
     return;
   }
@@ -244,34 +273,38 @@ void FeedbackControllerNode::onPlant(const ros::MessageEvent<msg::PlantOutput co
     if (fallback_) ROS_WARN("%s: compensator back at step %llu", pnh_.getNamespace().c_str(),
                             static_cast<unsigned long long>(m->step));
     fallback_ = false;
-    compute(*m, toVec(latest_ff_->fb_reference), toVec(latest_ff_->fb_reference_dot), toVec(latest_ff_->u_ff),
-            latest_ff_->step, false);
+    copyInto(latest_ff_->fb_reference, fb_ref_);
+    copyInto(latest_ff_->fb_reference_dot, fb_ref_dot_);
+    copyInto(latest_ff_->u_ff, u_ff_);
+    compute(*m, fb_ref_, fb_ref_dot_, u_ff_, latest_ff_->step, false);
   } else {
-    auto ri = refs_.upper_bound(m->step);
-    if (ri == refs_.begin()) return;  // no reference yet: nothing sensible to track
-    --ri;
+    unsigned long long rk = 0;
+    if (!refs_.atOrBefore(m->step, rk)) return;  // no reference yet: nothing sensible to track
     if (!fallback_) ROS_WARN("%s: compensator silent for %d steps at step %llu: FB only (u_ff = 0, fb_reference = r)",
                              pnh_.getNamespace().c_str(), opt_.compensator_timeout,
                              static_cast<unsigned long long>(m->step));
     fallback_ = true;
     ++fallback_steps_;
-    compute(*m, toVec(ri->second->r), Vec(), Vec::Zero(inputs_), latest_ff_ ? latest_ff_->step : 0, true);
+    copyInto((*refs_.find(rk))->r, fb_ref_);
+    empty_.resize(0);
+    compute(*m, fb_ref_, empty_, zero_ff_, latest_ff_ ? latest_ff_->step : 0, true);
   }
-  refs_.erase(refs_.begin(), refs_.lower_bound(m->step));
+  refs_.eraseBelow(m->step);
 }
 
 void FeedbackControllerNode::onFeedforward(const ros::MessageEvent<msg::FeedforwardCommand const>& ev) {
+  HotPath hot;
   const msg::FeedforwardCommand::ConstPtr m = ev.getConstMessage();
   std::lock_guard<std::mutex> lock(m_);
   InputFault f = checkVector(m->fb_reference, channels_);
   if (f == InputFault::kNone) f = checkVector(m->fb_reference_dot, channels_, true);
   if (f == InputFault::kNone) f = checkVector(m->u_ff, inputs_);
   if (f == InputFault::kNone) f = checkVector(m->w, channels_, true);
-  if (f == InputFault::kNone) f = checkStepOf(m->step, ffs_.count(m->step) > 0);
-  if (!input_.admit(ev, "compensator/feedforward", "compensator", f)) return;
+  if (f == InputFault::kNone) f = checkStepOf(m->step, ffs_.has(m->step));
+  if (!input_.admit(ev, kFeedforwardTopic, "compensator", f)) return;
   if (opt_.lockstep()) {
     ff_at_.mark(m->step, ros::WallTime::now());
-    ffs_[m->step] = m;
+    ffs_.put(m->step, m);
     process();
   } else if (!latest_ff_ || m->step > latest_ff_->step) {
     latest_ff_ = m;
@@ -279,20 +312,21 @@ void FeedbackControllerNode::onFeedforward(const ros::MessageEvent<msg::Feedforw
 }
 
 void FeedbackControllerNode::onReference(const ros::MessageEvent<msg::Reference const>& ev) {
+  HotPath hot;
   const msg::Reference::ConstPtr m = ev.getConstMessage();
+  std::lock_guard<std::mutex> lock(m_);  // refs_ is read by onPlant (nodelets: another worker thread)
   if (opt_.lockstep()) {  // the same checks as the compensator's: the step within the window
-    std::lock_guard<std::mutex> lock(m_);
     InputFault f = checkVector(m->r, channels_);
-    if (f == InputFault::kNone) f = checkStepOf(m->step, refs_.count(m->step) > 0);
-    if (!input_.admit(ev, "reference/output", "reference", f)) return;
-    refs_[m->step] = m;
+    if (f == InputFault::kNone) f = checkStepOf(m->step, refs_.has(m->step));
+    if (!input_.admit(ev, kReferenceTopic, "reference", f)) return;
+    refs_.put(m->step, m);
     if (fallback_) process();
     return;
   }
   InputFault f = checkVector(m->r, channels_);
-  if (f == InputFault::kNone) f = checkStep(m->step, 0, n_ ? n_ - 1 : 0, refs_.count(m->step) > 0);
-  if (!input_.admit(ev, "reference/output", "reference", f)) return;
-  refs_[m->step] = m;
+  if (f == InputFault::kNone) f = checkStep(m->step, 0, n_ ? n_ - 1 : 0, refs_.has(m->step));
+  if (!input_.admit(ev, kReferenceTopic, "reference", f)) return;
+  refs_.put(m->step, m);
 }
 
 void FeedbackControllerNode::onTimer(const ros::WallTimerEvent&) {
@@ -305,7 +339,7 @@ void FeedbackControllerNode::onTimer(const ros::WallTimerEvent&) {
   if (started_ && opt_.lockstep() && !fallback_) {  // the compensator lost: y_k waits for a feedforward that never comes
     std::lock_guard<std::mutex> lock(m_);
     const double waited = (ros::WallTime::now() - last_progress_).toSec();
-    if (ys_.count(next_) && !ffs_.count(next_) && waited > opt_.peer_timeout) {
+    if (ys_.has(next_) && !ffs_.has(next_) && waited > opt_.peer_timeout) {
       fallback_ = true;
       lost_at_ = next_;
       ROS_WARN("%s: no feedforward of step %llu from the compensator for %.1f s "
@@ -313,10 +347,9 @@ void FeedbackControllerNode::onTimer(const ros::WallTimerEvent&) {
                "from step %llu to the end of the run",
                pnh_.getNamespace().c_str(), next_, waited, opt_.peer_timeout, next_);
       process();
-      diag_->force_update();
+      lane_.kick();  // diagnostics at once, on the lane
     }
   }
-  if (wallPeriodDue(last_diag_, 1.0)) diag_->force_update();
 }
 
 }  // namespace graph

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/ros/input_gate.hpp"
 
+#include <cstring>
+
 #include "feedback_error_learning/InputFaults.h"
 
 namespace fel {
@@ -16,7 +18,10 @@ void InputGate::init(ros::NodeHandle& nh, ros::NodeHandle& pnh, const std::strin
 }
 
 bool InputGate::fromNode(const std::string& from, const char* node) const {
-  return from == self_ || from == ns_ + node;
+  if (from == self_) return true;  // ns_ + node, compared without building it (per message)
+  const size_t n = std::strlen(node);
+  return from.size() == ns_.size() + n && from.compare(0, ns_.size(), ns_) == 0 &&
+         from.compare(ns_.size(), n, node) == 0;
 }
 
 bool InputGate::admit(const std::string& topic, InputFault fault, const std::string& from) {

@@ -14,12 +14,17 @@
 #include "feedback_error_learning/PlantOutput.h"
 #include "feedback_error_learning/config/experiment.hpp"
 #include "feedback_error_learning/ros/conversions.hpp"
+#include "feedback_error_learning/ros/hot_path.hpp"
 #include "feedback_error_learning/ros/param_bridge.hpp"
 
 namespace fel {
 namespace graph {
 
 namespace msg = feedback_error_learning;
+
+namespace {
+const std::string kCommandTopic = "feedback_controller/command";
+}  // namespace
 
 PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   // 1. Parameters: everything is validated before anything is advertised.
@@ -56,10 +61,15 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
   diag_->setHardwareID("simulated " + plant_->type() + " plant");
   diag_->add("loop", this, &PlantNode::diagnose);
   t_begin_ = ros::WallTime::now();
-  publishStatus();
+  status_pub_.publish(makeStatus());
   publishDescription();
   announceLocal(pnh_.getNamespace());  // all subscriptions exist (see PublishGate)
   rt_problem_ = applyRealtimeOptions(opt_, "plant", pnh_.getNamespace());  // this thread spins the callbacks
+  rt_described_ = describeRealtime();  // the realtime loop thread inherits this thread's setup
+  lane_.start();  // after the realtime setup: keeps its CPUs, runs SCHED_OTHER
+  ros::NodeHandle slow_nh(nh_);
+  slow_nh.setCallbackQueue(lane_.queue());
+  slow_timer_ = slow_nh.createWallTimer(ros::WallDuration(1.0), &PlantNode::onSlowTimer, this);
   timer_ = nh_.createWallTimer(ros::WallDuration(0.05), &PlantNode::onTimer, this);
   ROS_INFO("%s: %s plant, %llu steps of %g s (%s); waiting for the graph", pnh_.getNamespace().c_str(),
            plant_->type().c_str(), n_, sim_.Ts, opt_.mode.c_str());
@@ -68,6 +78,8 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
 PlantNode::~PlantNode() {
   stop_ = true;
   if (rt_thread_.joinable()) rt_thread_.join();
+  slow_timer_.stop();
+  lane_.stop();
   if (srv_spinner_) srv_spinner_->stop();
 }
 
@@ -96,22 +108,36 @@ void PlantNode::beginStep() {
   pending_.clear();
   if (changed) publishDescription();
   const ros::Time stamp = stampOf(k_, sim_.Ts);
-  msg::PlantOutputPtr o(new msg::PlantOutput);
+  msg::PlantOutputPtr o = out_pool_.acquire();  // a reused message: every field is set
   o->header.stamp = stamp;
   o->step = k_;
-  o->y = toStd(plant_->output());
-  o->y_dot = toStd(plant_->outputRate());
-  o->x = toStd(plant_->state());
+  plant_->outputInto(y_buf_);
+  copyInto(y_buf_, o->y);
+  plant_->outputRateInto(y_dot_buf_);
+  copyInto(y_dot_buf_, o->y_dot);
+  copyInto(plant_->state(), o->x);
   t_step_ = ros::WallTime::now();
   published_.mark(k_, t_step_);
-  out_pub_.publish(o);
+  out_.output = std::move(o);  // published once m_ is released (publishOut)
   // /clock after y_k: y_k is on the critical path, /clock (every node's sim time) is not; and
   // only every simulation.clock_decimation steps (each /clock is one more message per node).
   if (k_ % static_cast<unsigned long long>(opt_.clock_decimation) == 0) {
-    rosgraph_msgs::ClockPtr c(new rosgraph_msgs::Clock);
+    rosgraph_msgs::ClockPtr c = clock_pool_.acquire();
     c->clock = stamp;
-    clock_pub_.publish(c);
+    out_.clock = std::move(c);
   }
+}
+
+PlantNode::Outgoing PlantNode::takeOut() {
+  Outgoing o = std::move(out_);
+  out_ = Outgoing();
+  return o;
+}
+
+void PlantNode::publishOut(const Outgoing& o) {
+  if (o.output) publishUncounted(out_pub_, o.output);
+  if (o.clock) publishUncounted(clock_pub_, o.clock);
+  if (o.status) publishUncounted(status_pub_, o.status);
 }
 
 bool PlantNode::endStep(const Vec& e, const Vec& u, const Vec& y) {
@@ -138,7 +164,7 @@ bool PlantNode::endStep(const Vec& e, const Vec& u, const Vec& y) {
 
 void PlantNode::finish(bool div) {
   finished_ = true;
-  publishStatus();
+  out_.status = makeStatus();  // published with the step's messages, after m_ is released
   ROS_INFO("%s: %s after %llu steps (%.2f s wall)", pnh_.getNamespace().c_str(),
            div ? "DIVERGED" : stop_reason_.empty() ? "reached the horizon" : "STOPPED", k_,
            (ros::WallTime::now() - t_begin_).toSec());
@@ -147,8 +173,18 @@ void PlantNode::finish(bool div) {
 }
 
 void PlantNode::onCommand(const ros::MessageEvent<msg::FeedbackCommand const>& ev) {
+  HotPath hot;
+  Outgoing o;
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    handleCommand(ev);
+    o = takeOut();  // lockstep: y_{k+1} when the command stepped the plant
+  }
+  publishOut(o);
+}
+
+void PlantNode::handleCommand(const ros::MessageEvent<msg::FeedbackCommand const>& ev) {
   const msg::FeedbackCommand::ConstPtr m = ev.getConstMessage();
-  std::lock_guard<std::mutex> lock(m_);
   if (!started_ || finished_) return;
   {  // input checks (InputGate): lengths, NaN / Inf, the step, the publisher
     const int ch = plant_->numOutputs(), in = plant_->numInputs();
@@ -161,7 +197,7 @@ void PlantNode::onCommand(const ros::MessageEvent<msg::FeedbackCommand const>& e
     const bool dup = (opt_.lockstep() && k_ > 0 && m->step == k_ - 1) ||
                      (!opt_.lockstep() && latest_ && latest_->step == m->step);
     if (f == InputFault::kNone) f = checkStep(m->step, low, k_, dup);
-    if (!input_.admit(ev, "feedback_controller/command", "feedback_controller", f)) return;
+    if (!input_.admit(ev, kCommandTopic, "feedback_controller", f)) return;
   }
   ros::WallTime sent;  // delay from y_k out to u_k in, on time or not (lockstep: the step's round trip)
   if (published_.find(m->step, sent)) {
@@ -180,7 +216,10 @@ void PlantNode::onCommand(const ros::MessageEvent<msg::FeedbackCommand const>& e
                        plant_->numInputs());
     return;
   }
-  endStep(toVec(m->e), toVec(m->u), toVec(m->y));
+  copyInto(m->e, e_in_);
+  copyInto(m->u, u_in_);
+  copyInto(m->y, y_in_);
+  endStep(e_in_, u_in_, y_in_);
 }
 
 void PlantNode::realtimeLoop() {
@@ -191,37 +230,49 @@ void PlantNode::realtimeLoop() {
   for (unsigned long long i = 1; !stop_; ++i) {
     const auto deadline = t0 + std::chrono::duration_cast<clock::duration>(period * static_cast<double>(i));
     std::this_thread::sleep_until(deadline);
+    HotPath hot;
     const double woke = std::chrono::duration<double>(clock::now() - deadline).count();
-    std::lock_guard<std::mutex> lock(m_);
-    wake_.record(woke);
-    if (finished_ || stop_ || !ros::ok()) return;
-    if (latest_ && latest_->step == k_) {
-      if (command_lost_)
-        ROS_WARN("%s: feedback_controller/command back at step %llu after %llu steps without it",
-                 pnh_.getNamespace().c_str(), k_, missing_);
-      command_lost_ = false;
-      missing_ = 0;
-      u_held_ = toVec(latest_->u);
-      if (!endStep(toVec(latest_->e), u_held_, toVec(latest_->y))) return;
-    } else {
-      ++late_;  // hold the previous input over this period
-      if (++missing_ >= static_cast<unsigned long long>(opt_.command_timeout) && !command_lost_ && received_ > 0) {
-        command_lost_ = true;  // the controller is silent: hold the safe input until it is back
-        if (opt_.on_command_loss == "zero") u_held_.setZero();
-        lost_at_ = static_cast<long long>(k_ + 1 - missing_);  // the latest loss
-        lost_peer_ = "feedback_controller";
-        ROS_WARN("%s: no feedback_controller/command for %llu steps (simulation.realtime.command_timeout) at step "
-                 "%llu: holding the %s input (simulation.realtime.on_command_loss) until it is back",
-                 pnh_.getNamespace().c_str(), missing_, k_, opt_.on_command_loss.c_str());
+    Outgoing o;
+    bool running = true;
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      wake_.record(woke);
+      if (finished_ || stop_ || !ros::ok()) return;
+      if (latest_ && latest_->step == k_) {
+        if (command_lost_)
+          ROS_WARN("%s: feedback_controller/command back at step %llu after %llu steps without it",
+                   pnh_.getNamespace().c_str(), k_, missing_);
+        command_lost_ = false;
+        missing_ = 0;
+        copyInto(latest_->u, u_held_);
+        copyInto(latest_->e, e_in_);
+        copyInto(latest_->y, y_in_);
+        running = endStep(e_in_, u_held_, y_in_);
+      } else {
+        ++late_;  // hold the previous input over this period
+        if (++missing_ >= static_cast<unsigned long long>(opt_.command_timeout) && !command_lost_ && received_ > 0) {
+          command_lost_ = true;  // the controller is silent: hold the safe input until it is back
+          if (opt_.on_command_loss == "zero") u_held_.setZero();
+          lost_at_ = static_cast<long long>(k_ + 1 - missing_);  // the latest loss
+          lost_peer_ = "feedback_controller";
+          ROS_WARN("%s: no feedback_controller/command for %llu steps (simulation.realtime.command_timeout) at step "
+                   "%llu: holding the %s input (simulation.realtime.on_command_loss) until it is back",
+                   pnh_.getNamespace().c_str(), missing_, k_, opt_.on_command_loss.c_str());
+        }
+        plant_->outputInto(y_held);
+        e_in_.resize(0);
+        running = endStep(e_in_, u_held_, y_held);
       }
-      plant_->outputInto(y_held);
-      if (!endStep(Vec(), u_held_, y_held)) return;
+      o = takeOut();  // y_{k+1} and /clock, or the final LoopStatus
     }
+    publishOut(o);  // after m_ is released: the data thread's commands are never held up by it
+    if (!running) return;
   }
 }
 
 void PlantNode::onTimer(const ros::WallTimerEvent&) {
   const ros::WallTime now = ros::WallTime::now();
+  Outgoing o;
   {
     std::lock_guard<std::mutex> lock(m_);
     if (!started_) {
@@ -231,6 +282,7 @@ void PlantNode::onTimer(const ros::WallTimerEvent&) {
         t_paced_ = std::chrono::steady_clock::now();
         ROS_INFO("%s: graph connected, starting (%s)", pnh_.getNamespace().c_str(), opt_.mode.c_str());
         beginStep();
+        o = takeOut();
         if (!opt_.lockstep()) rt_thread_ = std::thread(&PlantNode::realtimeLoop, this);
       } else if ((now - t_begin_).toSec() > opt_.startup_timeout && exit_code_ == 0) {
         ROS_FATAL("%s: error: the graph did not connect within simulation.lockstep.startup_timeout = %g s "
@@ -256,17 +308,25 @@ void PlantNode::onTimer(const ros::WallTimerEvent&) {
       exit_code_ = 3;
       shutdown_at_ = now + ros::WallDuration(5.0);  // time for the recorder to write what it has
       finish(false);
+      Outgoing f = takeOut();
+      if (f.status) o.status = f.status;
     }
     if (!shutdown_at_.isZero() && now > shutdown_at_) {
       shutdown_at_ = ros::WallTime();
       ros::requestShutdown();
     }
   }
-  if (wallPeriodDue(last_diag_, 1.0)) {
-    diag_->force_update();
+  publishOut(o);
+}
+
+void PlantNode::onSlowTimer(const ros::WallTimerEvent&) {
+  diag_->force_update();
+  msg::LoopStatusPtr s;
+  {
     std::lock_guard<std::mutex> lock(m_);
-    if (!finished_) publishStatus();
+    if (!finished_) s = makeStatus();
   }
+  if (s) status_pub_.publish(s);
 }
 
 void PlantNode::publishDescription() {
@@ -292,7 +352,7 @@ void PlantNode::publishDescription() {
   description_pub_.publish(d);
 }
 
-void PlantNode::publishStatus() {
+msg::LoopStatusPtr PlantNode::makeStatus() const {
   msg::LoopStatusPtr s(new msg::LoopStatus);
   s->header.stamp = stampOf(k_, sim_.Ts);
   s->step = k_;
@@ -317,7 +377,7 @@ void PlantNode::publishStatus() {
   s->lost_at = lost_at_;
   s->command_lost = command_lost_;
   s->stop_reason = stop_reason_;
-  status_pub_.publish(s);
+  return s;
 }
 
 bool PlantNode::onSetParameter(msg::SetParameter::Request& req, msg::SetParameter::Response& res) {
@@ -382,7 +442,7 @@ void PlantNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
   st.add("p99_input_delay [s]", delay_.quantile(0.99));
   st.add("p99_wakeup_latency [s]", wake_.quantile(0.99));
   st.add("max_wakeup_latency [s]", wake_.max());
-  if (!opt_.lockstep()) st.add("realtime setup", rt_problem_.empty() ? describeRealtime() : rt_problem_);
+  if (!opt_.lockstep()) st.add("realtime setup", rt_problem_.empty() ? rt_described_ : rt_problem_);
   input_.diagnose(st);
 }
 

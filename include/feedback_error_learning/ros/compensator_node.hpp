@@ -48,6 +48,8 @@
 #include <mutex>
 
 #include "feedback_error_learning/FeedbackCommand.h"
+#include "feedback_error_learning/FeedforwardCommand.h"
+#include "feedback_error_learning/LearningStatus.h"
 #include "feedback_error_learning/ListLaws.h"
 #include "feedback_error_learning/LoadParameters.h"
 #include "feedback_error_learning/Reference.h"
@@ -56,8 +58,11 @@
 #include "feedback_error_learning/core/sim/engine.hpp"
 #include "feedback_error_learning/ros/graph_options.hpp"
 #include "feedback_error_learning/ros/input_gate.hpp"
+#include "feedback_error_learning/ros/message_pool.hpp"
 #include "feedback_error_learning/ros/publish_gate.hpp"
 #include "feedback_error_learning/ros/reconfigure_server.hpp"
+#include "feedback_error_learning/ros/slow_lane.hpp"
+#include "feedback_error_learning/ros/step_buffer.hpp"
 #include "feedback_error_learning/ros/step_times.hpp"
 
 namespace fel {
@@ -84,7 +89,13 @@ class CompensatorNode {
   bool computeStep(bool publish);                    // output of step next_; false without r_k
   void applyEventsThrough(long long step);           // the compensator's scheduled events up to `step`
   void update(const feedback_error_learning::FeedbackCommand& fb);  // update of step await_k_
+  /// Builds and publishes the LearningStatus now (caller holds m_): the last step's, a guard
+  /// trip's, a rejoin's, and a periodic one that is still due when a change is applied.
   void publishStatus();
+  feedback_error_learning::LearningStatusPtr makeStatus();  // caller holds m_; restarts the window
+  /// The lane: the periodic LearningStatus (every status_decimation updates) and the periodic
+  /// checkpoint (compensator.checkpoint.period), which allocate and write a file.
+  void onLaneWork();
   /// The tuning server's parameters: the active law's gains with the accepted changes that
   /// wait for their step, and learning_enabled. Caller holds m_.
   std::vector<ReconfigureServer::Param> tuningParams() const;
@@ -96,6 +107,10 @@ class CompensatorNode {
   // Checkpoints (compensator_checkpoint.cpp): compensator.checkpoint.*
   void parseCheckpoint(const config::ConfigNode& n);
   void writeCheckpoint(const char* why);  // caller holds m_
+  /// The active law's parameters for a checkpoint (false: none to write). Caller holds m_.
+  bool snapshotCheckpoint(std::map<std::string, Mat>& blocks, std::string& law) const;
+  /// Writes them to checkpoint_path_ (no lock needed: the lane writes its periodic ones unlocked).
+  bool writeCheckpointFile(const std::map<std::string, Mat>& blocks, const std::string& law, const char* why) const;
   /// realtime: joins a loop already at step k (a respawned compensator): the events before k,
   /// then the checkpoint file if present and valid; learning resumes from it. Caller holds m_.
   void rejoin(unsigned long long k);
@@ -146,8 +161,15 @@ class CompensatorNode {
   size_t reported_trips_ = 0;
   double e2_ = 0.0, ufb2_ = 0.0;  // sums of |e|^2, |u_fb|^2 since the last status
   unsigned long long window_ = 0;
-  std::map<unsigned long long, feedback_error_learning::Reference::ConstPtr> refs_;
-  std::map<unsigned long long, feedback_error_learning::FeedbackCommand::ConstPtr> fbs_;
+  bool status_due_ = false;        // a periodic LearningStatus waits for the lane
+  bool checkpoint_due_ = false;    // a periodic checkpoint waits for the lane
+  // inputs waiting for their step (rings: no allocation per message)
+  StepBuffer<feedback_error_learning::Reference::ConstPtr> refs_;
+  StepBuffer<feedback_error_learning::FeedbackCommand::ConstPtr> fbs_;
+  // per-step storage (doc/testing.md "Allocation")
+  MessagePool<feedback_error_learning::FeedforwardCommand> ff_pool_;
+  ReferenceSample ref_sample_;
+  LawFeedback fb_;
   StepTimes fb_at_;        // lockstep timing: when u_k came in
   LatencyStats compute_;   // lockstep: u_k in -> u_ff_{k+1} out (the update with step k, then the output)
 
@@ -160,7 +182,8 @@ class CompensatorNode {
   std::unique_ptr<ReconfigureServer> tuning_;  // after srv_queue_: its service goes first
   ros::WallTimer timer_;
   std::unique_ptr<diagnostic_updater::Updater> diag_;
-  ros::WallTime last_diag_;
+  SlowLane lane_;  // diagnostics and the periodic LearningStatus off the data thread
+  ros::WallTimer slow_timer_;
 };
 
 }  // namespace graph

@@ -19,6 +19,13 @@ inline Vec toVec(const std::vector<double>& v) {
   return v.empty() ? Vec() : Vec(Eigen::Map<const Vec>(v.data(), static_cast<Eigen::Index>(v.size())));
 }
 inline std::vector<double> toStd(const Vec& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+/// toVec / toStd into existing storage: no allocation once `out` has held this size (the
+/// per-step paths, doc/testing.md "Allocation").
+inline void copyInto(const std::vector<double>& v, Vec& out) {
+  if (out.size() != static_cast<Eigen::Index>(v.size())) out.resize(static_cast<Eigen::Index>(v.size()));
+  if (!v.empty()) out = Eigen::Map<const Vec>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+inline void copyInto(const Vec& v, std::vector<double>& out) { out.assign(v.data(), v.data() + v.size()); }
 /// Header stamp of step k: t_k = k Ts (the sim time every node agrees on).
 inline ros::Time stampOf(unsigned long long k, double Ts) { return ros::Time(static_cast<double>(k) * Ts); }
 

@@ -36,14 +36,18 @@
 #include <memory>
 #include <mutex>
 
+#include "feedback_error_learning/FeedbackCommand.h"
 #include "feedback_error_learning/FeedforwardCommand.h"
 #include "feedback_error_learning/PlantOutput.h"
 #include "feedback_error_learning/Reference.h"
 #include "feedback_error_learning/core/sim/engine.hpp"
 #include "feedback_error_learning/ros/graph_options.hpp"
 #include "feedback_error_learning/ros/input_gate.hpp"
+#include "feedback_error_learning/ros/message_pool.hpp"
 #include "feedback_error_learning/ros/publish_gate.hpp"
 #include "feedback_error_learning/ros/reconfigure_server.hpp"
+#include "feedback_error_learning/ros/slow_lane.hpp"
+#include "feedback_error_learning/ros/step_buffer.hpp"
 #include "feedback_error_learning/ros/step_times.hpp"
 
 namespace fel {
@@ -62,6 +66,7 @@ class FeedbackControllerNode {
   void onReference(const ros::MessageEvent<feedback_error_learning::Reference const>& ev);
   InputFault checkStepOf(unsigned long long step, bool buffered) const;
   void onTimer(const ros::WallTimerEvent&);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st);
   void process();  // lockstep: computes every step whose inputs are complete
   std::vector<ReconfigureServer::Param> tuningParams() const;  // caller holds m_
   std::pair<std::string, std::vector<ReconfigureServer::Param>> onTune(const std::map<std::string, double>& changes);
@@ -83,9 +88,14 @@ class FeedbackControllerNode {
   bool started_ = false, fallback_ = false;  // fallback_: FB only (realtime: while silent; lockstep: once lost)
   unsigned long long lost_at_ = 0;           // lockstep: the first step computed without the compensator
   ros::WallTime last_progress_;              // lockstep: when the last step was computed
-  std::map<unsigned long long, feedback_error_learning::PlantOutput::ConstPtr> ys_;
-  std::map<unsigned long long, feedback_error_learning::FeedforwardCommand::ConstPtr> ffs_;
-  std::map<unsigned long long, feedback_error_learning::Reference::ConstPtr> refs_;
+  // inputs waiting for their step (rings: no allocation per message)
+  StepBuffer<feedback_error_learning::PlantOutput::ConstPtr> ys_;
+  StepBuffer<feedback_error_learning::FeedforwardCommand::ConstPtr> ffs_;
+  StepBuffer<feedback_error_learning::Reference::ConstPtr> refs_;
+  // per-step storage (doc/testing.md "Allocation")
+  MessagePool<feedback_error_learning::FeedbackCommand> cmd_pool_;
+  ControllerInput ci_;
+  Vec y_buf_, y_dot_buf_, u_fb_, u_, fb_ref_, fb_ref_dot_, u_ff_, zero_ff_, empty_;
   feedback_error_learning::FeedforwardCommand::ConstPtr latest_ff_;
   // lockstep timing (doc/testing.md): when y_k and u_ff_k arrived; how long the later one came
   // after the earlier (split by which was later) and the compute time from it to u_k out
@@ -98,7 +108,8 @@ class FeedbackControllerNode {
   ros::Subscriber plant_sub_, ff_sub_, ref_sub_;
   ros::WallTimer timer_;
   std::unique_ptr<diagnostic_updater::Updater> diag_;
-  ros::WallTime last_diag_;
+  SlowLane lane_;  // diagnostics off the data thread (1 Hz, and at once when the compensator is lost)
+  ros::WallTimer slow_timer_;
 };
 
 }  // namespace graph

@@ -40,13 +40,19 @@
 #include <utility>
 #include <vector>
 
+#include <rosgraph_msgs/Clock.h>
+
 #include "feedback_error_learning/FeedbackCommand.h"
+#include "feedback_error_learning/LoopStatus.h"
+#include "feedback_error_learning/PlantOutput.h"
 #include "feedback_error_learning/SetParameter.h"
 #include "feedback_error_learning/core/sim/engine.hpp"
 #include "feedback_error_learning/core/sim/latency_stats.hpp"
 #include "feedback_error_learning/ros/graph_options.hpp"
 #include "feedback_error_learning/ros/input_gate.hpp"
+#include "feedback_error_learning/ros/message_pool.hpp"
 #include "feedback_error_learning/ros/publish_gate.hpp"
+#include "feedback_error_learning/ros/slow_lane.hpp"
 #include "feedback_error_learning/ros/step_times.hpp"
 
 namespace fel {
@@ -63,8 +69,19 @@ class PlantNode {
   int exitCode() const { return exit_code_; }
 
  private:
+  /// What a step publishes, filled under m_ and published after it is released (publishOut()),
+  /// so that neither thread that steps the plant publishes while holding the lock.
+  struct Outgoing {
+    feedback_error_learning::PlantOutputPtr output;
+    rosgraph_msgs::ClockPtr clock;
+    feedback_error_learning::LoopStatusPtr status;
+  };
   void onCommand(const ros::MessageEvent<feedback_error_learning::FeedbackCommand const>& ev);
+  void handleCommand(const ros::MessageEvent<feedback_error_learning::FeedbackCommand const>& ev);  // holds m_
   void onTimer(const ros::WallTimerEvent&);
+  void onSlowTimer(const ros::WallTimerEvent&);  // the slow lane: 1 Hz diagnostics and LoopStatus
+  Outgoing takeOut();                            // caller holds m_
+  void publishOut(const Outgoing& o);            // caller does not hold m_
   bool onSetParameter(feedback_error_learning::SetParameter::Request& req,
                       feedback_error_learning::SetParameter::Response& res);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st);
@@ -73,7 +90,7 @@ class PlantNode {
   /// Steps the plant with u_k (after the divergence test); returns false when the run ended.
   bool endStep(const Vec& e, const Vec& u, const Vec& y);
   void finish(bool diverged);
-  void publishStatus();
+  feedback_error_learning::LoopStatusPtr makeStatus() const;  // caller holds m_
   void publishDescription();
   void realtimeLoop();
 
@@ -116,7 +133,14 @@ class PlantNode {
   ros::ServiceServer set_param_srv_;
   ros::WallTimer timer_;
   std::unique_ptr<diagnostic_updater::Updater> diag_;
-  ros::WallTime last_diag_;
+  std::string rt_described_;  // describeRealtime() of the loop's threads, read at start-up
+  // per-step storage (no allocation in steady state, doc/testing.md "Allocation")
+  MessagePool<feedback_error_learning::PlantOutput> out_pool_;
+  MessagePool<rosgraph_msgs::Clock> clock_pool_;
+  Outgoing out_;
+  Vec e_in_, u_in_, y_in_, y_buf_, y_dot_buf_;
+  SlowLane lane_;  // diagnostics and LoopStatus off the data and loop threads
+  ros::WallTimer slow_timer_;
   std::thread rt_thread_;
   std::atomic<bool> stop_{false};
 };

@@ -13,12 +13,16 @@
 #include <ros/ros.h>
 
 #include <memory>
+#include <mutex>
 
 #include "feedback_error_learning/PlantOutput.h"
+#include "feedback_error_learning/Reference.h"
 #include "feedback_error_learning/core/sim/engine.hpp"
 #include "feedback_error_learning/ros/graph_options.hpp"
 #include "feedback_error_learning/ros/input_gate.hpp"
+#include "feedback_error_learning/ros/message_pool.hpp"
 #include "feedback_error_learning/ros/publish_gate.hpp"
+#include "feedback_error_learning/ros/slow_lane.hpp"
 
 namespace fel {
 namespace graph {
@@ -27,6 +31,9 @@ class ReferenceNode {
  public:
   /// @throws config::ConfigError naming the parameter on a bad value.
   ReferenceNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~ReferenceNode();
+  ReferenceNode(const ReferenceNode&) = delete;
+  ReferenceNode& operator=(const ReferenceNode&) = delete;
   int exitCode() const { return 0; }
 
  private:
@@ -35,6 +42,7 @@ class ReferenceNode {
   void publishUpTo(unsigned long long end);  // publishes steps [next_, end)
 
   ros::NodeHandle nh_, pnh_;
+  std::mutex m_;  // the step counters: data thread vs the lane's diagnostics
   PublishGate gate_;  // before the publishers: their connect callbacks use it
   SimulationParams sim_;
   GraphOptions opt_;
@@ -47,7 +55,10 @@ class ReferenceNode {
   bool have_plant_step_ = false;
   ros::WallTimer timer_;
   std::unique_ptr<diagnostic_updater::Updater> diag_;
-  ros::WallTime last_diag_;
+  MessagePool<feedback_error_learning::Reference> pool_;  // per-step storage (doc/testing.md "Allocation")
+  ReferenceSample sample_;
+  SlowLane lane_;  // diagnostics off the data thread
+  ros::WallTimer slow_timer_;
 };
 
 }  // namespace graph
