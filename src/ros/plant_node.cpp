@@ -227,6 +227,7 @@ void PlantNode::realtimeLoop() {
   const auto t0 = clock::now();
   const auto period = std::chrono::duration<double>(sim_.Ts);
   Vec y_held(plant_->numOutputs());
+  const Vec no_e;  // a held step has no e (empty, never resized: e_in_ keeps its storage)
   for (unsigned long long i = 1; !stop_; ++i) {
     const auto deadline = t0 + std::chrono::duration_cast<clock::duration>(period * static_cast<double>(i));
     std::this_thread::sleep_until(deadline);
@@ -260,8 +261,7 @@ void PlantNode::realtimeLoop() {
                    pnh_.getNamespace().c_str(), missing_, k_, opt_.on_command_loss.c_str());
         }
         plant_->outputInto(y_held);
-        e_in_.resize(0);
-        running = endStep(e_in_, u_held_, y_held);
+        running = endStep(no_e, u_held_, y_held);
       }
       o = takeOut();  // y_{k+1} and /clock, or the final LoopStatus
     }
