@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The compensator node's checkpoints (compensator_node.hpp): the active law's learned
-// parameters written to <parameter_dir>/<checkpoint.name> every checkpoint.period of sim time
-// and at shutdown, atomically (parameter_file.hpp: versioned, with a checksum). Not written
-// while the divergence guard is tripped, so the file on disk is the last good one.
+// parameters and the compensator's dynamic state (Compensator::state(): the prefilter's, the
+// law's filters and gain matrices, the step counters) with the step they are for, written to
+// <parameter_dir>/<checkpoint.name> every checkpoint.period of sim time and at shutdown,
+// atomically (parameter_file.hpp: version 3, with a checksum). Not written while the divergence
+// guard is tripped, so the file on disk is the last good one.
 #include <algorithm>
 #include <cmath>
 
@@ -40,24 +42,27 @@ void CompensatorNode::parseCheckpoint(const config::ConfigNode& n) {
 }
 
 void CompensatorNode::writeCheckpoint(const char* why) {
-  std::map<std::string, Mat> blocks;
-  std::string law;
-  if (snapshotCheckpoint(blocks, law) && writeCheckpointFile(blocks, law, why)) ++checkpoints_written_;
+  Checkpoint c;
+  if (snapshotCheckpoint(c) && writeCheckpointFile(c, why)) ++checkpoints_written_;
 }
 
-bool CompensatorNode::snapshotCheckpoint(std::map<std::string, Mat>& blocks, std::string& law) const {
+bool CompensatorNode::snapshotCheckpoint(Checkpoint& c) const {
   if (comp_.guardTripped()) return false;  // the file keeps the last good parameters
-  blocks = comp_.active().parameters();
-  law = comp_.activeId();
-  return !blocks.empty();  // fb_only: nothing learned
+  c.blocks = comp_.active().parameters();
+  if (c.blocks.empty()) return false;  // fb_only: nothing learned
+  c.law = comp_.activeId();
+  // the state after the update of step last_update_: the state of step last_update_ + 1
+  c.state = comp_.state();
+  c.step = static_cast<long long>(comp_.steps());
+  return true;
 }
 
-bool CompensatorNode::writeCheckpointFile(const std::map<std::string, Mat>& blocks, const std::string& law,
-                                          const char* why) const {
+bool CompensatorNode::writeCheckpointFile(const Checkpoint& c, const char* why) const {
   try {
     config::makeDirs(parameter_dir_);
-    config::saveParameters(checkpoint_path_, law, blocks);
-    ROS_DEBUG("%s: %s checkpoint of %s: %s", pnh_.getNamespace().c_str(), why, law.c_str(), checkpoint_path_.c_str());
+    config::saveParameters(checkpoint_path_, c.law, c.blocks, &c.state, c.step);
+    ROS_DEBUG("%s: %s checkpoint of %s at step %lld: %s", pnh_.getNamespace().c_str(), why, c.law.c_str(), c.step,
+              checkpoint_path_.c_str());
     return true;
   } catch (const std::exception& e) {
     ROS_ERROR_THROTTLE(10.0, "%s: %s checkpoint not written: %s", pnh_.getNamespace().c_str(), why, e.what());
@@ -69,22 +74,59 @@ void CompensatorNode::rejoin(unsigned long long k) {
   // The loop is running without us (respawned, or started late): the scheduled events before
   // step k are applied as the run applied them, then the checkpoint (the last good parameters of
   // the process that died) is loaded into its law, and learning goes on from step k.
+  // The checkpoint's dynamic state (version 3 files: the prefilter's, the law's filters and
+  // gain) is restored when its law is the one in force at k; the prefilter then steps over the
+  // steps from the checkpoint's to k with the reference computed here (the reference is a
+  // function of t alone), so that w_k is the uninterrupted run's. Without a state, the
+  // prefilter steps from rest (its state at step 0) over steps 0 .. k - 1 the same way.
+  auto advance = [this, k](unsigned long long from) {
+    ReferenceSample r;
+    for (unsigned long long j = from; j < k; ++j) {
+      reference_.sampleInto(static_cast<double>(j) * sim_.Ts, r);
+      comp_.skipStep(r);
+    }
+  };
+  const std::string from_rest = "the law's filters start from rest, the prefilter advanced from rest over steps 0 to " +
+                                std::to_string(k);
   applyEventsThrough(static_cast<long long>(k) - 1);
+  comp_.applyPending();  // a switch the events queued is in force before the state is restored
   next_ = k;
   last_update_ = k;
   resumed_at_ = k;
   std::string law;
   try {
-    const auto blocks = config::loadParameters(checkpoint_path_, &law);
+    StateBlocks state;
+    long long at = -1;
+    const auto blocks = config::loadParameters(checkpoint_path_, &law, &state, &at);
     if (!comp_.hasLaw(law)) throw std::runtime_error("law '" + law + "' is not configured");
     if (law != comp_.activeId()) comp_.requestLaw(law, false);  // in force from step k's output
     comp_.law(law).setParameters(blocks);
     resumed_from_ = checkpoint_path_;
+    std::string restored = "no state in the file (version 1 or 2): " + from_rest;
+    bool have_state = false;
+    if (!state.empty() && at >= 0 && static_cast<unsigned long long>(at) <= k && law == comp_.activeId()) {
+      try {
+        comp_.setState(state);  // after setParameters: the gain's matrices exactly as saved
+        have_state = true;
+        advance(static_cast<unsigned long long>(at));
+        resumed_state_at_ = static_cast<unsigned long long>(at);
+        restored = "state of step " + std::to_string(at) + " restored, the prefilter advanced over the " +
+                   std::to_string(k - static_cast<unsigned long long>(at)) + " steps to " + std::to_string(k);
+      } catch (const std::exception& e) {
+        restored = std::string("state not restored (") + e.what() + "): " + from_rest;
+      }
+    } else if (!state.empty()) {
+      restored = "state not restored (of step " + std::to_string(at) + ", law " + law +
+                 "; the law in force is " + comp_.activeId() + "): " + from_rest;
+    }
+    if (!have_state) advance(0);
     ROS_WARN("%s: rejoining a running loop at step %llu: learned parameters of law %s loaded from the checkpoint %s; "
-             "learning resumes from them", pnh_.getNamespace().c_str(), k, law.c_str(), checkpoint_path_.c_str());
+             "%s; learning resumes from them", pnh_.getNamespace().c_str(), k, law.c_str(), checkpoint_path_.c_str(),
+             restored.c_str());
   } catch (const std::exception& e) {
+    advance(0);
     ROS_WARN("%s: rejoining a running loop at step %llu without a checkpoint (%s): the law starts from its configured "
-             "parameters", pnh_.getNamespace().c_str(), k, e.what());
+             "parameters; %s", pnh_.getNamespace().c_str(), k, e.what(), from_rest.c_str());
   }
   publishStatus();
 }

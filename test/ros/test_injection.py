@@ -181,7 +181,7 @@ class Injection(unittest.TestCase):
             self.assertEqual(na, nb)
             self.assertLessEqual(d_sel, 1e-9)
         # 3. The periodic checkpoint (every 5 s of sim time): the last one, at the last step, holds
-        #    the final Theta and loads (version 2, checksum checked by the node).
+        #    the final Theta and loads (version 3, checksum checked by the node).
         from feedback_error_learning.srv import LoadParameters
         pdir = rospy.get_param(ns + "/compensator/parameter_dir")
         cp_name = ns.strip("/") + "_checkpoint.json"
@@ -192,7 +192,7 @@ class Injection(unittest.TestCase):
         print("checkpoint %s: version %s, %s, law %s, theta %s; the recorder's final status (%s updates): theta %s"
               % (cp, j["version"], j["checksum"], j["law"], j["blocks"]["theta"]["data"],
                  summary["final_status"].get("updates"), theta["data"]), flush=True)
-        self.assertEqual(j["version"], 2)
+        self.assertEqual(j["version"], 3)
         if mode != "realtime":
             # The final Theta as fel_sim gives it (the lockstep run equals it): the recorder's
             # final status can be the one of a status_decimation step before the end, when the

@@ -53,6 +53,11 @@ class StepBuffer {
     low_ = end;
   }
   void clear() { eraseBelow(~0ULL); }
+  /// Drops every step >= `begin` (scans every slot: for rare events).
+  void eraseFrom(unsigned long long begin) {
+    for (Slot& s : slots_)
+      if (s.v && s.step >= begin) drop(s);
+  }
   /// The lowest step held (false when empty).
   bool lowest(unsigned long long& step) const {
     if (count_ == 0) return false;
