@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/ros/master_watch.hpp"
 
+#include <pthread.h>
 #include <ros/connection_manager.h>
 #include <ros/master.h>
 #include <ros/network.h>
@@ -186,6 +187,7 @@ class Watch {
 
  private:
   void loop() {
+    pthread_setname_np(pthread_self(), "fel_masterwatch");  // tests tell it from the loop's threads
     exemptThisThreadFromRealtime();
     int last_pid = 0;
     Snapshot snap;

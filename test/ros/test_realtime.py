@@ -80,8 +80,8 @@ class Realtime(unittest.TestCase):
     def check_realtime_options(self, ns, nodes):
         """simulation.realtime {priority: 50, lock_memory: true, cpu_affinity: {plant: [0]}} took
         effect: every thread of the loop's processes runs SCHED_FIFO 50 except each node's one
-        diagnostics lane (thread name fel_slow_lane, slow_lane.hpp), which keeps SCHED_OTHER like
-        the recorder; their memory is locked, the plant's threads (its lane too) run on CPU 0 only."""
+        diagnostics lane (thread name fel_slow_lane, slow_lane.hpp) and the process's master watch
+        (fel_masterwatch, master_watch.hpp), which keep SCHED_OTHER like the recorder; their memory is locked, the plant's threads (its lane too) run on CPU 0 only."""
         def pid_of(node):  # through the node's own XML-RPC API (getPid)
             uri = rosgraph.Master("/test_realtime").lookupNode(ns + "/" + node)
             return xmlrpc.client.ServerProxy(uri).getPid("/test_realtime")[2]
@@ -100,13 +100,15 @@ class Realtime(unittest.TestCase):
         for node in nodes:
             pid = pid_of(node)
             lanes = [t for t in threads(pid) if name(pid, t) == "fel_slow_lane"]
-            pol = [(os.sched_getscheduler(t), os.sched_getparam(t).sched_priority) for t in threads(pid) if t not in lanes]
+            watch = [t for t in threads(pid) if name(pid, t) == "fel_masterwatch"]
+            pol = [(os.sched_getscheduler(t), os.sched_getparam(t).sched_priority) for t in threads(pid)
+                   if t not in lanes and t not in watch]
             print("%s: %d threads, %d SCHED_FIFO 50, %d lane(s), VmLck %d kB" % (
                 node, len(pol) + len(lanes), sum(1 for p in pol if p == (os.SCHED_FIFO, 50)), len(lanes),
                 locked_kb(pid)), flush=True)
             self.assertTrue(all(p == (os.SCHED_FIFO, 50) for p in pol), "%s: %s" % (node, pol))
             self.assertEqual(len(lanes), 1, node)
-            self.assertTrue(all(os.sched_getscheduler(t) == os.SCHED_OTHER for t in lanes), node)
+            self.assertTrue(all(os.sched_getscheduler(t) == os.SCHED_OTHER for t in lanes + watch), node)
             self.assertGreater(locked_kb(pid), 0, node)
         if "plant" in nodes:
             plant = pid_of("plant")
