@@ -42,20 +42,31 @@ void CompensatorNode::parseCheckpoint(const config::ConfigNode& n) {
 }
 
 void CompensatorNode::writeCheckpoint(const char* why) {
-  if (comp_.guardTripped()) return;  // the file keeps the last good parameters
-  const std::map<std::string, Mat> blocks = comp_.active().parameters();
-  if (blocks.empty()) return;  // fb_only: nothing learned
+  Checkpoint c;
+  if (snapshotCheckpoint(c) && writeCheckpointFile(c, why)) ++checkpoints_written_;
+}
+
+bool CompensatorNode::snapshotCheckpoint(Checkpoint& c) const {
+  if (comp_.guardTripped()) return false;  // the file keeps the last good parameters
+  c.blocks = comp_.active().parameters();
+  if (c.blocks.empty()) return false;  // fb_only: nothing learned
+  c.law = comp_.activeId();
+  // the state after the update of step last_update_: the state of step last_update_ + 1
+  c.state = comp_.state();
+  c.step = static_cast<long long>(comp_.steps());
+  return true;
+}
+
+bool CompensatorNode::writeCheckpointFile(const Checkpoint& c, const char* why) const {
   try {
     config::makeDirs(parameter_dir_);
-    // the state after the update of step last_update_: the state of step last_update_ + 1
-    const StateBlocks state = comp_.state();
-    config::saveParameters(checkpoint_path_, comp_.activeId(), blocks, &state,
-                           static_cast<long long>(comp_.steps()));
-    ++checkpoints_written_;
-    ROS_DEBUG("%s: %s checkpoint of %s at step %llu: %s", pnh_.getNamespace().c_str(), why, comp_.activeId().c_str(),
-              last_update_, checkpoint_path_.c_str());
+    config::saveParameters(checkpoint_path_, c.law, c.blocks, &c.state, c.step);
+    ROS_DEBUG("%s: %s checkpoint of %s at step %lld: %s", pnh_.getNamespace().c_str(), why, c.law.c_str(), c.step,
+              checkpoint_path_.c_str());
+    return true;
   } catch (const std::exception& e) {
     ROS_ERROR_THROTTLE(10.0, "%s: %s checkpoint not written: %s", pnh_.getNamespace().c_str(), why, e.what());
+    return false;
   }
 }
 
