@@ -6,7 +6,8 @@ a long run?
       a long horizon (default 3600 s of simulated time) and a decimated trace, on a master of its
       own (a free port, loopback); samples every node's RSS and the plant's step rate.
   (b) `fel_sim run` of the same experiment over a day (86 400 s) with the trace decimated and
-      no per-step histories (simulation.record_history: false); samples RSS and the step rate
+      no per-step histories (simulation.record_history: false; the metrics are streamed, as in
+      the recorder of part (a)); samples RSS and the step rate
       (fel_sim run --progress).
 
 Prints one table per part and, per quantity, the ratio of its mean over the last quarter of
@@ -77,9 +78,8 @@ def experiment_yaml(exp, horizon, decimation, tmp, offline):
     sim = y["simulation"]
     sim["horizon"] = float(horizon)
     sim["decimation"] = int(decimation)
-    if offline:  # no per-step histories (8 doubles a step), hence no metrics
+    if offline:  # no per-step histories (8 doubles a step); the metrics stream without them
         sim["record_history"] = False
-        sim["metrics"] = []
     # metrics windows relative to the shipped horizon would fall outside a shorter run
     for m in sim.get("metrics", []) or []:
         m.pop("from", None)

@@ -23,7 +23,6 @@ namespace graph {
 namespace msg = feedback_error_learning;
 
 namespace {
-const char* const kSignals[] = {"r", "w", "fb_reference", "u_ff", "e", "u_fb", "u", "y"};
 const char* const kDefaultTopics[] = {"reference/output", "plant/output", "compensator/feedforward",
                                       "feedback_controller/command", "compensator/status",
                                       "plant/loop_status"};
@@ -84,14 +83,11 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
     rs.states = nx_;
     rs.decimation = decimation_;
     rs.trace = trace_;
+    rs.history = false;  // the metrics stream (MetricSet)
     config::checkRunSize(rs, out_dir_);
   }
-  const size_t n = static_cast<size_t>(sim_.numSteps());
-  for (const char* s : kSignals) {
-    const std::string name(s);
-    const int width = (name == "u_ff" || name == "u_fb" || name == "u") ? n_in_ : m_;
-    hist_[name] = SignalHistory(width, sim_.Ts, n);
-  }
+  // summary.json's metrics, streamed as the rows are assembled (no per-step history).
+  metrics_ = MetricSet(sim_.metrics, m_, n_in_, sim_.Ts, sim_.horizon);
   trace_writer_ = std::make_unique<config::TraceWriter>(m_, n_in_, nx_, decimation_);
   config::makeDirs(out_dir_);
   for (const char* t : kDefaultTopics) typed_[t] = nh_.resolveName(t);
@@ -294,14 +290,7 @@ void RecorderNode::assemble(bool give_up) {
       s.u_ff = Vec::Zero(n_in_);
     }
     trace_writer_->add(s);
-    hist_["r"].push(s.ref.r);
-    hist_["w"].push(s.w);
-    hist_["fb_reference"].push(s.fb_reference);
-    hist_["u_ff"].push(s.u_ff);
-    hist_["e"].push(s.e);
-    hist_["u_fb"].push(s.u_fb);
-    hist_["u"].push(s.u);
-    hist_["y"].push(s.y);
+    metrics_.push(s);
     refs_.erase(refs_.begin(), std::next(ri));
     ys_.erase(ys_.begin(), std::next(yi));
     fbs_.erase(fbs_.begin(), std::next(fi));
@@ -345,11 +334,7 @@ void RecorderNode::finalize() {
     r.diverged_at = loop_->diverged_at;
     r.steps = loop_->steps;
     r.guard_trips = guard_trips_;
-    for (const auto& m : sim_.metrics) {  // as the engine reports them (absent: null + note)
-      std::string note;
-      r.metrics.emplace_back(m.name, runMetric(hist_.at(m.signal), m, sim_.horizon, r.diverged, note));
-      if (!note.empty()) r.metric_notes[m.name] = note;
-    }
+    metrics_.report(r.diverged, r.metrics, r.metric_notes);  // as the engine (absent: null + note)
     if (status_) {
       r.final_status.law = status_->law;
       r.final_status.gain_type = status_->gain_type;

@@ -19,6 +19,11 @@ parameter ~case:
   at resume equals the file's, bit for bit) and the controller takes its feedforward again.
 - master_restart (lockstep, then realtime, each on its own master): the master killed mid-run and
   started again; the run finishes with trace and summary (lockstep: equal to fel_sim's).
+- launch_sigterm (lockstep, record:=true): SIGTERM to roslaunch mid-run (what a process manager
+  sends); every node ends, the bag is readable (reindexed if it was left .active), the
+  compensator's checkpoint parses and passes its checksum.
+- plant_killed (lockstep, record:=true): the plant killed (SIGKILL) mid-run; the loop stops, the
+  launch is then ended with SIGINT; the bag and the checkpoint as for launch_sigterm.
 
 Every wait has a wall-clock timeout; each case prints its figures.
 """
@@ -40,7 +45,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import fel_rostest as ft  # noqa: E402
 import rospy  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
-from feedback_error_learning.msg import FeedbackCommand, LearningStatus, LoopStatus  # noqa: E402
+from feedback_error_learning.msg import FeedbackCommand, LearningStatus, LoopStatus, PlantOutput  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 from test_recorder import bag_info  # noqa: E402
 
@@ -79,6 +84,48 @@ def rows_by_time(trace):
 def max_diff(h, a, b, prefixes=("y_", "u_fb_", "u_ff_")):
     sel = [i for i, n in enumerate(h) if n.startswith(prefixes)]
     return max((abs(x[i] - y[i]) for x, y in zip(a, b) for i in sel), default=0.0)
+
+
+def fnv1a64(text):
+    h = 14695981039346656037
+    for b in text.encode("utf-8"):
+        h = ((h ^ b) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
+    return "fnv1a64:%016x" % h
+
+
+def check_checkpoint(path):
+    """The checks of config::loadParameters on a version-2 parameter file: format, version, the
+    checksum (FNV-1a 64 of the compact JSON without it, keys sorted, as nlohmann dumps it) and
+    the block sizes. Returns the parsed file; raises AssertionError naming what is wrong."""
+    with open(path) as f:
+        j = json.load(f)
+    assert j.get("format") == "feedback_error_learning/parameters", j.get("format")
+    assert j.get("version") == 2, j.get("version")
+    c = {k: v for k, v in j.items() if k != "checksum"}
+    got = fnv1a64(json.dumps(c, sort_keys=True, separators=(",", ":"), ensure_ascii=False))
+    assert got == j.get("checksum"), "checksum: the file says %s, its content gives %s" % (j.get("checksum"), got)
+    for name, b in j["blocks"].items():
+        assert b["rows"] * b["cols"] == len(b["data"]), name
+    return j
+
+
+def readable_bag(path):
+    """(message counts by topic, how): the closed bag, or the .active one after rosbag reindex."""
+    if os.path.isfile(path):
+        return bag_info(path), "closed with its index"
+    active = path + ".active"
+    assert os.path.isfile(active), "neither %s nor %s" % (path, active)
+    r = subprocess.run(["rosbag", "reindex", active], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    return bag_info(active), "left .active, readable after rosbag reindex"
+
+
+def alive(pid):
+    try:
+        with open("/proc/%d/stat" % pid) as f:
+            return f.read().split(")")[-1].split()[0] != "Z"
+    except OSError:
+        return False
 
 
 class Launch:
@@ -417,6 +464,76 @@ class GraphFaults(unittest.TestCase):
             finally:
                 master.kill()
                 master.wait()
+
+    # -------------------------------------------------------------------------------------------
+    def whole_launch_case(self, name, kill):
+        """A recording lockstep launch with a checkpoint every simulated second; `kill(la, pids)`
+        ends it mid-run. Checks: no node outlives roslaunch, every bag readable, the
+        checkpoint loadable; prints steps done, bag messages, checkpoint step."""
+        pdir = ft.scratch_dir("graph_faults", name + "_parameters")
+        shutil.rmtree(pdir, ignore_errors=True)
+        cfg = write_config(ft.scratch_dir(name + ".yaml"), 10000.0, "lockstep",
+                           extra={"compensator": {"parameter_dir": pdir, "checkpoint": {"period": 1.0}}})
+        la = self.launch(name, ["config:=" + cfg, "exp:=" + name, "record:=true", "bag_name:=" + name + ".bag"])
+        y = ft.Latest(la.ns + "/plant/output", PlantOutput)
+        status = ft.Latest(la.ns + "/compensator/status", LearningStatus, keep_all=True)
+        y.wait(lambda ms: ms[-1].step >= 3000, TIMEOUT, "3000 steps")
+        cp = os.path.join(pdir, name + "_checkpoint.json")
+        self.assertTrue(os.path.isfile(cp), "no periodic checkpoint after 3 s of sim time")
+        nodes = ("plant", "reference", "feedback_controller", "compensator", "recorder")
+        pids = {n: pid_of(la.ns + "/" + n) for n in nodes}
+        k_kill = y.last().step
+        t0 = time.monotonic()
+        how = kill(la, pids)
+        rc = la.p.wait(timeout=120)
+        t_exit = time.monotonic() - t0
+        left = [n for n, pid in pids.items() if alive(pid)]
+        k_end = y.last().step
+        counts, bag_state = readable_bag(os.path.join(la.out, name + ".bag"))
+        j = check_checkpoint(cp)
+        theta = j["blocks"]["theta"]["data"]
+        same = [m.step for m in status.msgs if list(m.theta) == theta]
+        print("%s at step %d: roslaunch exit %s after %.1f s, nodes still alive: %s; steps done (last plant output) "
+              "%d; bag %s: %s; checkpoint %s (law %s, %s) loads, Theta equals the compensator status of step(s) %s"
+              % (how, k_kill, rc, t_exit, left or "none", k_end, bag_state, counts, cp, j["law"], j["checksum"],
+                 same[-3:] or "none published"), flush=True)
+        self.assertEqual(left, [])
+        n = counts.get(la.ns + "/plant/output", 0)
+        self.assertGreaterEqual(n, 3000)
+        self.assertLessEqual(n, k_end + 1)
+        for t in ("reference/output", "compensator/feedforward", "feedback_controller/command"):
+            self.assertGreater(counts.get(la.ns + "/" + t, 0), 0, t)
+        return la, counts, j
+
+    def case_launch_sigterm(self):
+        def kill(la, pids):
+            la.p.send_signal(signal.SIGTERM)
+            return "SIGTERM to roslaunch"
+        self.whole_launch_case("launch_term", kill)
+
+    def case_plant_killed(self):
+        fb = {}
+
+        def kill(la, pids):
+            c = ft.Latest(la.ns + "/feedback_controller/command", FeedbackCommand)
+            c.wait(lambda ms: True, TIMEOUT, "a feedback command")
+            os.kill(pids["plant"], signal.SIGKILL)
+            # The loop stops: no command for 3 s (the controller waits for y_k; nothing times out).
+            last = {"step": c.last().step, "t": time.monotonic()}
+
+            def quiet():
+                k = c.last().step
+                if k != last["step"]:
+                    last.update(step=k, t=time.monotonic())
+                return time.monotonic() - last["t"] > 3.0
+            ft.wait_until(quiet, TIMEOUT, "the loop to stop after the plant's death", poll=0.2)
+            fb["last_command"] = last["step"]
+            fb["still_running"] = la.p.poll() is None
+            la.p.send_signal(signal.SIGINT)  # the user ends the launch
+            return "plant SIGKILL (last command step %d, launch still running: %s), then SIGINT" % (
+                last["step"], fb["still_running"])
+        la, _, _ = self.whole_launch_case("plant_killed", kill)
+        self.assertFalse(os.path.isfile(os.path.join(la.out, "summary.json")))  # the run did not end
 
 
 if __name__ == "__main__":

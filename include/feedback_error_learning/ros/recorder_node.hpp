@@ -128,7 +128,7 @@ class RecorderNode {
 
   // trace assembly (data thread only)
   std::unique_ptr<config::TraceWriter> trace_writer_;
-  std::map<std::string, SignalHistory> hist_;
+  MetricSet metrics_;  // simulation.metrics, streamed
   std::map<unsigned long long, feedback_error_learning::Reference::ConstPtr> refs_;
   std::map<unsigned long long, feedback_error_learning::PlantOutput::ConstPtr> ys_;
   std::map<unsigned long long, feedback_error_learning::FeedforwardCommand::ConstPtr> ffs_;

@@ -42,9 +42,6 @@ void SimulationParams::validate() const {
                 limits::show(horizon / Ts) + " steps, above the bound of " + limits::show(limits::kMaxSteps) +
                 " steps");
   require(divergence_bound > 0.0, "simulation.divergence_bound: must be > 0");
-  require(record_history || metrics.empty(),
-          "simulation.metrics: need simulation.record_history (the metrics are evaluated on the "
-          "recorded histories)");
   for (size_t i = 0; i < events.size(); ++i)
     require(events[i].t >= 0.0 && std::isfinite(events[i].t),
             "simulation.events[" + std::to_string(i) + "].t: must be >= 0 [s]");
@@ -100,6 +97,10 @@ Simulation::Simulation(SimulationParams p, std::unique_ptr<Plant> plant, Referen
     hist_.emplace_back(width, p_.Ts, p_.record_history ? n : 0,
                        continuous ? SignalHistory::Samples::kPoints : SignalHistory::Samples::kHeld);
   }
+  // The metrics stream (metric_accumulator.hpp): the same numbers as over the histories, which
+  // are kept only for history() (simulation.record_history).
+  metrics_ = MetricSet(p_.metrics, m, plant_->numInputs(), p_.Ts, p_.horizon,
+                       continuous ? SignalHistory::Samples::kPoints : SignalHistory::Samples::kHeld);
 }
 
 bool SimulationParams::diverged(const Vec& e, const Vec& u, const Vec& y) const {
@@ -192,11 +193,7 @@ SimulationResult Simulation::result() const {
   r.diverged = diverged_;
   r.diverged_at = diverged_at_;
   r.steps = k_;
-  for (const auto& m : p_.metrics) {
-    std::string note;
-    r.metrics.emplace_back(m.name, runMetric(history(m.signal), m, p_.horizon, diverged_, note));
-    if (!note.empty()) r.metric_notes[m.name] = note;
-  }
+  metrics_.report(diverged_, r.metrics, r.metric_notes);
   r.final_status = compensator_.active().status();
   r.solver = solver_;
   r.guard_trips = compensator_.guard().trips();
@@ -208,6 +205,7 @@ SimulationResult Simulation::result() const {
 // continuous_solver.hpp). Kept apart from stepOnce(): the sampled path does not see it.
 // ---------------------------------------------------------------------------------------------
 void Simulation::record(const StepSignals& s) {
+  metrics_.push(s);
   if (!p_.record_history) return;
   hist_[kR].push(s.ref.r);
   hist_[kW].push(s.w);

@@ -53,19 +53,31 @@ void SignalHistory::push(const Vec& v) {
   ++n_;
 }
 
-double SignalHistory::magnitude(size_t k, int channel) const {
-  if (channel >= 0) return std::abs(at(k, channel));
+namespace metrics_detail {
+void windowIndices(double from, double to, double Ts, bool points, size_t& k0, size_t& end) {
+  // Sample k covers [k Ts, (k+1) Ts); a small epsilon makes window edges exact multiples of Ts.
+  // Point samples: k Ts in [from, to], i.e. [k0, k1) with k1 = floor(to / Ts) + 1.
+  k0 = static_cast<size_t>(std::max(0.0, std::ceil(from / Ts - 1e-9)));
+  const double e = points ? std::floor(to / Ts + 1e-9) + 1.0 : std::ceil(to / Ts - 1e-9);
+  end = to < 0 ? std::numeric_limits<size_t>::max() : static_cast<size_t>(std::max(0.0, e));
+}
+
+double magnitude(const double* v, int m, int channel) {
+  if (channel >= 0) return std::abs(v[channel]);
   double s = 0.0;
-  for (int i = 0; i < m_; ++i) s += at(k, i) * at(k, i);
+  for (int i = 0; i < m; ++i) s += v[i] * v[i];
   return std::sqrt(s);
+}
+}  // namespace metrics_detail
+
+double SignalHistory::magnitude(size_t k, int channel) const {
+  return metrics_detail::magnitude(&data_[k * static_cast<size_t>(m_)], m_, channel);
 }
 
 void SignalHistory::window(double from, double to, size_t& k0, size_t& k1) const {
-  // Sample k covers [k Ts, (k+1) Ts); a small epsilon makes window edges exact multiples of Ts.
-  // Point samples: k Ts in [from, to], i.e. [k0, k1) with k1 = floor(to / Ts) + 1.
-  k0 = static_cast<size_t>(std::max(0.0, std::ceil(from / Ts_ - 1e-9)));
-  const double end = kind_ == Samples::kPoints ? std::floor(to / Ts_ + 1e-9) + 1.0 : std::ceil(to / Ts_ - 1e-9);
-  k1 = to < 0 ? n_ : std::min(n_, static_cast<size_t>(std::max(0.0, end)));
+  size_t end;
+  metrics_detail::windowIndices(from, to, Ts_, kind_ == Samples::kPoints, k0, end);
+  k1 = std::min(n_, end);
   if (k0 > k1) k0 = k1;
 }
 

@@ -24,6 +24,7 @@
 #include "feedback_error_learning/core/laws/compensator.hpp"
 #include "feedback_error_learning/core/controllers/controller.hpp"
 #include "feedback_error_learning/core/sim/continuous_solver.hpp"
+#include "feedback_error_learning/core/sim/metric_accumulator.hpp"
 #include "feedback_error_learning/core/sim/metrics.hpp"
 #include "feedback_error_learning/core/plants/plant.hpp"
 #include "feedback_error_learning/core/references/reference.hpp"
@@ -65,7 +66,7 @@ struct SimulationParams {
   double Ts = 1e-3;        ///< control period [s]
   double horizon = 10.0;   ///< [s]
   double divergence_bound = 1e8;  ///< |e|, |u| or |y| above this (or NaN/Inf) stops the run
-  /// Keep the per-step signal histories (needed by `metrics` and history()). Long batch runs
+  /// Keep the per-step signal histories (for history(); `metrics` stream without them). Long batch runs
   /// that compute their own figures in the observer (e.g. the random search) turn it off:
   /// 8 signals x 1e6 steps is 64 MB per 1000 s run at 1 ms.
   bool record_history = true;
@@ -139,6 +140,7 @@ class Simulation {
   LawFeedback fb_;
   /// Histories of r, w, fb_reference, u_ff, e, u_fb, u, y (in that order, see kSignals).
   std::vector<SignalHistory> hist_;
+  MetricSet metrics_;  ///< simulation.metrics, streamed (kept whether or not record_history)
 };
 
 }  // namespace fel

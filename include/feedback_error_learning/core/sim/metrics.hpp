@@ -29,6 +29,15 @@ struct MetricSpec {
   static std::string kindName(Kind k);
 };
 
+namespace metrics_detail {
+/// The window [from, to) as sample indices, before clamping to the run: k0 (first sample) and
+/// end (one past the last; SIZE_MAX when to < 0). The batch (SignalHistory) and the streaming
+/// (MetricAccumulator) code share it so that both select the same samples.
+void windowIndices(double from, double to, double Ts, bool points, size_t& k0, size_t& end);
+/// |v| in the metric's sense over m values: |v[channel]| or the Euclidean norm (summed in order).
+double magnitude(const double* v, int m, int channel);
+}  // namespace metrics_detail
+
 /// A per-step history of one vector signal.
 ///
 /// What a sample stands for decides the integrals: a sampled run's signals are held over the
