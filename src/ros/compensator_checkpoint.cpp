@@ -47,7 +47,11 @@ void CompensatorNode::writeCheckpoint(const char* why) {
     config::makeDirs(parameter_dir_);
     config::saveParameters(checkpoint_path_, comp_.activeId(), blocks);
     ++checkpoints_written_;
-    ROS_DEBUG("%s: %s checkpoint of %s at step %llu: %s", pnh_.getNamespace().c_str(), why, comp_.activeId().c_str(),
+    if (std::string(why) == "shutdown")  // the last one: its step is what a restart resumes from
+      ROS_INFO("%s: %s checkpoint of %s at step %llu: %s", pnh_.getNamespace().c_str(), why, comp_.activeId().c_str(),
+               last_update_, checkpoint_path_.c_str());
+    else
+      ROS_DEBUG("%s: %s checkpoint of %s at step %llu: %s", pnh_.getNamespace().c_str(), why, comp_.activeId().c_str(),
               last_update_, checkpoint_path_.c_str());
   } catch (const std::exception& e) {
     ROS_ERROR_THROTTLE(10.0, "%s: %s checkpoint not written: %s", pnh_.getNamespace().c_str(), why, e.what());

@@ -476,7 +476,6 @@ class GraphFaults(unittest.TestCase):
                            extra={"compensator": {"parameter_dir": pdir, "checkpoint": {"period": 1.0}}})
         la = self.launch(name, ["config:=" + cfg, "exp:=" + name, "record:=true", "bag_name:=" + name + ".bag"])
         y = ft.Latest(la.ns + "/plant/output", PlantOutput)
-        status = ft.Latest(la.ns + "/compensator/status", LearningStatus, keep_all=True)
         y.wait(lambda ms: ms[-1].step >= 3000, TIMEOUT, "3000 steps")
         cp = os.path.join(pdir, name + "_checkpoint.json")
         self.assertTrue(os.path.isfile(cp), "no periodic checkpoint after 3 s of sim time")
@@ -491,13 +490,15 @@ class GraphFaults(unittest.TestCase):
         k_end = y.last().step
         counts, bag_state = readable_bag(os.path.join(la.out, name + ".bag"))
         j = check_checkpoint(cp)
-        theta = j["blocks"]["theta"]["data"]
-        same = [m.step for m in status.msgs if list(m.theta) == theta]
+        m = re.search(r"shutdown checkpoint of \S+ at step (\d+)", la.text())
+        k_cp = int(m.group(1)) if m else None
         print("%s at step %d: roslaunch exit %s after %.1f s, nodes still alive: %s; steps done (last plant output) "
-              "%d; bag %s: %s; checkpoint %s (law %s, %s) loads, Theta equals the compensator status of step(s) %s"
+              "%d; bag %s: %s; checkpoint %s (law %s, %s) loads; written at shutdown at step %s"
               % (how, k_kill, rc, t_exit, left or "none", k_end, bag_state, counts, cp, j["law"], j["checksum"],
-                 same[-3:] or "none published"), flush=True)
+                 k_cp), flush=True)
         self.assertEqual(left, [])
+        self.assertIsNotNone(k_cp, "the compensator wrote no checkpoint at shutdown")
+        self.assertGreaterEqual(k_cp, k_kill)
         n = counts.get(la.ns + "/plant/output", 0)
         self.assertGreaterEqual(n, 3000)
         self.assertLessEqual(n, k_end + 1)

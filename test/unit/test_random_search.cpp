@@ -4,6 +4,8 @@
 // experiment template.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -300,17 +302,27 @@ TEST(RandomSearch, DivergingRunStopsEarlyAndIsMarked) {
   EXPECT_EQ(runs[0].method, "fb_only");
 }
 
-// simulation.record_history: false keeps no histories, so metrics cannot be asked for.
-TEST(RandomSearch, RecordHistoryOffRejectsMetrics) {
+// The search's experiments keep no histories; metrics given anyway are streamed
+// (MetricAccumulator) and equal, bit for bit, those of the same run with histories.
+TEST(RandomSearch, RecordHistoryOffStillComputesMetrics) {
   config::SearchOptions o;
   o.method = "fb_only";
+  o.horizon = 2.0;
   YAML::Node y = config::searchExperimentYaml({1.0, 3.0, 2.0, 1.0, 1.0}, o);
-  EXPECT_NO_THROW(config::loadExperiment(y, "ok"));
   y["simulation"]["metrics"].push_back(YAML::Load("{name: l2_e, kind: l2, signal: e}"));
-  try {
-    config::loadExperiment(y, "bad");
-    ADD_FAILURE() << "no error";
-  } catch (const config::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("record_history"), std::string::npos) << e.what();
+  y["simulation"]["metrics"].push_back(YAML::Load("{name: ss, kind: steady_state_max_abs, signal: e, band: 0.01}"));
+  const auto off = config::loadExperiment(y, "off").makeSimulation().run();
+  y["simulation"]["record_history"] = true;
+  const auto ex = config::loadExperiment(y, "on");
+  Simulation sim = ex.makeSimulation();
+  const auto on = sim.run();
+  ASSERT_EQ(off.metrics.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    std::string note;
+    const double batch = runMetric(sim.history("e"), ex.sim.metrics[i], ex.sim.horizon, on.diverged, note);
+    EXPECT_EQ(off.metrics[i].first, ex.sim.metrics[i].name);
+    EXPECT_EQ(std::memcmp(&off.metrics[i].second, &batch, sizeof(double)), 0)
+        << off.metrics[i].first << ": streamed " << off.metrics[i].second << ", over the history " << batch;
   }
+  EXPECT_GT(off.metrics[0].second, 0.0);
 }
