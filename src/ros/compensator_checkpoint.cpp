@@ -45,13 +45,14 @@ void CompensatorNode::writeCheckpoint(const char* why) {
   if (blocks.empty()) return;  // fb_only: nothing learned
   try {
     config::makeDirs(parameter_dir_);
-    config::saveParameters(checkpoint_path_, comp_.activeId(), blocks);
+    // parameter_file.hpp's format with the step of the parameters ("step", covered by the
+    // checksum; the loader does not read it): what a reader of the file needs to place it.
+    nlohmann::json j = config::parametersToJson(comp_.activeId(), blocks);
+    j["step"] = last_update_;
+    j["checksum"] = config::parameterChecksum(j);
+    config::writeFileAtomic(checkpoint_path_, j.dump(1) + "\n");
     ++checkpoints_written_;
-    if (std::string(why) == "shutdown")  // the last one: its step is what a restart resumes from
-      ROS_INFO("%s: %s checkpoint of %s at step %llu: %s", pnh_.getNamespace().c_str(), why, comp_.activeId().c_str(),
-               last_update_, checkpoint_path_.c_str());
-    else
-      ROS_DEBUG("%s: %s checkpoint of %s at step %llu: %s", pnh_.getNamespace().c_str(), why, comp_.activeId().c_str(),
+    ROS_DEBUG("%s: %s checkpoint of %s at step %llu: %s", pnh_.getNamespace().c_str(), why, comp_.activeId().c_str(),
               last_update_, checkpoint_path_.c_str());
   } catch (const std::exception& e) {
     ROS_ERROR_THROTTLE(10.0, "%s: %s checkpoint not written: %s", pnh_.getNamespace().c_str(), why, e.what());

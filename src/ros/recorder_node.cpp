@@ -75,7 +75,7 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
   exit_when_done_ = rc.get("exit_when_done", exit_when_done_);
   const bool bag = rc.get("bag", false);
 
-  {  // the histories and the trace this node assembles, in memory and in out_dir (run_size.hpp)
+  {  // the trace this node assembles, in memory and in out_dir (run_size.hpp)
     config::RunSize rs;
     rs.steps = sim_.numSteps();
     rs.channels = m_;

@@ -484,21 +484,22 @@ class GraphFaults(unittest.TestCase):
         k_kill = y.last().step
         t0 = time.monotonic()
         how = kill(la, pids)
+        t_signal = time.time()  # the signal that ends the launch (the last one sent)
         rc = la.p.wait(timeout=120)
         t_exit = time.monotonic() - t0
         left = [n for n, pid in pids.items() if alive(pid)]
         k_end = y.last().step
         counts, bag_state = readable_bag(os.path.join(la.out, name + ".bag"))
         j = check_checkpoint(cp)
-        m = re.search(r"shutdown checkpoint of \S+ at step (\d+)", la.text())
-        k_cp = int(m.group(1)) if m else None
+        k_cp = j.get("step")  # the step of the parameters in the file
+        t_cp = os.path.getmtime(cp) - t_signal
         print("%s at step %d: roslaunch exit %s after %.1f s, nodes still alive: %s; steps done (last plant output) "
-              "%d; bag %s: %s; checkpoint %s (law %s, %s) loads; written at shutdown at step %s"
-              % (how, k_kill, rc, t_exit, left or "none", k_end, bag_state, counts, cp, j["law"], j["checksum"],
-                 k_cp), flush=True)
+              "%d; bag %s: %s; checkpoint %s (law %s, %s) loads: parameters of step %s, written %+.1f s after the "
+              "signal" % (how, k_kill, rc, t_exit, left or "none", k_end, bag_state, counts, cp, j["law"],
+                          j["checksum"], k_cp, t_cp), flush=True)
         self.assertEqual(left, [])
-        self.assertIsNotNone(k_cp, "the compensator wrote no checkpoint at shutdown")
-        self.assertGreaterEqual(k_cp, k_kill)
+        self.assertIsNotNone(k_cp, "the checkpoint names no step")
+        self.assertGreaterEqual(k_cp, k_kill, "the last checkpoint is older than the signal: none at shutdown")
         n = counts.get(la.ns + "/plant/output", 0)
         self.assertGreaterEqual(n, 3000)
         self.assertLessEqual(n, k_end + 1)

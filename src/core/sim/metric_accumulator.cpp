@@ -25,6 +25,7 @@ MetricAccumulator::MetricAccumulator(const MetricSpec& spec, int channels, doubl
   require(spec.channel < channels, "simulation.metrics." + spec.name + ".channel: the signal '" + spec.signal +
                                        "' has " + std::to_string(channels) + " channels");
   metrics_detail::windowIndices(spec_.from, to_, Ts_, points_, k0_, end_);
+  if (spec_.kind == MetricSpec::Kind::kSteadyStateMaxAbs) half_.resize(1024);  // no allocation per step
   tail_start_ = startIndex(spec_.from + 0.0);  // never outside the band: the whole window
 }
 
@@ -50,15 +51,25 @@ void MetricAccumulator::push(const Vec& v) {
 
 void MetricAccumulator::pushHalf(size_t k, double v) {
   if (std::isnan(v)) {  // the batch max restarts after a NaN (its comparison is false)
-    half_.clear();
+    half_head_ = half_size_ = 0;
     half_nan_ = true;
     half_nan_k_ = k;
   } else {
-    while (!half_.empty() && half_.back().v <= v) half_.pop_back();
-    half_.push_back({k, v});
+    while (half_size_ > 0 && half(half_size_ - 1).v <= v) --half_size_;
+    if (half_size_ == half_.size()) {  // full: double the ring, in order from its head
+      std::vector<Entry> bigger(2 * half_.size());
+      for (size_t i = 0; i < half_size_; ++i) bigger[i] = half(i);
+      half_.swap(bigger);
+      half_head_ = 0;
+    }
+    half_[(half_head_ + half_size_) & (half_.size() - 1)] = {k, v};
+    ++half_size_;
   }
   const size_t s = halfStart(k + 1);  // the second half's start only moves forward
-  while (!half_.empty() && half_.front().k < s) half_.pop_front();
+  while (half_size_ > 0 && half(0).k < s) {
+    half_head_ = (half_head_ + 1) & (half_.size() - 1);
+    --half_size_;
+  }
 }
 
 void MetricAccumulator::push(const double* v) {
@@ -162,9 +173,9 @@ double MetricAccumulator::value() const {
       if (ts < len) return sc * tail_max_;
       const size_t s = halfStart(k1);  // never settled: the second half
       if (half_nan_ && half_nan_k_ >= s)
-        return half_nan_k_ + 1 == k1 ? sc * std::numeric_limits<double>::quiet_NaN() : sc * half_.front().v;
-      for (const Entry& e : half_)
-        if (e.k >= s) return sc * e.v;
+        return half_nan_k_ + 1 == k1 ? sc * std::numeric_limits<double>::quiet_NaN() : sc * half(0).v;
+      for (size_t i = 0; i < half_size_; ++i)
+        if (half(i).k >= s) return sc * half(i).v;
       return sc * 0.0;
     }
   }

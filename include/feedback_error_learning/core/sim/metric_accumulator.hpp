@@ -4,7 +4,6 @@
 /// without keeping the per-step history (constant memory, see MetricAccumulator).
 #pragma once
 
-#include <deque>
 #include <map>
 #include <string>
 #include <utility>
@@ -26,7 +25,8 @@ struct StepSignals;
 /// Memory is constant except for kSteadyStateMaxAbs, which keeps the maxima of the window's
 /// second half in a monotone queue (the run's end, hence that half, is not known in advance):
 /// one entry per sample that is larger than every later one and outside the band, i.e. it grows
-/// only while the signal stays outside the band and keeps decreasing.
+/// only while the signal stays outside the band and keeps decreasing. The queue's 1024 entries
+/// (16 KiB) are reserved at construction; a push allocates only when they are all in use.
 class MetricAccumulator {
  public:
   MetricAccumulator(const MetricSpec& spec, int channels, double Ts, double horizon,
@@ -54,6 +54,7 @@ class MetricAccumulator {
   size_t startIndex(double start) const;  // first sample of the window [start, to)
   size_t halfStart(size_t k1) const;      // first sample of the window's second half
   void pushHalf(size_t k, double v);
+  const Entry& half(size_t i) const { return half_[(half_head_ + i) & (half_.size() - 1)]; }
 
   MetricSpec spec_;
   int m_;
@@ -75,7 +76,8 @@ class MetricAccumulator {
   size_t tail_start_ = 0;
   double tail_max_ = 0.0;
   Entry ring_[4] = {};
-  std::deque<Entry> half_;
+  std::vector<Entry> half_;  // a ring (capacity a power of 2, reserved up front, doubled when full)
+  size_t half_head_ = 0, half_size_ = 0;
   bool half_nan_ = false;
   size_t half_nan_k_ = 0;
 };
