@@ -187,3 +187,19 @@ TEST(MetricAccumulator, MetricSetReportsAsTheEngineOverHistories) {
   MetricSpec bad{"x", Kind::kL2, "q", -1, 0.0, -1.0, 0.0};
   EXPECT_THROW(MetricSet({bad}, 1, 1, Ts, 1.0), Error);
 }
+
+// A signal that stays outside the band and keeps decreasing fills the steady-state queue with
+// every sample of the second half: past its 1024 reserved entries it grows (the ring doubles,
+// in order) and the value stays the batch's.
+TEST(MetricAccumulator, SteadyStateQueueGrowsPastItsReserveAndStaysExact) {
+  const double Ts = 1e-3;
+  MetricSpec s{"ss", Kind::kSteadyStateMaxAbs, "e", -1, 0.0, -1.0, 0.01};
+  SignalHistory h(1, Ts);
+  MetricAccumulator a(s, 1, Ts, 10.0);
+  for (size_t k = 0; k < 6000; ++k) {
+    const double v = 2.0 - 1e-4 * static_cast<double>(k) + (k % 1500 == 0 ? 0.5 : 0.0);
+    h.push(Vec::Constant(1, v));
+    a.push(Vec::Constant(1, v));
+    if (k % 97 == 0 || k > 5990) ASSERT_TRUE(same(h.evaluate(s, 10.0), a.value())) << "k " << k;
+  }
+}
