@@ -46,6 +46,7 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
   sim_ = config::makeSimulationParams(simn);
   const GraphOptions graph_opt = GraphOptions::parse(simn, nh_);
   lockstep_ = graph_opt.lockstep();
+  peer_timeout_ = graph_opt.peer_timeout;
   applyRealtimeOptions(graph_opt, "recorder", pnh_.getNamespace());  // affinity and lock_memory only
   decimation_ = config::parseDecimation(simn);
   const auto plant = config::makePlant(r["plant"]);
@@ -90,6 +91,8 @@ RecorderNode::RecorderNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
   metrics_ = MetricSet(sim_.metrics, m_, n_in_, sim_.Ts, sim_.horizon);
   trace_writer_ = std::make_unique<config::TraceWriter>(m_, n_in_, nx_, decimation_);
   config::makeDirs(out_dir_);
+  // The rows go to disk as they are assembled (at most 64 KiB held); trace.csv appears at the end.
+  if (trace_) trace_writer_->streamTo(out_dir_ + "/trace.csv");
   for (const char* t : kDefaultTopics) typed_[t] = nh_.resolveName(t);
   if (bag) {
     std::lock_guard<std::mutex> lock(bag_m_);
@@ -205,7 +208,9 @@ void RecorderNode::onLoop(const Event<msg::LoopStatus>& ev) {
   const auto m = ev.getConstMessage();
   record("plant/loop_status", *m, m->header.stamp);
   if (!input_.admit(ev, "plant/loop_status", "plant", check(*m))) return;
+  if (done_ || (loop_ && loop_->lost_peer == "plant")) return;  // given up already (plantLost)
   loop_ = m;
+  last_loop_seen_ = ros::WallTime::now();
   if (m->finished && finished_seen_.isZero()) finished_seen_ = ros::WallTime::now();
   assemble(false);
 }
@@ -297,7 +302,7 @@ void RecorderNode::assemble(bool give_up) {
       s.fb_reference = s.ref.r;
       s.u_ff = Vec::Zero(n_in_);
     }
-    trace_writer_->add(s);
+    if (trace_) trace_writer_->add(s);
     metrics_.push(s);
     refs_.erase(refs_.begin(), std::next(ri));
     ys_.erase(ys_.begin(), std::next(yi));
@@ -308,8 +313,30 @@ void RecorderNode::assemble(bool give_up) {
   }
 }
 
+void RecorderNode::plantLost(const ros::WallTime& now) {
+  assemble(false);  // every complete row
+  msg::LoopStatusPtr m(new msg::LoopStatus(*loop_));
+  m->finished = true;
+  m->steps = next_row_;
+  m->lost_peer = "plant";
+  m->lost_at = static_cast<int64_t>(next_row_);
+  char why[256];
+  std::snprintf(why, sizeof why,
+                "plant lost: no plant/loop_status for twice simulation.lockstep.peer_timeout = %g s (the plant "
+                "died or hangs); the trace holds steps 0..%llu",
+                2.0 * peer_timeout_, static_cast<unsigned long long>(next_row_) - (next_row_ ? 1ULL : 0ULL));
+  m->stop_reason = why;
+  ROS_ERROR("%s: %s; writing trace and summary", pnh_.getNamespace().c_str(), why);
+  loop_ = m;
+  finished_seen_ = now;
+  exit_code_ = 3;  // as the plant's own exit when it loses the controller in lockstep
+}
+
 void RecorderNode::onTimer(const ros::WallTimerEvent&) {
   const ros::WallTime now = ros::WallTime::now();
+  if (!done_ && loop_ && loop_->running && !loop_->finished && !last_loop_seen_.isZero() &&
+      (now - last_loop_seen_).toSec() > 2.0 * peer_timeout_)
+    plantLost(now);
   if (!done_ && loop_ && loop_->finished) {
     // lockstep: every message arrives, give it time under load; realtime: 2 s for stragglers.
     const double grace = loop_->mode == "realtime" ? 2.0 : 60.0;
@@ -356,7 +383,7 @@ void RecorderNode::finalize() {
     trace = out_dir_ + "/trace.csv";
     summary = out_dir_ + "/summary.json";
     try {
-      config::writeFileAtomic(trace, trace_writer_->csv());
+      trace_writer_->commit();
       summary_ = config::summaryJson(experiment_, r, root_, loop_->wall_seconds);
       summary_["mode"] = loop_->mode;
       summary_["skipped_rows"] = skipped_rows_;
@@ -380,8 +407,11 @@ void RecorderNode::finalize() {
       nlohmann::json lost = peer_lost_;
       if (!loop_->lost_peer.empty())
         lost.push_back({{"node", loop_->lost_peer}, {"step", loop_->lost_at},
-                        {"t", static_cast<double>(loop_->lost_at) * sim_.Ts}, {"by", "plant"},
-                        {"then", lockstep_ ? "run stopped" : "the plant held simulation.realtime.on_command_loss"}});
+                        {"t", static_cast<double>(loop_->lost_at) * sim_.Ts},
+                        {"by", loop_->lost_peer == "plant" ? "recorder" : "plant"},
+                        {"then", lockstep_ || loop_->lost_peer == "plant"
+                                     ? "run stopped"
+                                     : "the plant held simulation.realtime.on_command_loss"}});
       if (!lost.empty()) summary_["peer_lost"] = lost;
       if (!loop_->stop_reason.empty()) summary_["stop_reason"] = loop_->stop_reason;
       writeSummary();

@@ -34,6 +34,7 @@ parameter ~case:
 
 Every wait has a wall-clock timeout; each case prints its figures.
 """
+import glob
 import json
 import os
 import re
@@ -353,6 +354,19 @@ class GraphFaults(unittest.TestCase):
         self.assertTrue(os.path.isfile(active), os.listdir(la.out))
         os.kill(pid_of(la.ns + "/recorder"), signal.SIGKILL)
         k = fb.last().step
+        # The trace rows written so far (the recorder streams them, holding at most 64 KiB).
+        partial = glob.glob(os.path.join(la.out, "trace.csv.tmp.*"))
+        self.assertEqual(len(partial), 1, os.listdir(la.out))
+        with open(partial[0]) as f:
+            text = f.read()
+        lines = text.splitlines()
+        print("partial trace %s: %d rows (decimation 10: steps up to %s), ends with a whole row: %s"
+              % (os.path.basename(partial[0]), len(lines) - 1, lines[-1].split(",")[0], text.endswith("\n")),
+              flush=True)
+        self.assertTrue(lines[0].startswith("t,"), lines[0])
+        self.assertTrue(text.endswith("\n"))
+        self.assertGreater(len(lines) - 1, 1000)  # of about 2000 rows by step 20 000
+        self.assertFalse(os.path.isfile(os.path.join(la.out, "trace.csv")))
         r = subprocess.run(["rosbag", "info", active], capture_output=True, text=True, timeout=120)
         print("recorder killed (SIGKILL) at about step %d; %s %d bytes; rosbag info before reindex: rc %d: %s"
               % (k, active, os.path.getsize(active), r.returncode, (r.stdout + r.stderr).strip().splitlines()[-1:]),
@@ -637,13 +651,14 @@ class GraphFaults(unittest.TestCase):
                 master.wait()
 
     # -------------------------------------------------------------------------------------------
-    def whole_launch_case(self, name, kill):
+    def whole_launch_case(self, name, kill, peer_timeout=None):
         """A recording lockstep launch with a checkpoint every simulated second; `kill(la, pids)`
         ends it mid-run. Checks: no node outlives roslaunch, every bag readable, the
         checkpoint loadable; prints steps done, bag messages, checkpoint step."""
         pdir = ft.scratch_dir("graph_faults", name + "_parameters")
         shutil.rmtree(pdir, ignore_errors=True)
         cfg = write_config(ft.scratch_dir(name + ".yaml"), 10000.0, "lockstep",
+                           lockstep={"peer_timeout": peer_timeout} if peer_timeout else None,
                            extra={"compensator": {"parameter_dir": pdir, "checkpoint": {"period": 1.0}}})
         la = self.launch(name, ["config:=" + cfg, "exp:=" + name, "record:=true", "bag_name:=" + name + ".bag"])
         y = ft.Latest(la.ns + "/plant/output", PlantOutput)
@@ -691,22 +706,25 @@ class GraphFaults(unittest.TestCase):
             c = ft.Latest(la.ns + "/feedback_controller/command", FeedbackCommand)
             c.wait(lambda ms: True, TIMEOUT, "a feedback command")
             os.kill(pids["plant"], signal.SIGKILL)
-            # The loop stops: no command for 3 s (the controller waits for y_k; nothing times out).
-            last = {"step": c.last().step, "t": time.monotonic()}
-
-            def quiet():
-                k = c.last().step
-                if k != last["step"]:
-                    last.update(step=k, t=time.monotonic())
-                return time.monotonic() - last["t"] > 3.0
-            ft.wait_until(quiet, TIMEOUT, "the loop to stop after the plant's death", poll=0.2)
-            fb["last_command"] = last["step"]
-            fb["still_running"] = la.p.poll() is None
-            la.p.send_signal(signal.SIGINT)  # the user ends the launch
-            return "plant SIGKILL (last command step %d, launch still running: %s), then SIGINT" % (
-                last["step"], fb["still_running"])
-        la, _, _ = self.whole_launch_case("plant_killed", kill)
-        self.assertFalse(os.path.isfile(os.path.join(la.out, "summary.json")))  # the run did not end
+            fb["t_kill"] = time.monotonic()
+            # The recorder gives the plant up after twice peer_timeout (2 s here) without its
+            # loop status, writes trace and summary and exits 3; the launch ends with it.
+            return "plant SIGKILL (the launch ends by itself)"
+        la, _, _ = self.whole_launch_case("plant_killed", kill, peer_timeout=2.0)
+        summary = os.path.join(la.out, "summary.json")
+        self.assertTrue(os.path.isfile(summary), "no summary.json after the plant was lost")
+        with open(summary) as f:
+            s = json.load(f)
+        lost = [p for p in s.get("peer_lost", []) if p["node"] == "plant"]
+        h, rows = ft.read_trace(os.path.join(la.out, "trace.csv"))
+        print("plant lost: summary steps %d, peer_lost %s, stop_reason %r; trace %d rows" % (
+            s["steps"], lost, s.get("stop_reason"), len(rows)), flush=True)
+        self.assertEqual(len(lost), 1, s.get("peer_lost"))
+        self.assertEqual(lost[0]["by"], "recorder")
+        self.assertEqual(lost[0]["step"], s["steps"])
+        self.assertGreaterEqual(s["steps"], 3000)
+        self.assertIn("plant lost", s.get("stop_reason", ""))
+        self.assertEqual(len(rows), (s["steps"] + 9) // 10)  # decimation 10
 
 
 if __name__ == "__main__":

@@ -142,10 +142,11 @@ TEST(SizeBounds, HistoriesAndTraceBeyondMemoryOrFreeDiskAreRefusedNamingTheSizes
   }
   s.decimation = 10;  // 27.5 MB fits
   EXPECT_NO_THROW(checkRunSize(s, "/some/out", 100 * GB, 100000000ULL));
-  // The histories (8 signals, 8 bytes each, 64 MB) and the trace in memory, against 50 MB.
+  // The histories (8 signals, 8 bytes each, 64 MB) in memory, against 50 MB (the trace is
+  // streamed to disk and does not count).
   try {
     checkRunSize(s, "/some/out", 50000000ULL, 100 * GB);
-    ADD_FAILURE() << "91.5 MB of histories and trace were accepted in 50 MB of memory";
+    ADD_FAILURE() << "64 MB of histories were accepted in 50 MB of memory";
   } catch (const ConfigError& e) {
     const std::string w = e.what();
     std::printf("  refused: %s\n", w.c_str());

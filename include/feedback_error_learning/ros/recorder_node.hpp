@@ -142,6 +142,12 @@ class RecorderNode {
   std::vector<std::string> not_replayed_;  // live changes that are no simulation.events entry
   bool done_ = false;
   ros::WallTime finished_seen_;
+  // The plant publishes plant/loop_status every wall second while it lives; none for
+  // twice peer_timeout_ after the loop started means the plant is lost (plantLost()): the plant
+  // itself may wait that long for a lost controller, and it keeps publishing while it waits.
+  ros::WallTime last_loop_seen_;
+  double peer_timeout_ = 10.0;
+  void plantLost(const ros::WallTime& now);
 
   // bags (the data thread writes, the service thread opens and closes; all under bag_m_)
   std::mutex bag_m_;

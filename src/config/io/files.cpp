@@ -24,13 +24,13 @@ void makeDirs(const std::string& dir) {
     throw std::runtime_error(dir + ": cannot create the directory" + (ec ? ": " + ec.message() : std::string()));
 }
 
-void writeFileAtomic(const std::string& path, const std::string& content) {
+namespace {
+// A fresh temporary file next to `path`, created exclusively and never through a symlink (a
+// planted <path>.tmp.* link or a stale file is not written through: the next name is taken).
+int openTemporary(const std::string& path, std::string& tmp) {
   const std::string parent = std::filesystem::path(path).parent_path().string();
   if (!parent.empty()) makeDirs(parent);
-  // A fresh temporary file, created exclusively and never through a symlink (a planted
-  // <path>.tmp.* link or a stale file is not written through: the next name is taken).
   static std::atomic<unsigned> counter{0};
-  std::string tmp;
   int fd = -1;
   for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
     tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
@@ -39,19 +39,23 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
       throw std::runtime_error(path + ": cannot create the temporary file " + tmp + ": " + std::strerror(errno));
   }
   if (fd < 0) throw std::runtime_error(path + ": cannot create a temporary file next to it");
-  const char* p = content.data();
-  size_t left = content.size();
-  bool ok = true;
-  while (ok && left > 0) {
-    const ssize_t w = ::write(fd, p, left);
+  return fd;
+}
+
+// All of [p, p + n) to fd; false with errno set on an error.
+bool writeAll(int fd, const char* p, size_t n) {
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
     if (w < 0 && errno == EINTR) continue;
-    ok = w > 0;
-    if (ok) {
-      p += w;
-      left -= static_cast<size_t>(w);
-    }
+    if (w <= 0) return false;
+    p += w;
+    n -= static_cast<size_t>(w);
   }
-  const int err = ok ? 0 : errno;
+  return true;
+}
+
+// fsync, close, rename tmp over path; removes tmp on failure. err: an earlier write's errno.
+void finish(int fd, const std::string& tmp, const std::string& path, bool ok, int err) {
   ok = ok && ::fsync(fd) == 0;
   ok = (::close(fd) == 0) && ok;
   if (!ok) {
@@ -62,6 +66,36 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
     ::unlink(tmp.c_str());
     throw std::runtime_error(path + ": cannot rename the temporary file into place");
   }
+}
+}  // namespace
+
+void writeFileAtomic(const std::string& path, const std::string& content) {
+  std::string tmp;
+  const int fd = openTemporary(path, tmp);
+  const bool ok = writeAll(fd, content.data(), content.size());
+  finish(fd, tmp, path, ok, ok ? 0 : errno);
+}
+
+StreamingFile::StreamingFile(const std::string& path) : path_(path) { fd_ = openTemporary(path, tmp_); }
+
+StreamingFile::~StreamingFile() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
+  }
+}
+
+void StreamingFile::write(const std::string& data) {
+  if (fd_ < 0) throw std::runtime_error(path_ + ": already committed");
+  if (!writeAll(fd_, data.data(), data.size()))
+    throw std::runtime_error(path_ + ": write to " + tmp_ + " failed: " + std::strerror(errno));
+}
+
+void StreamingFile::commit() {
+  if (fd_ < 0) throw std::runtime_error(path_ + ": already committed");
+  const int fd = fd_;
+  fd_ = -1;
+  finish(fd, tmp_, path_, true, 0);
 }
 
 void checkPlainName(const std::string& name, const char* what) {

@@ -61,12 +61,11 @@ void checkRunSize(const RunSize& s, const std::string& out_dir, unsigned long lo
                   unsigned long long free_disk) {
   const unsigned long long trace = s.traceBytes(), history = s.historyBytes();
   const std::string what = std::to_string(s.steps) + " steps";
-  if (history + trace > memory)
+  // The trace is streamed to disk as it goes (TraceWriter: at most 64 KiB held), so only the
+  // histories count against the memory.
+  if (history > memory)
     throw ConfigError("simulation.horizon",
                       what + " need about " + bytes(history) + " of histories (simulation.record_history)" +
-                          (trace ? " and " + bytes(trace) + " of trace (" + std::to_string(s.traceColumns()) +
-                                       " columns, every " + std::to_string(s.decimation) + " steps)"
-                                 : std::string()) +
                           " in memory, more than the " + bytes(memory) +
                           " of this machine (shorten the horizon, raise simulation.decimation or set "
                           "record_history: false)");

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/config/io/trace_writer.hpp"
 
+#include <stdexcept>
+
 #include <algorithm>
 #include <cstdio>
 #include <sstream>
@@ -57,9 +59,32 @@ void TraceWriter::add(const StepSignals& s, const Vec* theta) {
   line += '\n';
   body_ += line;
   ++rows_;
+  if (file_ && body_.size() >= kBuffer) {
+    file_->write(body_);
+    body_.clear();  // keeps its capacity
+  }
 }
 
-std::string TraceWriter::csv() const { return header() + body_; }
+TraceWriter::~TraceWriter() = default;
+
+void TraceWriter::streamTo(const std::string& path) {
+  file_ = std::make_unique<StreamingFile>(path);
+  file_->write(header() + body_);
+  body_.clear();
+  body_.reserve(kBuffer + 4096);
+}
+
+std::string TraceWriter::csv() const {
+  if (file_) throw std::logic_error("TraceWriter::csv(): the trace is streamed to " + file_->path());
+  return header() + body_;
+}
+
+void TraceWriter::commit() {
+  if (!file_) throw std::logic_error("TraceWriter::commit(): not streaming");
+  file_->write(body_);
+  body_.clear();
+  file_->commit();
+}
 
 }  // namespace config
 }  // namespace fel

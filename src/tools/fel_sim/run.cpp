@@ -82,6 +82,7 @@ int runExperiment(const RunOptions& o) {
     config::checkRunSize(rs, o.out);
   }
   config::TraceWriter trace(ex.plant->numOutputs(), ex.plant->numInputs(), ex.plant->numStates(), dec, theta_size);
+  trace.streamTo(o.out + "/trace.csv");  // written as it goes (at most 64 KiB held); in place at the end
   const auto t0 = std::chrono::steady_clock::now();
   auto last_progress = t0;
   const SimulationResult r = sim.run([&](const StepSignals& s) {
@@ -102,8 +103,7 @@ int runExperiment(const RunOptions& o) {
     }
   });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  config::makeDirs(o.out);
-  config::writeFileAtomic(o.out + "/trace.csv", trace.csv());
+  trace.commit();
   config::writeFileAtomic(o.out + "/summary.json",
                           config::summaryJson(ex.name, r, ex.yaml, wall).dump(2) + "\n");
   for (const auto& sv : saves) {

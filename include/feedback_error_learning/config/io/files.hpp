@@ -15,6 +15,29 @@ namespace config {
 /// the path.
 void writeFileAtomic(const std::string& path, const std::string& content);
 
+/// A file written as it goes and put in place at the end: the content goes to a temporary file
+/// next to `path` (created as writeFileAtomic's, O_EXCL | O_NOFOLLOW), commit() fsyncs it and
+/// renames it over `path`. Destroyed without commit() (an error), the temporary file is removed;
+/// a process killed before commit() leaves it as `<path>.tmp.<pid>.<n>` with what was written.
+class StreamingFile {
+ public:
+  /// Creates the temporary file (and missing parent directories). @throws std::runtime_error.
+  explicit StreamingFile(const std::string& path);
+  ~StreamingFile();
+  StreamingFile(const StreamingFile&) = delete;
+  StreamingFile& operator=(const StreamingFile&) = delete;
+  /// Appends `data`. @throws std::runtime_error naming the path.
+  void write(const std::string& data);
+  /// fsync, close, rename over the path. @throws std::runtime_error naming the path.
+  void commit();
+  const std::string& path() const { return path_; }
+  const std::string& temporaryPath() const { return tmp_; }
+
+ private:
+  std::string path_, tmp_;
+  int fd_ = -1;
+};
+
 /// mkdir -p. @throws std::runtime_error naming the directory.
 void makeDirs(const std::string& dir);
 

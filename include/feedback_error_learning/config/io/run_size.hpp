@@ -2,9 +2,9 @@
 /// @file run_size.hpp
 /// What a run will hold in memory and write to disk, estimated from its configuration before it
 /// starts, and refused with an error naming `simulation.horizon` when it does not fit (issue
-/// #11, "sizes"): the per-step histories (simulation.record_history) and the trace (kept in
-/// memory, then written as CSV) against the machine's memory, the trace against the free space
-/// of its output directory. fel_sim run and the recorder node use it.
+/// #11, "sizes"): the per-step histories (simulation.record_history) against the machine's
+/// memory, the trace (streamed to disk as it goes) against the free space of its output
+/// directory. fel_sim run and the recorder node use it.
 #pragma once
 
 #include <string>
