@@ -126,21 +126,19 @@ std::string registerAgain(const Snapshot& s) {
   if (s.have_params) ros::param::set(ros::this_node::getNamespace(), s.params);
   if (s.have_use_sim_time) ros::param::set("/use_sim_time", s.use_sim_time);
   XmlRpc::XmlRpcValue value;
-  for (const auto& kv : s.publications) {
+  // The master's register* calls all take (caller_id, name, type or service API, caller API).
+  const auto registration = [&me, &api](const std::string& name, const std::string& second) {
     XmlRpc::XmlRpcValue a;
     a[0] = me;
-    a[1] = kv.first;
-    a[2] = kv.second;
+    a[1] = name;
+    a[2] = second;
     a[3] = api;
-    call("registerPublisher", a, value) ? ++pubs : ++failed;
-  }
+    return a;
+  };
+  for (const auto& kv : s.publications)
+    call("registerPublisher", registration(kv.first, kv.second), value) ? ++pubs : ++failed;
   for (const auto& kv : s.subscriptions) {
-    XmlRpc::XmlRpcValue a;
-    a[0] = me;
-    a[1] = kv.first;
-    a[2] = kv.second;
-    a[3] = api;
-    if (!call("registerSubscriber", a, value)) {
+    if (!call("registerSubscriber", registration(kv.first, kv.second), value)) {
       ++failed;
       continue;
     }
@@ -160,14 +158,8 @@ std::string registerAgain(const Snapshot& s) {
     u[2] = pubs_now;
     selfCall("publisherUpdate", u, result);
   }
-  for (const auto& srv : s.services) {
-    XmlRpc::XmlRpcValue a;
-    a[0] = me;
-    a[1] = srv;
-    a[2] = service_api;
-    a[3] = api;
-    call("registerService", a, value) ? ++srvs : ++failed;
-  }
+  for (const auto& srv : s.services)
+    call("registerService", registration(srv, service_api), value) ? ++srvs : ++failed;
   return std::to_string(pubs) + " publications, " + std::to_string(subs) + " subscriptions, " +
          std::to_string(srvs) + " services" + (s.have_params ? ", the parameters of " + ros::this_node::getNamespace() : "") +
          (failed ? " (" + std::to_string(failed) + " refused)" : "");
