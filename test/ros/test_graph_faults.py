@@ -84,6 +84,15 @@ def write_config(path, horizon, mode, lockstep=None, realtime=None, extra=None):
     return path
 
 
+def wait_respawned(la, node, pid):
+    """Waits until roslaunch has started `node` again: a process other than `pid`."""
+    def respawned():
+        try:
+            return pid_of(la.ns + "/" + node) != pid
+        except Exception:
+            return False
+    ft.wait_until(respawned, TIMEOUT, "the %s to be respawned" % node, poll=0.2)
+
 def rows_by_time(trace):
     h, rows = ft.read_trace(trace)
     return h, rows
@@ -405,12 +414,7 @@ class GraphFaults(unittest.TestCase):
         print("compensator killed at about step %d; checkpoint %s: law %s, theta %s"
               % (k, cp, j["law"], j["blocks"]["theta"]["data"]), flush=True)
         fb.wait(lambda ms: ms[-1].fb_only_fallback, TIMEOUT, "FB only while the compensator is down")
-        def respawned():  # a new process
-            try:
-                return pid_of(la.ns + "/compensator") != pid
-            except Exception:
-                return False
-        ft.wait_until(respawned, TIMEOUT, "the compensator to be respawned", poll=0.2)
+        wait_respawned(la, "compensator", pid)
         resumed = status.wait(lambda ms: any(m.resumed_from_checkpoint for m in ms), TIMEOUT,
                               "the respawned compensator's status")
         first = next(m for m in status.msgs if m.resumed_from_checkpoint)
@@ -516,12 +520,7 @@ class GraphFaults(unittest.TestCase):
             lost = next(c for c in fb.msgs if c.fb_only_fallback)
         print("FB only from step %d, %.2f s after the kill" % (lost.step, time.monotonic() - t_kill), flush=True)
 
-        def respawned():  # a new process
-            try:
-                return pid_of(la.ns + "/compensator") != pid
-            except Exception:
-                return False
-        ft.wait_until(respawned, TIMEOUT, "the compensator to be respawned", poll=0.2)
+        wait_respawned(la, "compensator", pid)
         status.wait(lambda ms: any(m.resumed_from_checkpoint for m in ms), TIMEOUT, "the respawned compensator's status")
         first = next(m for m in status.msgs if m.resumed_from_checkpoint)
         k_join = first.resumed_at
