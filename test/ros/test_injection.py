@@ -66,8 +66,10 @@ class Injection(unittest.TestCase):
             genuine[t] = Genuine(ns + "/" + t, typ)
         loop = Genuine(ns + "/plant/loop_status", LoopStatus)
         pubs = {t: rospy.Publisher(ns + "/" + t, typ, queue_size=100000) for t, (typ, _) in TOPICS.items()}
-        loop_pub = rospy.Publisher(ns + "/plant/loop_status", LoopStatus, queue_size=1000)
-        status_pub = rospy.Publisher(ns + "/compensator/status", LearningStatus, queue_size=1000)
+        # rospy drops the oldest queued message of a full publisher queue without a word: each
+        # queue holds everything this test publishes on it (2 x per_kind on loop_status).
+        loop_pub = rospy.Publisher(ns + "/plant/loop_status", LoopStatus, queue_size=100000)
+        status_pub = rospy.Publisher(ns + "/compensator/status", LearningStatus, queue_size=100000)
         # Every consumer has connected to the injector (the graph's nodes subscribe at start).
         ft.wait_until(lambda: all(p.get_num_connections() >= len(TOPICS[t][1]) + 1 for t, p in pubs.items()),  # + this node
                       60, "the consumers to connect to the injector")
@@ -186,8 +188,18 @@ class Injection(unittest.TestCase):
         pdir = rospy.get_param(ns + "/compensator/parameter_dir")
         cp_name = ns.strip("/") + "_checkpoint.json"
         cp = os.path.join(pdir, cp_name)
-        with open(cp) as f:
-            j = json.load(f)
+        # The compensator writes its checkpoint of the last step on its slow lane, which can
+        # come after the recorder's summary: in lockstep, wait for the file of the last step (it
+        # is renamed into place whole, so every read sees one complete checkpoint). Realtime
+        # compares no Theta with fel_sim, so any complete checkpoint will do.
+        def last_checkpoint():
+            try:
+                with open(cp) as f:
+                    c = json.load(f)
+            except (OSError, ValueError):
+                return None
+            return c if mode == "realtime" or c.get("step") == n else None
+        j = ft.wait_until(last_checkpoint, 60, "the checkpoint of step %d in %s" % (n, cp))
         theta = summary["final_status"]["theta"]
         print("checkpoint %s: version %s, %s, law %s, theta %s; the recorder's final status (%s updates): theta %s"
               % (cp, j["version"], j["checksum"], j["law"], j["blocks"]["theta"]["data"],
