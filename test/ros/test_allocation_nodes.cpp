@@ -19,7 +19,9 @@
 // Steady state: the count is armed when the plant has published step kWarmup (message pools
 // and rings have taken their size, the input counters their topics) and disarmed kTail steps
 // before the horizon (the nodes log their timing summaries at the end). Scheduled events are
-// removed from the runs: a plant parameter change or a law switch is not per-step work.
+// removed from the runs: a plant parameter change or a law switch is not per-step work. The
+// divergence guard's periodic checkpoints (every compensator.guard.checkpoint_steps updates) are
+// per-step callbacks' work and counted: the test checks that the window holds at least one.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
@@ -36,6 +38,7 @@
 
 #include "feedback_error_learning/LoopStatus.h"
 #include "feedback_error_learning/PlantOutput.h"
+#include "feedback_error_learning/core/laws/learning_guard.hpp"
 #include "feedback_error_learning/ros/compensator_node.hpp"
 #include "feedback_error_learning/ros/feedback_controller_node.hpp"
 #include "feedback_error_learning/ros/hot_path.hpp"
@@ -90,6 +93,8 @@ constexpr unsigned long long kWarmup = 500, kTail = 100;
 
 struct GraphRun {
   unsigned long long allocations = 0, steps_counted = 0, last_step = 0;
+  unsigned long long guard_checkpoints = 0;  ///< the guard's periodic checkpoints in the window
+  bool guard_enabled = true;
   bool finished = false;
 };
 
@@ -137,8 +142,17 @@ GraphRun runGraph(const std::string& ns, double horizon) {
   run.last_step = last;
   run.allocations = g_counted;
   run.steps_counted = disarmed_at > armed_at ? disarmed_at - armed_at : 0;
-  std::printf("%s: %llu steps, %llu allocations inside the per-step callbacks in steps %llu..%llu\n", ns.c_str(), n,
-              run.allocations, armed_at.load(), disarmed_at.load());
+  // The guard's checkpoints in the window: updates k + 1 (the update of step k) that are a
+  // multiple of the period, the core's default unless the experiment sets it.
+  int period = static_cast<int>(fel::GuardParams().checkpoint_steps);
+  ros::param::get(ns + "/compensator/guard/checkpoint_steps", period);
+  ros::param::get(ns + "/compensator/guard/enabled", run.guard_enabled);
+  for (unsigned long long k = armed_at; period > 0 && k < disarmed_at; ++k)
+    run.guard_checkpoints += (k + 1) % static_cast<unsigned long long>(period) == 0;
+  std::printf("%s: %llu steps, %llu allocations inside the per-step callbacks in steps %llu..%llu (guard %s, "
+              "%llu of its checkpoints in the window)\n",
+              ns.c_str(), n, run.allocations, armed_at.load(), disarmed_at.load(), run.guard_enabled ? "on" : "off",
+              run.guard_enabled ? run.guard_checkpoints : 0ULL);
   for (unsigned long long i = 0; i < std::min<unsigned long long>(run.allocations, kTraces); ++i) {
     std::printf("allocation %llu:\n", i + 1);
     std::fflush(stdout);
@@ -173,6 +187,9 @@ TEST_P(NodeAllocationRuns, PerStepCallbacksAllocateNothing) {
   const GraphRun r = runGraph(std::string("/") + GetParam(), 3.0);
   ASSERT_TRUE(r.finished) << "the run did not finish (last plant step " << r.last_step << ")";
   EXPECT_GT(r.steps_counted, 2000u);
+  if (r.guard_enabled) {
+    EXPECT_GE(r.guard_checkpoints, 1u) << "no guard checkpoint in the counted steps";
+  }
   EXPECT_EQ(r.allocations, 0u) << "allocations inside our per-step callbacks (backtraces above)";
 }
 

@@ -3,7 +3,8 @@
 // experiment file. After a short warm-up (buffers take their sizes on the first steps), no
 // step may allocate: not the plant, reference, prefilter, law, controller, engine or
 // its metric histories. Scheduled events (a plant parameter change rebuilds the model, a law
-// switch may warm a filter) are not per-step work and are removed from the runs.
+// switch may warm a filter) are not per-step work and are removed from the runs. The divergence
+// guard's periodic checkpoint is counted in test_learning_guard.cpp.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <string>
 
+#include "allocation_count.hpp"
 #include "feedback_error_learning/config/experiment.hpp"
 #include "feedback_error_learning/core/lti/polynomial.hpp"
 
@@ -40,6 +42,8 @@ extern "C" void* realloc(void* p, std::size_t n) {
   g_news.fetch_add(1, std::memory_order_relaxed);
   return __libc_realloc(p, n);
 }
+
+unsigned long long fel_test::allocations() { return g_news.load(); }
 
 namespace {
 

@@ -5,14 +5,23 @@
 // learning or a reset resumes. Each test prints its figures.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <limits>
+#include <set>
+#include <utility>
+#include <vector>
 
+#include "allocation_count.hpp"
 #include "feedback_error_learning/config/experiment.hpp"
 #include "feedback_error_learning/config/guard.hpp"
 #include "feedback_error_learning/core/laws/fb_only.hpp"
+#include "feedback_error_learning/core/laws/linear/linear_fel_law.hpp"
+#include "feedback_error_learning/core/laws/neural/nn_cascade.hpp"
+#include "feedback_error_learning/core/laws/neural/per_joint_nn.hpp"
 
 using namespace fel;
 
@@ -73,6 +82,26 @@ class NanLaw : public LearningLaw {
  private:
   int bad_;
   int k_ = 0;
+};
+
+/// Bit for bit the same blocks (names, shapes, every entry); the first difference otherwise.
+std::string differs(const std::map<std::string, Mat>& a, const std::map<std::string, Mat>& b) {
+  if (a.size() != b.size()) return std::to_string(a.size()) + " blocks against " + std::to_string(b.size());
+  for (auto i = a.begin(), j = b.begin(); i != a.end(); ++i, ++j) {
+    if (i->first != j->first) return "block " + i->first + " against " + j->first;
+    if (i->second.rows() != j->second.rows() || i->second.cols() != j->second.cols()) return i->first + ": shape";
+    for (Eigen::Index k = 0; k < i->second.size(); ++k)
+      if (std::memcmp(i->second.data() + k, j->second.data() + k, sizeof(double)) != 0)
+        return i->first + ": entry " + std::to_string(k);
+  }
+  return std::string();
+}
+
+/// Runs `body` in the package directory (weights_file paths are relative to it).
+struct InPackageDir {
+  std::filesystem::path old = std::filesystem::current_path();
+  InPackageDir() { std::filesystem::current_path(FEL_SOURCE_DIR); }
+  ~InPackageDir() { std::filesystem::current_path(old); }
 };
 
 }  // namespace
@@ -273,4 +302,129 @@ TEST(LearningGuard, DefaultBoundsNeverTripOnTheShippedExperimentsAndChangeNoNumb
   std::printf("%d experiments; the largest value against its bound: %.2e (%s)\n", files, worst, worst_what.c_str());
   EXPECT_GT(files, 20);
   EXPECT_LT(worst, 0.1);  // a decade of margin at least
+}
+
+// Issue #12: the guard's periodic checkpoint copies the parameter blocks in place. For every
+// law with parameters in every experiment file (its configured laws, the active one after 300
+// learning steps), and the per-joint NN law on the 2-link arm (no experiment file has it):
+// parametersInto gives parameters() bit for bit into an empty map, a map of another layout and,
+// 50 steps later, the filled map again, and that last call allocates nothing.
+TEST(LearningGuard, ParametersIntoEqualsParametersAndCopiesInPlace) {
+  InPackageDir cwd;
+  std::vector<std::pair<std::string, YAML::Node>> files;
+  for (const auto& e : std::filesystem::directory_iterator(src("config/experiments")))
+    if (e.path().extension() == ".yaml") files.emplace_back(e.path().stem().string(), config::loadYamlFile(e.path().string()));
+  YAML::Node arm = config::loadYamlFile(src("config/experiments/compare_two_link.yaml"));
+  arm["compensator"]["law"] = "nn_online";
+  arm["compensator"]["laws"]["nn_online"] = YAML::Load("{per_joint: true, hidden: 4}");
+  files.emplace_back("compare_two_link with nn_online per joint", arm);
+  std::set<std::string> kinds;  // the law classes (and gain kinds) seen
+  std::map<std::string, std::pair<unsigned long long, unsigned long long>> built_by_kind;  // parameters()' allocations
+  int laws = 0;
+  unsigned long long worst = 0, min_built = ~0ULL, max_built = 0;
+  for (auto& [name, y] : files) {
+    y["simulation"].remove("events");
+    y["simulation"].remove("metrics");
+    y["simulation"]["horizon"] = 400 * y["simulation"]["Ts"].as<double>(1e-3);
+    const config::Experiment ex = config::loadExperiment(y, "fill");
+    Simulation sim = ex.makeSimulation();
+    for (int k = 0; k < 300; ++k) sim.stepOnce();
+    std::map<std::string, std::map<std::string, Mat>> filled;
+    for (const std::string& id : sim.compensator().lawIds()) {
+      const LearningLaw& law = sim.compensator().law(id);
+      const unsigned long long before = fel_test::allocations();
+      const std::map<std::string, Mat> p = law.parameters();
+      const unsigned long long built = fel_test::allocations() - before;
+      if (p.empty()) continue;
+      // what a checkpoint cost before parametersInto: a fresh map (and a copy of the id)
+      min_built = std::min(min_built, built);
+      max_built = std::max(max_built, built);
+      const std::string where = name + " " + id;
+      std::map<std::string, Mat>& out = filled[id];
+      law.parametersInto(out);
+      EXPECT_EQ(differs(out, p), "") << where << ": into an empty map";
+      std::map<std::string, Mat> other{{"theta", Mat::Zero(1, 1)}, {"zz", Mat::Ones(2, 2)}};
+      law.parametersInto(other);
+      EXPECT_EQ(differs(other, p), "") << where << ": into a map of another layout";
+      std::string kind = "other: " + id;
+      if (dynamic_cast<const LinearFelLaw*>(&law))
+        kind = p.count("A") ? "linear, variable gain" : "linear, fixed gain";
+      else if (dynamic_cast<const NnFelLaw*>(&law))
+        kind = "nn";
+      else if (dynamic_cast<const PerJointNnLaw*>(&law))
+        kind = "nn per joint";
+      else if (dynamic_cast<const NnCascadeLaw*>(&law))
+        kind = "nn cascade";
+      auto& [lo, hi] = built_by_kind.try_emplace(kind, built, built).first->second;
+      lo = std::min(lo, built);
+      hi = std::max(hi, built);
+      kinds.insert(kind);
+      ++laws;
+    }
+    for (int k = 0; k < 50; ++k) sim.stepOnce();  // the active law's parameters move on
+    for (auto& kv : filled) {
+      const LearningLaw& law = sim.compensator().law(kv.first);
+      const unsigned long long before = fel_test::allocations();
+      law.parametersInto(kv.second);
+      const unsigned long long n = fel_test::allocations() - before;
+      worst = std::max(worst, n);
+      EXPECT_EQ(n, 0u) << name << " " << kv.first << ": allocations copying into the filled map";
+      EXPECT_EQ(differs(kv.second, law.parameters()), "") << name << " " << kv.first << ": refilled";
+    }
+  }
+  std::string seen;
+  for (const auto& [k, n] : built_by_kind)
+    seen += " [" + k + ": " + std::to_string(n.first) + (n.second > n.first ? "-" + std::to_string(n.second) : "") + "]";
+  std::printf("%d laws with parameters: parametersInto == parameters(); the most allocations in a refill: %llu "
+              "(parameters(): %llu to %llu); parameters()' allocations by kind:%s\n", laws, worst, min_built, max_built, seen.c_str());
+  for (const char* k : {"linear, fixed gain", "linear, variable gain", "nn", "nn per joint", "nn cascade"})
+    EXPECT_EQ(kinds.count(k), 1u) << "no experiment has a law of kind " << k;
+}
+
+// The checkpoints of a run allocate nothing after the law's first (which sizes both slots), and
+// the older slot still holds the checkpoint a trip rolls back to, bit for bit: pit_fel
+// (noguchi_3_3_alpha3), nn_integrated (morita_5_2_load_step) and nn_cascade (morita_7_cascade),
+// updates 1001..3500 with the run's checkpoints at 2000 and 3000, and a second guard fed every
+// 500 updates.
+TEST(LearningGuard, CheckpointsAllocateNothingOnceSizedAndTheRollBackIsExact) {
+  InPackageDir cwd;
+  for (const char* f : {"noguchi_3_3_alpha3.yaml", "morita_5_2_load_step.yaml", "morita_7_cascade.yaml"}) {
+    YAML::Node y = config::loadYamlFile(src("config/experiments/") + f);
+    y["simulation"].remove("events");
+    y["simulation"].remove("metrics");
+    y["simulation"]["horizon"] = 4000 * y["simulation"]["Ts"].as<double>(1e-3);
+    const config::Experiment ex = config::loadExperiment(y, "ckpt");
+    Simulation sim = ex.makeSimulation(), probe = ex.makeSimulation();
+    for (int k = 0; k < 1000; ++k) sim.stepOnce();
+    LearningGuard g(sim.compensator().guard().params());
+    const std::string id = sim.compensator().activeId();
+    const LearningLaw& law = sim.compensator().active();
+    g.checkpoint(id, law);  // the first: sizes both slots
+    unsigned long long in_run = 0, direct = 0;
+    for (int k = 1000; k < 3500; ++k) {
+      const unsigned long long before = fel_test::allocations();
+      sim.stepOnce();
+      in_run += fel_test::allocations() - before;
+      if ((k + 1) % 500 == 0) {
+        const unsigned long long b = fel_test::allocations();
+        g.checkpoint(id, law);
+        direct += fel_test::allocations() - b;
+      }
+    }
+    // g's slots: the older taken after 3000 updates, the newer after 3500
+    for (int k = 0; k < 3000; ++k) probe.stepOnce();
+    const auto* older = g.lastGood(id);
+    ASSERT_NE(older, nullptr);
+    EXPECT_EQ(differs(*older, probe.compensator().active().parameters()), "") << f << ": older slot";
+    std::printf("%-28s %s: %llu allocations in updates 1001..3500 (guard checkpoints at 2000, 3000), %llu in 5 "
+                "checkpoints of a second guard\n", f, id.c_str(), in_run, direct);
+    EXPECT_EQ(in_run, 0u) << f;
+    EXPECT_EQ(direct, 0u) << f;
+    // the run's guard: its older checkpoint (update 2000) is what a trip restores (tripGuard: setParameters(*lastGood))
+    Simulation at2000 = ex.makeSimulation();
+    for (int k = 0; k < 2000; ++k) at2000.stepOnce();
+    const auto* run_older = sim.compensator().guard().lastGood(id);
+    ASSERT_NE(run_older, nullptr);
+    EXPECT_EQ(differs(*run_older, at2000.compensator().active().parameters()), "") << f << ": run's older slot";
+  }
 }

@@ -188,7 +188,7 @@ void Compensator::update(const LawInput& in, const LawOutput& out, const LawFeed
   LearningLaw& a = active();
   if (guard_.enabled() && !guard_.tripped() && !guard_.hasCheckpoint(active_) &&
       a.parameterMaxAbs() <= guard_.params().boundsFor(active_).theta)
-    guard_.checkpoint(active_, a.parameters());  // the parameters the law starts from
+    guard_.checkpoint(active_, a);  // the parameters the law starts from
   a.update(in, out, fb, Ts);
   prefilter_.step(in.r);
   ++steps_;
@@ -201,7 +201,7 @@ void Compensator::update(const LawInput& in, const LawOutput& out, const LawFeed
       return;
     }
   }
-  if (guard_.checkpointDue(steps_)) guard_.checkpoint(active_, a.parameters());
+  if (guard_.checkpointDue(steps_)) guard_.checkpoint(active_, a);
 }
 
 StateBlocks Compensator::state() const {

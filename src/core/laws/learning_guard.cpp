@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/core/laws/learning_guard.hpp"
 
+#include <utility>
+
+#include "feedback_error_learning/core/laws/learning_law.hpp"
+
 #include <cmath>
 #include <cstdio>
 
@@ -63,18 +67,26 @@ void LearningGuard::trip(unsigned long long step, double t, const std::string& l
   trips_.push_back(GuardTrip{step, t, law, cause});
 }
 
-void LearningGuard::checkpoint(const std::string& law, std::map<std::string, Mat> params) {
-  older_law_ = std::move(newer_law_);
-  older_ = std::move(newer_);
-  newer_law_ = law;
-  newer_ = std::move(params);
+void LearningGuard::checkpoint(const std::string& id, const LearningLaw& law) {
+  if (newer_law_ != id) {
+    // The law's first: the newer slot takes it; the older one gets the same blocks (its sizes
+    // for the next checkpoint) but no name, so lastGood() gives the newer until then.
+    newer_law_ = id;
+    law.parametersInto(newer_);
+    law.parametersInto(older_);
+    older_law_.clear();
+    if (older_law_.capacity() < id.size()) older_law_.reserve(id.size());
+    return;
+  }
+  newer_.swap(older_);
+  newer_law_.swap(older_law_);
+  newer_law_ = id;  // fits: the string held id, or was reserved for it
+  law.parametersInto(newer_);
 }
 
 void LearningGuard::forgetCheckpoints() {
   older_law_.clear();
   newer_law_.clear();
-  older_.clear();
-  newer_.clear();
 }
 
 const std::map<std::string, Mat>* LearningGuard::lastGood(const std::string& law) const {

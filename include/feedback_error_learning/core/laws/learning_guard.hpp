@@ -11,8 +11,9 @@
 /// Checkpoints: every `checkpoint_steps` updates the parameters (when within bounds) are
 /// copied into one of two slots; a trip restores the older slot, taken between
 /// checkpoint_steps and 2 checkpoint_steps updates before it (the newer one may already be on
-/// its way out). A checkpoint allocates (a copy of the parameter blocks): it is periodic
-/// work, not per-step work.
+/// its way out). The two slots keep their storage: a checkpoint swaps them and copies the
+/// parameters into the one it reuses (LearningLaw::parametersInto), so once a law has its
+/// first checkpoint (which sizes both slots) no checkpoint allocates (issue #12).
 #pragma once
 
 #include <cmath>
@@ -23,6 +24,8 @@
 #include "feedback_error_learning/core/types.hpp"
 
 namespace fel {
+
+class LearningLaw;
 
 /// The bounds of one law (each > 0; infinity = that check off, non-finite values still trip).
 struct GuardBounds {
@@ -98,8 +101,13 @@ class LearningGuard {
   bool checkpointDue(unsigned long long updates) const {
     return p_.checkpoint_steps > 0 && updates % p_.checkpoint_steps == 0;
   }
-  void checkpoint(const std::string& law, std::map<std::string, Mat> params);
-  /// Forgets the checkpoints (a law switch or reset): the next update takes one.
+  /// Copies the parameters of `law` (id `id`) into the newer slot, the former newer one
+  /// becoming the older. The first checkpoint of a law (none of its id in the newer slot) fills
+  /// the newer slot and sizes the older one, unnamed; later ones swap the slots and copy in
+  /// place: no allocation (the id is assigned into a string that held it or was reserved for it).
+  void checkpoint(const std::string& id, const LearningLaw& law);
+  /// Forgets the checkpoints (a trip resumed, a reset): the next update takes one. The slots
+  /// keep their storage.
   void forgetCheckpoints();
   bool hasCheckpoint(const std::string& law) const { return newer_law_ == law; }
   /// The last good parameters of `law` (older slot if it is that law's, else newer); null if none.

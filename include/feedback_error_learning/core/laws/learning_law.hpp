@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "feedback_error_learning/core/laws/law_state.hpp"
+#include "feedback_error_learning/core/laws/parameter_fill.hpp"
 #include "feedback_error_learning/core/tunable.hpp"
 #include "feedback_error_learning/core/types.hpp"
 
@@ -97,6 +98,12 @@ class LearningLaw {
 
   /// Named parameter blocks (e.g. "theta", "W1", "W2") for save/load. The default has none.
   virtual std::map<std::string, Mat> parameters() const { return {}; }
+  /// parameters() into `out`, reused from call to call (the divergence guard's periodic
+  /// checkpoint): when `out` already holds the same blocks with the same shapes (the steady
+  /// state) only the values are copied, nothing is allocated; otherwise `out` is rebuilt. The
+  /// result equals parameters() bit for bit. The default rebuilds (out = parameters()); every
+  /// law with parameters overrides it (core/laws/parameter_fill.hpp).
+  virtual void parametersInto(std::map<std::string, Mat>& out) const { out = parameters(); }
   /// @throws Error naming the block when a name is unknown or a size does not fit; then nothing
   ///         is changed.
   virtual void setParameters(const std::map<std::string, Mat>& p);

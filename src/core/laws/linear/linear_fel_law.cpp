@@ -186,6 +186,16 @@ std::map<std::string, Mat> LinearFelLaw::parameters() const {
   return p;
 }
 
+void LinearFelLaw::parametersInto(std::map<std::string, Mat>& out) const {
+  ParameterFill f(out);
+  f.block("", "theta", theta_);
+  if (gain_.hasInformation()) {
+    f.block("", "A", gain_.information());
+    f.block("", "B", gain_.informationTarget());
+  }
+  if (!f.complete()) out = parameters();
+}
+
 void LinearFelLaw::saveState(StateWriter& w) const {
   w.mat("theta", theta_);
   w.vec("v1", v1_.state());

@@ -111,6 +111,13 @@ std::map<std::string, Mat> BipolarNetwork::blocks(const std::string& prefix) con
   return {{prefix + "W", W_}, {prefix + "V", V_}, {prefix + "dW", dW_}, {prefix + "dV", dV_}};
 }
 
+void BipolarNetwork::offerBlocks(ParameterFill& f, std::string_view prefix) const {
+  f.block(prefix, "W", W_);
+  f.block(prefix, "V", V_);
+  f.block(prefix, "dW", dW_);
+  f.block(prefix, "dV", dV_);
+}
+
 int BipolarNetwork::setBlocks(const std::map<std::string, Mat>& b, const std::string& prefix) {
   struct Slot { const char* name; Mat* m; };
   Slot slots[] = {{"W", &W_}, {"V", &V_}, {"dW", &dW_}, {"dV", &dV_}};

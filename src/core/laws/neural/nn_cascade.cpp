@@ -123,6 +123,17 @@ std::map<std::string, Mat> NnCascadeLaw::parameters() const {
   return b;
 }
 
+void NnCascadeLaw::parametersInto(std::map<std::string, Mat>& out) const {
+  ParameterFill f(out);
+  nn1_.offerParameters(f, "nn1.");
+  net2_.offerBlocks(f, "nn2.");
+  if (p_.error_scale.size())
+    f.block("nn2.", "error_scale", p_.error_scale);
+  else
+    f.block("nn2.", "error_scale", Eigen::Vector3d::Ones());
+  if (!f.complete()) out = parameters();
+}
+
 void NnCascadeLaw::setParameters(const std::map<std::string, Mat>& p) {
   std::map<std::string, Mat> b1, b2;
   Vec escale = p_.error_scale;

@@ -165,6 +165,20 @@ std::map<std::string, Mat> NnFelLaw::parameters() const {
   return b;
 }
 
+void NnFelLaw::offerParameters(ParameterFill& f, std::string_view prefix) const {
+  net_.offerBlocks(f, prefix);
+  if (p_.input_scale.size())
+    f.block(prefix, "input_scale", p_.input_scale);
+  else
+    f.block(prefix, "input_scale", Eigen::Vector3d::Ones());
+}
+
+void NnFelLaw::parametersInto(std::map<std::string, Mat>& out) const {
+  ParameterFill f(out);
+  offerParameters(f, "");
+  if (!f.complete()) out = parameters();
+}
+
 void NnFelLaw::setParameters(const std::map<std::string, Mat>& p) {
   for (const auto& kv : p)
     if (kv.first != "W" && kv.first != "V" && kv.first != "dW" && kv.first != "dV" &&

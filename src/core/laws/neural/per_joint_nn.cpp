@@ -2,6 +2,7 @@
 #include "feedback_error_learning/core/laws/neural/per_joint_nn.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 namespace fel {
 
@@ -106,6 +107,16 @@ std::map<std::string, Mat> PerJointNnLaw::parameters() const {
   for (size_t j = 0; j < joints_.size(); ++j)
     for (const auto& kv : joints_[j].parameters()) out[kPrefix + std::to_string(j) + "." + kv.first] = kv.second;
   return out;
+}
+
+void PerJointNnLaw::parametersInto(std::map<std::string, Mat>& out) const {
+  ParameterFill f(out);
+  char prefix[32];  // "joint<j>." without a std::string
+  for (size_t j = 0; j < joints_.size(); ++j) {
+    const int n = std::snprintf(prefix, sizeof prefix, "%s%zu.", kPrefix.c_str(), j);
+    joints_[j].offerParameters(f, std::string_view(prefix, static_cast<size_t>(n)));
+  }
+  if (!f.complete()) out = parameters();
 }
 
 std::vector<std::map<std::string, Mat>> PerJointNnLaw::splitBlocks(const std::map<std::string, Mat>& p) const {

@@ -87,6 +87,7 @@ class LinearFelLaw : public LearningLaw {
   double epsilonNorm() const override { return last_eps_; }
   /// "theta" (always); "A", "B" (information matrix, variable / forgetting gain).
   std::map<std::string, Mat> parameters() const override;
+  void parametersInto(std::map<std::string, Mat>& out) const override;
   void setParameters(const std::map<std::string, Mat>& p) override;
  protected:
   /// theta, the V filters, the error-model regressor, the gain's matrices, the last |eps|.

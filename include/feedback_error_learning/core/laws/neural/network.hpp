@@ -25,6 +25,7 @@
 #include <random>
 #include <string>
 
+#include "feedback_error_learning/core/laws/parameter_fill.hpp"
 #include "feedback_error_learning/core/types.hpp"
 
 namespace fel {
@@ -71,6 +72,8 @@ class BipolarNetwork {
 
   /// Blocks "W" (hidden x in[+1]), "V" (out x hidden[+1]), "dW", "dV", with `prefix`.
   std::map<std::string, Mat> blocks(const std::string& prefix = "") const;
+  /// The same blocks offered to `f` (LearningLaw::parametersInto; no allocation).
+  void offerBlocks(ParameterFill& f, std::string_view prefix) const;
   /// Sets the blocks present in `b` (with `prefix`); sizes are checked first, then nothing is
   /// changed on error. @throws Error naming the block. Returns how many blocks were used.
   int setBlocks(const std::map<std::string, Mat>& b, const std::string& prefix = "");

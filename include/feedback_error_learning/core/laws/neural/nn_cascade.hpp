@@ -49,6 +49,7 @@ class NnCascadeLaw : public LearningLaw {
   double epsilonNorm() const override;
   /// Blocks of NN1 as "nn1.W" ... "nn1.input_scale", NN2 as "nn2.W" ..., plus "nn2.error_scale".
   std::map<std::string, Mat> parameters() const override;
+  void parametersInto(std::map<std::string, Mat>& out) const override;
   void setParameters(const std::map<std::string, Mat>& p) override;
   /// NN1's gains as "nn1.eta", "nn1.alpha", "nn1.epsilon", "nn1.n_epsilon" and NN2's as
   /// "nn2.eta", "nn2.alpha" (the YAML keys under compensator.laws.nn_cascade).

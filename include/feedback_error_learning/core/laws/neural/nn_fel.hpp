@@ -85,6 +85,10 @@ class NnFelLaw : public LearningLaw {
   /// |u_fb| of the last update: the teaching signal is the NN laws' learning error.
   double epsilonNorm() const override { return last_teach_; }
   std::map<std::string, Mat> parameters() const override;
+  void parametersInto(std::map<std::string, Mat>& out) const override;
+  /// The blocks of parameters(), each name after `prefix`, offered to `f` (no allocation; the
+  /// per-joint and cascade laws offer their copies' blocks with theirs).
+  void offerParameters(ParameterFill& f, std::string_view prefix) const;
   void setParameters(const std::map<std::string, Mat>& p) override;
   /// nn_online: eta, alpha (momentum); nn_integrated: also epsilon [rad], n_epsilon;
   /// nn_offline: none (it never learns).

@@ -41,6 +41,7 @@ class PerJointNnLaw : public LearningLaw {
   /// max_j |u_fb,j| of the last update.
   double epsilonNorm() const override;
   std::map<std::string, Mat> parameters() const override;
+  void parametersInto(std::map<std::string, Mat>& out) const override;
   /// @throws Error naming the block (unknown prefix or block, wrong size); nothing changes then.
   void setParameters(const std::map<std::string, Mat>& p) override;
   std::vector<TunableGain> gains() const override { return joints_[0].gains(); }
