@@ -2,9 +2,10 @@
 // The per-step path allocates nothing (issue #12): a counting malloc over a run of every
 // experiment file. After a short warm-up (buffers take their sizes on the first steps), no
 // step may allocate: not the plant, reference, prefilter, law, controller, engine or
-// its metric histories. Scheduled events (a plant parameter change rebuilds the model, a law
-// switch may warm a filter) are not per-step work and are removed from the runs. The divergence
-// guard's periodic checkpoint is counted in test_learning_guard.cpp.
+// its metric histories, nor the periodic work of update 1000 that the 1000 counted steps hold:
+// the divergence guard's checkpoint and the variable gains' LDLT resync. Scheduled events (a
+// plant parameter change rebuilds the model, a law switch may warm a filter) are not per-step
+// work and are removed from the runs.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -75,8 +76,8 @@ TEST(Allocation, NoStepOfAnyExperimentAllocates) {
   std::string bad;
   for (const auto& e : std::filesystem::directory_iterator(src("config/experiments"))) {
     if (e.path().extension() != ".yaml") continue;
-    const unsigned long long n = allocationsPerRun(e.path().string(), 50, 500);
-    std::printf("%-40s %llu allocations in 500 steps\n", e.path().stem().c_str(), n);
+    const unsigned long long n = allocationsPerRun(e.path().string(), 50, 1000);  // steps 50..1049
+    std::printf("%-40s %llu allocations in 1000 steps\n", e.path().stem().c_str(), n);
     if (n != 0) bad += " " + e.path().stem().string();
     ++files;
   }

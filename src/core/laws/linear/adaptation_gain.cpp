@@ -179,23 +179,27 @@ void AdaptationGain::reset(const Mat& theta0) {
   if (structured_) {
     A_ = Mat::Identity(s_.params, s_.params) / p_.sigma;
     B_ = ps_.transpose() / p_.sigma;
+    ldlt_ = Eigen::LDLT<Mat>(s_.params);  // sized for resync()
     return;
   }
   A_ = Mat::Identity(k, k) / p_.sigma;
   B_ = theta0 / p_.sigma;
   P_ = Mat::Identity(k, k) * p_.sigma;
+  ldlt_ = Eigen::LDLT<Mat>(k);  // sized for resync()
 }
 
 void AdaptationGain::resync(Mat& theta) {
-  const Eigen::LDLT<Mat> ldlt(A_);
+  ldlt_.compute(A_);  // into the storage of the last one: no allocation once sized
   if (structured_) {
-    ps_ = ldlt.solve(B_.transpose());
+    ps_ = ldlt_.solve(B_.transpose());
     s_.toTheta(ps_, theta);
     since_resync_ = 0;
     return;
   }
-  P_ = ldlt.solve(Mat::Identity(A_.rows(), A_.cols()));
-  theta = ldlt.solve(B_.transpose()).transpose();
+  P_ = ldlt_.solve(Mat::Identity(A_.rows(), A_.cols()));
+  // Solved straight into Theta^T: no temporary, and the same numbers as the former
+  // theta = solve(B^T).transpose() (solving into a k x m buffer and transposing it is not).
+  theta.transpose() = ldlt_.solve(B_.transpose());
   since_resync_ = 0;
 }
 

@@ -159,6 +159,9 @@ class AdaptationGain {
   Vec g_;      ///< P xi~ (buffer)
   Vec ps_;     ///< theta_s (structured)
   int since_resync_ = 0;
+  /// resync()'s decomposition of A, kept (sized at reset()): the periodic resync allocates
+  /// nothing (issue #12).
+  Eigen::LDLT<Mat> ldlt_;
   mutable Mat phi_, ahat_, bhat_;  // buffers (structured regressor; thetaAt's factor, solutions)
 };
 
