@@ -2,6 +2,7 @@
 #include "feedback_error_learning/core/laws/linear/adaptation_gain.hpp"
 
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 namespace fel {
@@ -105,6 +106,27 @@ void ThetaStructure::toTheta(const Eigen::Ref<const Vec>& ps, Mat& theta) const 
 // ---------------------------------------------------------------------------------------------
 // AdaptationGain: sampled time
 // ---------------------------------------------------------------------------------------------
+namespace {
+/// M += (s u) v^T for the column-major rows x cols M, entry by entry as Eigen's outer product
+/// `M.noalias() += (s * u) * v.transpose()` does it (M(i, j) += v_j (s u_i)): the same numbers
+/// without its dynamic-size dispatch.
+inline void addOuter(double* M, int rows, double s, const double* u, int cols, const double* v) {
+  for (int j = 0; j < cols; ++j) {
+    double* col = M + static_cast<std::ptrdiff_t>(j) * rows;
+    const double vj = v[j];
+    for (int i = 0; i < rows; ++i) col[i] += vj * (s * u[i]);
+  }
+}
+/// M -= (s u) v^T, as `M.noalias() -= (s * u) * v.transpose()`.
+inline void subOuter(double* M, int rows, double s, const double* u, int cols, const double* v) {
+  for (int j = 0; j < cols; ++j) {
+    double* col = M + static_cast<std::ptrdiff_t>(j) * rows;
+    const double vj = v[j];
+    for (int i = 0; i < rows; ++i) col[i] -= vj * (s * u[i]);
+  }
+}
+}  // namespace
+
 void AdaptationGain::Params::validate() const {
   switch (type) {
     case GainType::kFixed:
@@ -261,8 +283,10 @@ void AdaptationGain::errorModelStep(Mat& theta, const Vec& eps, const Eigen::Ref
     A_ *= a;
     B_ *= a;
   }
-  A_.noalias() += (wgt * xit) * xit.transpose();
-  B_.noalias() += (wgt * target) * xit.transpose();
+  const int k = static_cast<int>(xit.size()), m = static_cast<int>(target.size());
+  const double* x = xit.data();
+  addOuter(A_.data(), k, wgt, x, k, x);
+  addOuter(B_.data(), m, wgt, target.data(), k, x);
   if (++since_resync_ >= p_.resync_steps) {
     // Theta = B A^{-1}; A is symmetric positive definite (sigma^-1 I + Gram), so LDLT.
     resync(theta);
@@ -270,12 +294,19 @@ void AdaptationGain::errorModelStep(Mat& theta, const Vec& eps, const Eigen::Ref
   }
   // Sherman–Morrison: with c = w / a, P_{k+1} = (P - c g g^T / (1 + c xi~^T g)) / a, g = P xi~,
   // and P_{k+1} xi~ = g / (a (1 + c xi~^T g)); Theta_{k+1} = Theta_k + w eps xi~^T P_{k+1}.
-  g_.noalias() = P_ * xit;
+  g_.resize(k);
+  double* g = g_.data();
+  const double* P = P_.data();
+  for (int i = 0; i < k; ++i) {  // g = P xi~ as Eigen's gemv: each row summed in column order from 0
+    double v = 0.0;
+    for (int j = 0; j < k; ++j) v += P[i + j * k] * x[j];
+    g[i] = v;
+  }
   const double c = wgt / a;
   const double d = 1.0 + c * xit.dot(g_);
-  P_.noalias() -= ((c / d) * g_) * g_.transpose();
+  subOuter(P_.data(), k, c / d, g, k, g);
   if (a != 1.0) P_ /= a;
-  theta.noalias() += ((wgt / (a * d)) * eps) * g_.transpose();
+  addOuter(theta.data(), m, wgt / (a * d), eps.data(), k, g);
 }
 
 void AdaptationGain::setInformation(const Mat& A, const Mat& B, Mat& theta) {
