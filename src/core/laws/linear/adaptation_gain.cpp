@@ -270,7 +270,8 @@ void AdaptationGain::errorModelStep(Mat& theta, const Vec& eps, const Eigen::Ref
     // Exact over the period with xi~ held: along xi~, eps decays as exp(-alpha |xi~|^2 t).
     const double n2 = xit.squaredNorm();
     const double g = n2 > 1e-300 ? -std::expm1(-p_.alpha * n2 * Ts) / n2 : p_.alpha * Ts;
-    theta.noalias() += (g * eps) * xit.transpose();
+    // theta += (g eps) xi~^T
+    addOuter(theta.data(), static_cast<int>(eps.size()), g, eps.data(), static_cast<int>(xit.size()), xit.data());
     return;
   }
   double a = 1.0, wgt = Ts;

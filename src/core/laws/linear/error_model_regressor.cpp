@@ -2,6 +2,8 @@
 #include "feedback_error_learning/core/laws/linear/error_model_regressor.hpp"
 #include "feedback_error_learning/core/lti/gemv.hpp"
 
+#include <cmath>
+
 namespace fel {
 
 ErrorModelRegressor::ErrorModelRegressor(const TfMatrix& tf, int y_inputs, double Ts, Hold y_hold) {
@@ -24,8 +26,55 @@ ErrorModelRegressor::ErrorModelRegressor(const TfMatrix& tf, int y_inputs, doubl
   Bp_ = B0 - B1_;
   C_ = ss.C;
   D_ = ss.D;
+  sAd_.build(Ad_);
+  sB1_.build(B1_);
+  sBp_.build(Bp_);
+  sC_.build(C_);
+  sD_.build(D_);
+  sparse_ = sAd_.use && sB1_.use && sBp_.use && sC_.use && sD_.use;
   reset();
 }
+
+void ErrorModelRegressor::SparseRows::build(const Mat& M) {
+  const Eigen::Index rows = M.rows(), cols = M.cols();
+  use = rows > 1 && (cols < 128 || rows * cols <= 256);  // see gemv.hpp
+  start.assign(1, 0);
+  col.clear();
+  val.clear();
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    for (Eigen::Index j = 0; j < cols; ++j)
+      if (M(i, j) != 0.0) {
+        col.push_back(static_cast<int>(j));
+        val.push_back(M(i, j));
+      }
+    start.push_back(static_cast<int>(col.size()));
+  }
+}
+
+namespace {
+/// y_i = 0 + s_i or y_i += s_i, s_i the sum over the nonzero entries of row i in column order
+/// of M(i, j) x_j, started at 0 (the dense gemv's row sums; see SparseRows).
+template <bool kAdd>
+inline void sparseProduct(const std::vector<int>& start, const std::vector<int>& col,
+                          const std::vector<double>& val, const double* x, double* y) {
+  const size_t rows = start.size() - 1;
+  const int* c = col.data();
+  const double* v = val.data();
+  for (size_t i = 0; i < rows; ++i) {
+    double s = 0.0;
+    for (int e = start[i]; e < start[i + 1]; ++e) s += v[e] * x[c[e]];
+    if (kAdd) y[i] += s;
+    else y[i] = 0.0 + s;
+  }
+}
+
+bool allFinite(const Vec& v) {
+  const double* d = v.data();
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (!std::isfinite(d[i])) return false;
+  return true;
+}
+}  // namespace
 
 void ErrorModelRegressor::reset() {
   x_.setZero(Ad_.rows());
@@ -54,6 +103,22 @@ void ErrorModelRegressor::loadState(const StateReader& r) {
 
 const Vec& ErrorModelRegressor::advance(const Vec& v) {
   require(v.size() == inputs(), "regressor: input has the wrong size");
+  if (sparse_ && allFinite(v) && allFinite(x_) && (!has_prev_ || allFinite(prev_))) {
+    // The products below over the nonzero entries only (the same numbers, see SparseRows).
+    if (has_prev_) {
+      tmp_.resize(x_.size());
+      sparseProduct<false>(sAd_.start, sAd_.col, sAd_.val, x_.data(), tmp_.data());
+      sparseProduct<true>(sBp_.start, sBp_.col, sBp_.val, prev_.data(), tmp_.data());
+      if (foh_) sparseProduct<true>(sB1_.start, sB1_.col, sB1_.val, v.data(), tmp_.data());
+      x_.swap(tmp_);
+    }
+    prev_ = v;
+    has_prev_ = true;
+    out_.resize(C_.rows());
+    sparseProduct<false>(sC_.start, sC_.col, sC_.val, x_.data(), out_.data());
+    sparseProduct<true>(sD_.start, sD_.col, sD_.val, v.data(), out_.data());
+    return out_;
+  }
   if (has_prev_) {
     // x_k = Ad x_{k-1} + B0 v_{k-1} + B1 (v_k - v_{k-1}) = Ad x + (B0 - B1) v_{k-1} + B1 v_k
     gemv(Ad_, x_, tmp_);

@@ -14,6 +14,8 @@
 /// delay of the loop (doc/reproduction/random_search.md, the regressor-hold reading).
 #pragma once
 
+#include <vector>
+
 #include "feedback_error_learning/core/laws/law_state.hpp"
 #include "feedback_error_learning/core/lti/state_space.hpp"
 #include "feedback_error_learning/core/lti/transfer_function.hpp"
@@ -52,6 +54,22 @@ class ErrorModelRegressor {
   // x_{k} = Ad x_{k-1} + B0 v_{k-1} + B1 (v_k - v_{k-1}), out = C x + D v, stored as
   // Bp = B0 - B1 and B1 (B1 = 0 for zoh).
   Mat Ad_, B1_, Bp_, C_, D_;
+  /// The nonzero entries of a matrix row by row, in column order, for the per-step products:
+  /// the realization by columns is block diagonal and C, D, Bp are mostly zeros. Leaving out an
+  /// exact zero keeps a row sum bit for bit (a sum started at +0 is never -0, and adding +-0 to
+  /// it changes nothing) as long as the vector is finite; advance() takes the dense products
+  /// otherwise (0 x inf = NaN must come out as before).
+  struct SparseRows {
+    /// False where the dense product does not sum each row in column order from 0 (one row: a
+    /// dot product; 128 columns and more of a large block: column blocks); gemv is kept then.
+    bool use = false;
+    std::vector<int> start;  ///< row i: entries [start[i], start[i + 1])
+    std::vector<int> col;
+    std::vector<double> val;
+    void build(const Mat& M);
+  };
+  SparseRows sAd_, sB1_, sBp_, sC_, sD_;
+  bool sparse_ = false;  ///< all five can take the sparse products
   bool foh_ = false;
   Vec x_, prev_, tmp_, out_;
   bool has_prev_ = false;
