@@ -173,8 +173,15 @@ LawStatus LinearFelLaw::status() const {
 }
 
 double LinearFelLaw::parameterMaxAbs() const {
-  if (!theta_.allFinite()) return std::numeric_limits<double>::infinity();
-  return theta_.size() ? theta_.cwiseAbs().maxCoeff() : 0.0;
+  // max |Theta_ij| (exact in any order), or inf when an entry is not finite; one pass (the
+  // guard asks every step).
+  const double* t = theta_.data();
+  double mx = 0.0;
+  for (Eigen::Index i = 0; i < theta_.size(); ++i) {
+    if (!std::isfinite(t[i])) return std::numeric_limits<double>::infinity();
+    mx = std::max(mx, std::abs(t[i]));
+  }
+  return mx;
 }
 
 std::map<std::string, Mat> LinearFelLaw::parameters() const {

@@ -8,6 +8,15 @@ namespace fel {
 
 using cd = std::complex<double>;
 
+namespace {
+/// Copies n entries to d and returns the end (the regressor's blocks by plain copies: the comma
+/// initializer's per-block dispatch cost more than the copies at these sizes).
+inline double* put(double* d, const double* s, Eigen::Index n) {
+  for (Eigen::Index i = 0; i < n; ++i) d[i] = s[i];
+  return d + n;
+}
+}  // namespace
+
 PitFelLaw::PitFelLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs, double Ts)
     : LinearFelLaw("pit_fel", std::move(p), pre, inputs, Ts) {
   requireKey(p_.gain.type == GainType::kFixed, "gain",
@@ -20,7 +29,10 @@ PitFelLaw::PitFelLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs
 
 void PitFelLaw::fillRegressor(const LawInput& in, const Eigen::Ref<const Vec>& v1,
                              const Eigen::Ref<const Vec>& v2, Vec& xi) const {
-  xi << v1, v2, in.r, in.xi_w;
+  double* d = put(xi.data(), v1.data(), v1.size());  // xi = [v1; v2; r; xi_w]
+  d = put(d, v2.data(), v2.size());
+  d = put(d, in.r.data(), in.r.size());
+  put(d, in.xi_w.data(), in.xi_w.size());
 }
 
 void PitFelLaw::v2Input(const LawOutput&, const LawFeedback&, const Mat& theta, const Vec& xi,

@@ -8,6 +8,15 @@ namespace fel {
 
 using cd = std::complex<double>;
 
+namespace {
+/// Copies n entries to d and returns the end (the regressor's blocks by plain copies: the comma
+/// initializer's per-block dispatch cost more than the copies at these sizes).
+inline double* put(double* d, const double* s, Eigen::Index n) {
+  for (Eigen::Index i = 0; i < n; ++i) d[i] = s[i];
+  return d + n;
+}
+}  // namespace
+
 PitFelImprovedLaw::PitFelImprovedLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs,
                                      double Ts, const Plant* plant, const FeedbackController* ctrl)
     : LinearFelLaw("pit_fel_improved", std::move(p), pre, inputs, Ts) {
@@ -72,7 +81,10 @@ PitFelImprovedLaw::PitFelImprovedLaw(const PitFelImprovedLaw& o)
 
 void PitFelImprovedLaw::fillRegressor(const LawInput& in, const Eigen::Ref<const Vec>& v1,
                                      const Eigen::Ref<const Vec>& v2, Vec& xi) const {
-  xi << v1, in.xi_w, v2, in.r;
+  double* d = put(xi.data(), v1.data(), v1.size());  // xi = [v1; xi_w; v2; r]
+  d = put(d, in.xi_w.data(), in.xi_w.size());
+  d = put(d, v2.data(), v2.size());
+  put(d, in.r.data(), in.r.size());
 }
 
 void PitFelImprovedLaw::v2Input(const LawOutput&, const LawFeedback& fb, const Mat&, const Vec&,

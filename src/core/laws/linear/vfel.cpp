@@ -9,6 +9,15 @@ namespace fel {
 
 using cd = std::complex<double>;
 
+namespace {
+/// Copies n entries to d and returns the end (the regressor's blocks by plain copies: the comma
+/// initializer's per-block dispatch cost more than the copies at these sizes).
+inline double* put(double* d, const double* s, Eigen::Index n) {
+  for (Eigen::Index i = 0; i < n; ++i) d[i] = s[i];
+  return d + n;
+}
+}  // namespace
+
 VfelLaw::VfelLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs, double Ts)
     : LinearFelLaw("vfel", std::move(p), pre, inputs, Ts) {
   rho_bar_ = p_.rho_bar < 0 ? rho_max_ : p_.rho_bar;
@@ -53,9 +62,12 @@ VfelLaw::VfelLaw(LinearFelParams p, const Prefilter::Params& pre, int inputs, do
 void VfelLaw::fillRegressor(const LawInput& in, const Eigen::Ref<const Vec>& v1,
                            const Eigen::Ref<const Vec>& v2, Vec& xi) const {
   const int a = m_ * nu_;
-  xi.head(a) = v1;
-  xi.segment(a, a) = v2;
-  for (int d = 0; d <= rho_bar_; ++d) xi.segment(2 * a + d * m_, m_) = in.w_derivs.row(d).transpose();
+  double* x = put(xi.data(), v1.data(), a);  // xi = [v1; v2; w; w'; ...; w^(rho_bar)]
+  x = put(x, v2.data(), a);
+  const Eigen::Index ld = in.w_derivs.rows();  // row d of the column-major w_derivs: stride ld
+  const double* w = in.w_derivs.data();
+  for (int d = 0; d <= rho_bar_; ++d)
+    for (int j = 0; j < m_; ++j) *x++ = w[d + j * ld];
 }
 
 void VfelLaw::v2Input(const LawOutput& out, const LawFeedback&, const Mat&, const Vec&,
