@@ -40,11 +40,7 @@ size_t MetricAccumulator::halfStart(size_t k1) const {
   return startIndex(spec_.from + 0.5 * len);
 }
 
-void MetricAccumulator::push(const Vec& v) {
-  if (v.size() >= m_) {
-    push(v.data());
-    return;
-  }
+void MetricAccumulator::pushShort(const Vec& v) {
   for (int i = 0; i < m_; ++i) buf_[static_cast<size_t>(i)] = i < v.size() ? v(i) : 0.0;
   push(buf_.data());
 }

@@ -72,12 +72,14 @@ std::string MetricSpec::kindName(Kind k) {
 
 SignalHistory::SignalHistory(int channels, double Ts, size_t reserve, Samples kind)
     : m_(channels), Ts_(Ts), kind_(kind) {
-  data_.reserve((reserve + (kind == Samples::kPoints ? 1 : 0)) * static_cast<size_t>(channels));
+  // Sized, not only reserved: push() writes into it (the allocator leaves new entries
+  // uninitialised, so pages are touched only as samples arrive); entries from n_ * m_ on are
+  // not samples.
+  data_.resize((reserve + (kind == Samples::kPoints ? 1 : 0)) * static_cast<size_t>(std::max(channels, 0)));
 }
 
-void SignalHistory::push(const Vec& v) {
-  for (int i = 0; i < m_; ++i) data_.push_back(i < v.size() ? v(i) : 0.0);
-  ++n_;
+void SignalHistory::grow(size_t entries) {
+  data_.resize(std::max(entries, 2 * data_.size()));
 }
 
 namespace metrics_detail {
@@ -89,12 +91,6 @@ void windowIndices(double from, double to, double Ts, bool points, size_t& k0, s
   end = to < 0 ? std::numeric_limits<size_t>::max() : static_cast<size_t>(std::max(0.0, e));
 }
 
-double magnitude(const double* v, int m, int channel) {
-  if (channel >= 0) return std::abs(v[channel]);
-  double s = 0.0;
-  for (int i = 0; i < m; ++i) s += v[i] * v[i];
-  return std::sqrt(s);
-}
 }  // namespace metrics_detail
 
 double SignalHistory::magnitude(size_t k, int channel) const {

@@ -32,7 +32,10 @@ class MetricAccumulator {
   MetricAccumulator(const MetricSpec& spec, int channels, double Ts, double horizon,
                     SignalHistory::Samples kind = SignalHistory::Samples::kHeld);
   /// One sample (channels beyond v.size() are 0, as SignalHistory::push).
-  void push(const Vec& v);
+  void push(const Vec& v) {
+    if (v.size() >= m_) push(v.data());
+    else pushShort(v);
+  }
   void push(const double* v);  ///< `channels` values
   size_t size() const { return n_; }
   int channels() const { return m_; }
@@ -49,6 +52,7 @@ class MetricAccumulator {
     size_t k;
     double v;
   };
+  void pushShort(const Vec& v);  // fewer entries than channels: the rest are 0
   double l2Unscaled() const;
   double magnitudeAt(const double* v) const { return metrics_detail::magnitude(v, m_, spec_.channel); }
   size_t startIndex(double start) const;  // first sample of the window [start, to)

@@ -3,6 +3,7 @@
 /// Error metrics over a sampled signal history (the samples are held over Ts).
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <new>
 #include <string>
@@ -72,7 +73,13 @@ namespace metrics_detail {
 /// (MetricAccumulator) code share it so that both select the same samples.
 void windowIndices(double from, double to, double Ts, bool points, size_t& k0, size_t& end);
 /// |v| in the metric's sense over m values: |v[channel]| or the Euclidean norm (summed in order).
-double magnitude(const double* v, int m, int channel);
+/// Inline: the metric streams call it every step.
+inline double magnitude(const double* v, int m, int channel) {
+  if (channel >= 0) return std::abs(v[channel]);
+  double s = 0.0;
+  for (int i = 0; i < m; ++i) s += v[i] * v[i];
+  return std::sqrt(s);
+}
 }  // namespace metrics_detail
 
 /// A per-step history of one vector signal.
@@ -86,7 +93,21 @@ class SignalHistory {
   enum class Samples { kHeld, kPoints };
   SignalHistory() = default;
   SignalHistory(int channels, double Ts, size_t reserve = 0, Samples kind = Samples::kHeld);
-  void push(const Vec& v);
+  /// Appends one sample (missing trailing entries are 0). Inline, into storage sized ahead
+  /// (the reserve of the constructor, doubled when full): a few stores per step.
+  void push(const Vec& v) {
+    const size_t m = static_cast<size_t>(m_), o = n_ * m;
+    if (o + m > data_.size()) grow(o + m);
+    double* d = data_.data() + o;
+    const double* s = v.data();
+    const Eigen::Index n = v.size();
+    if (n >= m_) {
+      for (size_t i = 0; i < m; ++i) d[i] = s[i];
+    } else {
+      for (size_t i = 0; i < m; ++i) d[i] = static_cast<Eigen::Index>(i) < n ? s[i] : 0.0;
+    }
+    ++n_;
+  }
   size_t size() const { return n_; }
   int channels() const { return m_; }
   double Ts() const { return Ts_; }
@@ -114,6 +135,7 @@ class SignalHistory {
 
  private:
   void window(double from, double to, size_t& k0, size_t& k1) const;
+  void grow(size_t entries);  // data_ to at least `entries` (doubling)
   int m_ = 0;
   double Ts_ = 0.0;
   Samples kind_ = Samples::kHeld;
