@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "feedback_error_learning/core/vec_ops.hpp"
+
 namespace fel {
 
 Compensator::Compensator(Prefilter prefilter, int num_inputs)
@@ -18,6 +20,8 @@ Compensator::Compensator(const Compensator& o)
       learning_enabled_(o.learning_enabled_), guard_(o.guard_), steps_(o.steps_) {
   for (const auto& kv : o.laws_) laws_[kv.first] = kv.second->clone();
   if (!active_.empty()) active_law_ = laws_.at(active_).get();
+  active_bounds_ = o.active_bounds_;
+  uses_rates_ = o.uses_rates_;
 }
 
 Compensator& Compensator::operator=(const Compensator& o) {
@@ -37,10 +41,12 @@ void Compensator::addLaw(std::unique_ptr<LearningLaw> law) {
           "compensator.laws." + law->id() + ": has " + std::to_string(law->numInputs()) +
               " outputs, the plant has " + std::to_string(num_inputs_) + " inputs");
   law->setLearningEnabled(learning_enabled_);
+  uses_rates_ = uses_rates_ || law->usesReferenceRates();
   const std::string id = law->id();
   laws_[id] = std::move(law);
   if (active_.empty()) active_ = id;
   if (active_ == id) active_law_ = laws_.at(id).get();
+  cacheBounds();
 }
 
 std::vector<std::string> Compensator::lawIds() const {
@@ -54,6 +60,7 @@ void Compensator::activate(const std::string& id) {
   if (!active_.empty() && active_ != id) laws_.at(active_)->stop();
   active_ = id;
   active_law_ = laws_.at(id).get();
+  cacheBounds();
   active_law_->start();
 }
 
@@ -118,7 +125,10 @@ void Compensator::resetLaw(const std::string& id) {
   }
 }
 
-void Compensator::setGuard(GuardParams p) { guard_ = LearningGuard(std::move(p)); }
+void Compensator::setGuard(GuardParams p) {
+  guard_ = LearningGuard(std::move(p));
+  cacheBounds();
+}
 
 void Compensator::tripGuard(double t, const std::string& cause) {
   LearningLaw& a = active();
@@ -143,9 +153,9 @@ LawInput Compensator::input(double t, const ReferenceSample& ref) const {
 
 void Compensator::inputInto(double t, const ReferenceSample& ref, LawInput& in) const {
   in.t = t;
-  in.r = ref.r;
-  in.r_dot = ref.r_dot;
-  in.r_ddot = ref.r_ddot;
+  vec::copy(in.r, ref.r);  // entry by entry (the per-step path; r_dot / r_ddot may be empty)
+  vec::copy(in.r_dot, ref.r_dot);
+  vec::copy(in.r_ddot, ref.r_ddot);
   prefilter_.outputInto(ref.r, in.w);
   prefilter_.derivativesInto(ref.r, max_order_, in.w_derivs);
   prefilter_.stateInto(in.xi_w);
@@ -176,7 +186,7 @@ void Compensator::outputInto(const LawInput& in, LawOutput& out) {
     return;
   }
   a.outputInto(in, out);
-  if (!guard_.enabled() || guard_.feedforwardWithin(guard_.params().boundsFor(active_), out.u_ff)) return;
+  if (!guard_.enabled() || guard_.feedforwardWithin(active_bounds_, out.u_ff)) return;
   const std::string cause = guard_.checkFeedforward(active_, out.u_ff);
   if (cause.empty()) return;
   tripGuard(in.t, cause);
@@ -187,14 +197,14 @@ void Compensator::update(const LawInput& in, const LawOutput& out, const LawFeed
                          double Ts) {
   LearningLaw& a = active();
   if (guard_.enabled() && !guard_.tripped() && !guard_.hasCheckpoint(active_) &&
-      a.parameterMaxAbs() <= guard_.params().boundsFor(active_).theta)
+      a.parameterMaxAbs() <= active_bounds_.theta)
     guard_.checkpoint(active_, a.parameters());  // the parameters the law starts from
   a.update(in, out, fb, Ts);
   prefilter_.step(in.r);
   ++steps_;
   if (!guard_.enabled() || guard_.tripped()) return;
   const double theta_max = a.parameterMaxAbs(), eps = a.epsilonNorm();
-  if (!guard_.parametersWithin(guard_.params().boundsFor(active_), theta_max, eps)) {
+  if (!guard_.parametersWithin(active_bounds_, theta_max, eps)) {
     const std::string cause = guard_.checkParameters(active_, theta_max, eps);
     if (!cause.empty()) {
       tripGuard(in.t, cause);

@@ -46,10 +46,11 @@ void Prefilter::outputInto(const Vec& r, Vec& w) const {
   if (r.size() != size())
     throw Error("prefilter: reference has size " + std::to_string(r.size()) + ", expected " +
                 std::to_string(size()));
-  w.resize(size());
-  for (int i = 0; i < size(); ++i) {
+  const int m = size();
+  if (w.size() != m) w.resize(m);
+  for (int i = 0; i < m; ++i) {
     const auto ui = static_cast<size_t>(i);
-    w(i) = p_.L[ui].degree() == 0 ? r(i) / lead_[ui] : ch_[ui].state()(0) / lead_[ui];
+    w[i] = p_.L[ui].degree() == 0 ? r[i] / lead_[ui] : ch_[ui].state()[0] / lead_[ui];
   }
 }
 
@@ -61,7 +62,11 @@ Mat Prefilter::derivatives(const Vec& r, int max_order) const {
 
 void Prefilter::derivativesInto(const Vec& r, int max_order, Mat& d) const {
   if (r.size() != size()) throw Error("prefilter: reference has wrong size");
-  d.setZero(max_order + 1, size());
+  // = d.setZero(max_order + 1, size()), entry by entry (every step; no resize once sized)
+  const Eigen::Index rows = max_order + 1, cols = size();
+  if (d.rows() != rows || d.cols() != cols) d.resize(rows, cols);
+  double* dd = d.data();
+  for (Eigen::Index k = 0; k < rows * cols; ++k) dd[k] = 0.0;
   for (int i = 0; i < size(); ++i) {
     const auto& b = ch_[static_cast<size_t>(i)];
     channelDerivatives(i, b.numStates() ? b.state().data() : nullptr, r(i), max_order, d);
@@ -145,12 +150,13 @@ Vec Prefilter::state() const {
 }
 
 void Prefilter::stateInto(Vec& xi) const {
-  xi.resize(numStates());
-  int o = 0;
+  const int n = numStates();
+  if (xi.size() != n) xi.resize(n);
+  double* out = xi.data();
   for (const auto& b : ch_) {
-    if (b.numStates() == 0) continue;
-    xi.segment(o, b.numStates()) = b.state();
-    o += b.numStates();
+    const int k = b.numStates();
+    const double* x = b.state().data();
+    for (int j = 0; j < k; ++j) *out++ = x[j];
   }
 }
 

@@ -61,7 +61,9 @@ void LtiBlock::stepScalar(double u) {
   if (hold_ == Hold::kFoh && fresh_) x_ = -g2_.col(0) * u;
   fresh_ = false;
   gemv(d_.Ad, x_, tmp_);
-  tmp_ += d_.Bd.col(0) * u;
+  const double* b = d_.Bd.data();  // tmp_ += Bd.col(0) * u, entry by entry
+  double* t = tmp_.data();
+  for (Eigen::Index i = 0; i < tmp_.size(); ++i) t[i] += b[i] * u;
   x_.swap(tmp_);
 }
 

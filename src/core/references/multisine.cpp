@@ -28,6 +28,15 @@ void MultisineReference::sample(double t, double& r, double& r_dot, double& r_dd
   }
 }
 
+double MultisineReference::value(double t) const {  // sample()'s r, the same operations
+  double r = p_.offset;
+  for (const auto& c : p_.components) {
+    const double w = 2.0 * M_PI * c.frequency;
+    r += c.amplitude * std::sin(w * t + c.phase);
+  }
+  return r;
+}
+
 void MultisineReference::peaks(double& r, double& r_dot, double& r_ddot) const {
   r = std::abs(p_.offset);
   r_dot = r_ddot = 0.0;

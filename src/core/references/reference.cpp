@@ -11,6 +11,12 @@ void ReferenceChannel::peaks(double& r, double& r_dot, double& r_ddot) const {
   r = r_dot = r_ddot = 0.0;
 }
 
+double ReferenceChannel::value(double t) const {
+  double r, r_dot, r_ddot;
+  sample(t, r, r_dot, r_ddot);
+  return r;
+}
+
 double ReferenceChannel::nextBreak(double) const { return std::numeric_limits<double>::infinity(); }
 
 Reference::Reference(std::vector<std::unique_ptr<ReferenceChannel>> channels)
@@ -36,8 +42,18 @@ ReferenceSample Reference::sample(double t) const {
   return s;
 }
 
-void Reference::sampleInto(double t, ReferenceSample& s) const {
+void Reference::sampleInto(double t, ReferenceSample& s) const { sampleInto(t, s, true); }
+
+void Reference::sampleInto(double t, ReferenceSample& s, bool rates) const {
   const int m = size();
+  if (!rates) {
+    if (s.r.size() != m) s.r.resize(m);
+    if (s.r_dot.size() != 0) s.r_dot.resize(0);
+    if (s.r_ddot.size() != 0) s.r_ddot.resize(0);
+    double* r = s.r.data();
+    for (int i = 0; i < m; ++i) r[i] = channels_[static_cast<size_t>(i)]->value(t);
+    return;
+  }
   s.r.resize(m);
   s.r_dot.resize(m);
   s.r_ddot.resize(m);

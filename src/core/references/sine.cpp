@@ -21,6 +21,12 @@ void SineReference::sample(double t, double& r, double& r_dot, double& r_ddot) c
   r_ddot = -p_.amplitude * w * w * std::sin(a);
 }
 
+double SineReference::value(double t) const {  // sample()'s r, the same operations
+  const double w = 2.0 * M_PI * p_.frequency;
+  const double a = w * t + p_.phase;
+  return p_.offset + p_.amplitude * std::sin(a);
+}
+
 void SineReference::peaks(double& r, double& r_dot, double& r_ddot) const {
   const double w = 2.0 * M_PI * p_.frequency;
   r = std::abs(p_.offset) + std::abs(p_.amplitude);

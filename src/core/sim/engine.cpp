@@ -3,6 +3,7 @@
 
 #include "feedback_error_learning/core/sim/continuous_loop.hpp"
 #include "feedback_error_learning/core/size_limits.hpp"
+#include "feedback_error_learning/core/vec_ops.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,26 +15,6 @@ namespace {
 const char* const kSignals[] = {"r", "w", "fb_reference", "u_ff", "e", "u_fb", "u", "y"};
 enum SignalIndex { kR, kW, kFbRef, kUff, kE, kUfb, kU, kY };
 
-// The per-step copies and sums of the engine's small dynamic vectors, entry by entry (Eigen's
-// general assignment costs tens of instructions for a vector of one or two entries); the same
-// numbers as d = s, d = a - b, d = a + b.
-inline void copyInto(Vec& d, const Vec& s) {
-  const Eigen::Index n = s.size();
-  if (d.size() != n) d.resize(n);
-  const double* si = s.data();
-  double* di = d.data();
-  for (Eigen::Index i = 0; i < n; ++i) di[i] = si[i];
-}
-inline void diffInto(Vec& d, const Vec& a, const Vec& b) {
-  const Eigen::Index n = a.size();
-  if (d.size() != n) d.resize(n);
-  for (Eigen::Index i = 0; i < n; ++i) d.data()[i] = a.data()[i] - b.data()[i];
-}
-inline void sumInto(Vec& d, const Vec& a, const Vec& b) {
-  const Eigen::Index n = a.size();
-  if (d.size() != n) d.resize(n);
-  for (Eigen::Index i = 0; i < n; ++i) d.data()[i] = a.data()[i] + b.data()[i];
-}
 }
 
 SimulationParams::Integrator SimulationParams::parseIntegrator(const std::string& s) {
@@ -160,32 +141,32 @@ bool Simulation::stepOnce() {
   s.k = k_;
   s.t = t;
   plant_->outputInto(s.y);
-  reference_.sampleInto(t, s.ref);
+  reference_.sampleInto(t, s.ref, compensator_.usesReferenceRates());  // r' and r'' if a law reads them
   compensator_.inputInto(t, s.ref, in_);
   const LawInput& in = in_;
   compensator_.outputInto(in, out_);
   const LawOutput& out = out_;
-  copyInto(s.w, in.w);
-  copyInto(s.fb_reference, out.fb_reference);
-  copyInto(s.u_ff, out.u_ff);
+  vec::copy(s.w, in.w);
+  vec::copy(s.fb_reference, out.fb_reference);
+  vec::copy(s.u_ff, out.u_ff);
   ControllerInput& ci = ci_;
-  diffInto(ci.e, out.fb_reference, s.y);
+  vec::diff(ci.e, out.fb_reference, s.y);
   // y' only where derivative feedback uses it; e_dot keeps its storage from step to step.
   bool has_e_dot = false;
   if (controller_->usesErrorRate() && out.fb_reference_dot.size() == ci.e.size()) {
     plant_->outputRateInto(y_dot_);
     if (y_dot_.size() == ci.e.size()) {
-      diffInto(ci.e_dot, out.fb_reference_dot, y_dot_);
+      vec::diff(ci.e_dot, out.fb_reference_dot, y_dot_);
       has_e_dot = true;
     }
   }
   if (!has_e_dot) ci.e_dot.resize(0);
-  copyInto(ci.y, s.y);
-  copyInto(ci.u_ff, s.u_ff);
-  copyInto(s.e, ci.e);
+  vec::copy(ci.y, s.y);
+  vec::copy(ci.u_ff, s.u_ff);
+  vec::copy(s.e, ci.e);
   controller_->outputInto(ci, s.u_fb);
-  sumInto(s.u, s.u_fb, s.u_ff);
-  copyInto(s.x, plant_->state());
+  vec::sum(s.u, s.u_fb, s.u_ff);
+  vec::copy(s.x, plant_->state());
 
   record(s);
 
@@ -195,10 +176,10 @@ bool Simulation::stepOnce() {
     ++k_;
     return false;
   }
-  copyInto(fb_.e, s.e);  // same sizes every step: no allocation
-  copyInto(fb_.u_fb, s.u_fb);
-  copyInto(fb_.u, s.u);
-  copyInto(fb_.y, s.y);
+  vec::copy(fb_.e, s.e);  // same sizes every step: no allocation
+  vec::copy(fb_.u_fb, s.u_fb);
+  vec::copy(fb_.u, s.u);
+  vec::copy(fb_.y, s.y);
   compensator_.update(in, out, fb_, p_.Ts);
   controller_->step(ci);
   plant_->step(s.u, p_.Ts);

@@ -70,6 +70,9 @@ class Compensator {
   /// Updates so far (= the step k of the next update in a run).
   unsigned long long steps() const { return steps_; }
 
+  /// True when a configured law reads the reference's rates (LearningLaw::usesReferenceRates):
+  /// the engine samples them only then.
+  bool usesReferenceRates() const { return uses_rates_; }
   int numChannels() const { return prefilter_.size(); }
   int numInputs() const { return num_inputs_; }
   const Prefilter& prefilter() const { return prefilter_; }
@@ -107,12 +110,15 @@ class Compensator {
   std::map<std::string, std::unique_ptr<LearningLaw>> laws_;
   std::string active_;
   LearningLaw* active_law_ = nullptr;  ///< laws_.at(active_), cached (the per-step lookup)
+  GuardBounds active_bounds_;          ///< guard_.params().boundsFor(active_), cached likewise
+  bool uses_rates_ = false;            ///< a configured law reads r_dot / r_ddot
   std::string pending_;
   bool pending_reset_ = false;
   bool learning_enabled_ = true;
   LearningGuard guard_;
   unsigned long long steps_ = 0;
   void tripGuard(double t, const std::string& cause);
+  void cacheBounds() { active_bounds_ = guard_.params().boundsFor(active_); }
 };
 
 }  // namespace fel

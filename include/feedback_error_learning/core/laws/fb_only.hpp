@@ -19,6 +19,8 @@ class FbOnlyLaw : public LearningLaw {
   int numChannels() const override { return m_; }
   int numInputs() const override { return n_; }
   void outputInto(const LawInput& in, LawOutput& out) const override;
+  /// Without the prefilter fb_reference_dot is r_dot.
+  bool usesReferenceRates() const override { return !use_prefilter_; }
   void update(const LawInput&, const LawOutput&, const LawFeedback&, double) override {}
   void reset() override {}
   std::unique_ptr<LearningLaw> clone() const override { return std::make_unique<FbOnlyLaw>(*this); }

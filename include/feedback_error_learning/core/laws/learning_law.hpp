@@ -86,6 +86,10 @@ class LearningLaw {
   virtual double parameterMaxAbs() const;
   /// |learning error| of the last update (the guard's epsilon test); 0 where the law has none.
   virtual double epsilonNorm() const { return 0.0; }
+  /// True when outputInto()/update() read LawInput::r_dot or r_ddot. The sampled engine
+  /// samples the reference's rates only if a configured law says so (otherwise they are left
+  /// empty); the ROS graph and the continuous-time loop always provide them.
+  virtual bool usesReferenceRates() const { return false; }
   /// Back to the initial parameters and zero filter states.
   virtual void reset() = 0;
   virtual void start() {}

@@ -26,6 +26,7 @@ class MultisineReference : public ReferenceChannel {
   explicit MultisineReference(Params p);
   std::string type() const override { return "multisine"; }
   void sample(double t, double& r, double& r_dot, double& r_ddot) const override;
+  double value(double t) const override;
   void peaks(double& r, double& r_dot, double& r_ddot) const override;
   std::unique_ptr<ReferenceChannel> clone() const override { return std::make_unique<MultisineReference>(*this); }
 

@@ -24,6 +24,9 @@ class ReferenceChannel {
   virtual std::string type() const = 0;
   /// r, r', r'' at time t [s]. Discontinuous signals (step, square) give 0 derivatives.
   virtual void sample(double t, double& r, double& r_dot, double& r_ddot) const = 0;
+  /// r at time t alone, the same number as sample()'s r (for loops whose laws read no rates;
+  /// the default calls sample()).
+  virtual double value(double t) const;
   /// Peak |r|, |r'|, |r''| (used e.g. to normalise NN inputs); 0 when unknown.
   virtual void peaks(double& r, double& r_dot, double& r_ddot) const;
   /// The first time > t at which r jumps (+infinity for a continuous signal, the default). The
@@ -47,6 +50,9 @@ class Reference {
   ReferenceSample sample(double t) const;
   /// In-place sample (no allocation once `s` is sized).
   void sampleInto(double t, ReferenceSample& s) const;
+  /// With rates = false only r is sampled (r_dot and r_ddot are left empty): the engine's form
+  /// when no configured law reads them (Compensator::usesReferenceRates).
+  void sampleInto(double t, ReferenceSample& s, bool rates) const;
   const ReferenceChannel& channel(int i) const { return *channels_.at(static_cast<size_t>(i)); }
   /// The earliest nextBreak(t) of the channels.
   double nextBreak(double t) const;

@@ -20,6 +20,7 @@ class SineReference : public ReferenceChannel {
   explicit SineReference(Params p);
   std::string type() const override { return "sine"; }
   void sample(double t, double& r, double& r_dot, double& r_ddot) const override;
+  double value(double t) const override;
   void peaks(double& r, double& r_dot, double& r_ddot) const override;
   std::unique_ptr<ReferenceChannel> clone() const override { return std::make_unique<SineReference>(*this); }
   const Params& params() const { return p_; }

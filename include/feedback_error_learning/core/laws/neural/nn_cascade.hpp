@@ -36,6 +36,7 @@ class NnCascadeLaw : public LearningLaw {
   int numChannels() const override { return 1; }
   int numInputs() const override { return 1; }
   void outputInto(const LawInput& in, LawOutput& out) const override;
+  bool usesReferenceRates() const override { return true; }  ///< the network reads r, r', r''
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) override;
   void reset() override;
   /// Becoming active: the derivative filters restart (e' = e'' = 0 at the first step), the

@@ -74,6 +74,7 @@ class NnFelLaw : public LearningLaw {
   int numChannels() const override { return 1; }
   int numInputs() const override { return p_.net.outputs; }
   void outputInto(const LawInput& in, LawOutput& out) const override;
+  bool usesReferenceRates() const override { return true; }  ///< the network reads r, r', r''
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) override;
   /// Back to the initial weights (the seeded initialisation, or the trained weights as loaded).
   void reset() override;

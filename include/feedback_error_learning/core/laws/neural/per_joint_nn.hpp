@@ -31,6 +31,7 @@ class PerJointNnLaw : public LearningLaw {
   int numChannels() const override { return static_cast<int>(joints_.size()); }
   int numInputs() const override { return static_cast<int>(joints_.size()); }
   void outputInto(const LawInput& in, LawOutput& out) const override;
+  bool usesReferenceRates() const override { return true; }  ///< the network reads r, r', r''
   void update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) override;
   void reset() override;
   /// theta: row j = copy j's V (1 x hidden).
