@@ -156,9 +156,7 @@ void Compensator::inputInto(double t, const ReferenceSample& ref, LawInput& in) 
   vec::copy(in.r, ref.r);  // entry by entry (the per-step path; r_dot / r_ddot may be empty)
   vec::copy(in.r_dot, ref.r_dot);
   vec::copy(in.r_ddot, ref.r_ddot);
-  prefilter_.outputInto(ref.r, in.w);
-  prefilter_.derivativesInto(ref.r, max_order_, in.w_derivs);
-  prefilter_.stateInto(in.xi_w);
+  prefilter_.inputInto(ref.r, max_order_, in.w, in.w_derivs, in.xi_w);
 }
 
 void Compensator::continuousInputInto(double t, const ReferenceSample& ref,

@@ -143,6 +143,43 @@ void Prefilter::setState(const Vec& xi) {
   }
 }
 
+void Prefilter::inputInto(const Vec& r, int max_order, Vec& w, Mat& d, Vec& xi) const {
+  const int m = size();
+  if (r.size() != m) throw Error("prefilter: reference has wrong size");
+  const Eigen::Index rows = max_order + 1;
+  if (w.size() != m) w.resize(m);
+  if (d.rows() != rows || d.cols() != m) d.resize(rows, m);
+  const int ns = numStates();
+  if (xi.size() != ns) xi.resize(ns);
+  double* xo = xi.data();
+  for (int i = 0; i < m; ++i) {
+    const auto ui = static_cast<size_t>(i);
+    const int rho = p_.L[ui].degree();
+    const double c = lead_[ui], ri = r[i];
+    double* di = d.data() + static_cast<Eigen::Index>(i) * rows;  // column i
+    for (Eigen::Index j = 0; j < rows; ++j) di[j] = 0.0;
+    if (rho == 0) {
+      w[i] = ri / c;
+      di[0] = ri / c;
+      continue;
+    }
+    const double* x = ch_[ui].state().data();
+    w[i] = x[0] / c;
+    const double* lm = monic_[ui].data();
+    const int top = std::min(max_order, rho);
+    for (int j = 0; j <= top; ++j) {
+      if (j < rho) {
+        di[j] = x[j] / c;
+      } else {
+        double s = ri;
+        for (int k = 0; k < rho; ++k) s -= lm[k] * x[k];
+        di[j] = s / c;
+      }
+    }
+    for (int j = 0; j < rho; ++j) *xo++ = x[j];
+  }
+}
+
 Vec Prefilter::state() const {
   Vec xi;
   stateInto(xi);

@@ -160,7 +160,7 @@ bool Simulation::stepOnce() {
       has_e_dot = true;
     }
   }
-  if (!has_e_dot) ci.e_dot.resize(0);
+  if (!has_e_dot && ci.e_dot.size() != 0) ci.e_dot.resize(0);
   vec::copy(ci.y, s.y);
   vec::copy(ci.u_ff, s.u_ff);
   vec::copy(s.e, ci.e);

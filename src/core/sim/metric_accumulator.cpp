@@ -27,6 +27,9 @@ MetricAccumulator::MetricAccumulator(const MetricSpec& spec, int channels, doubl
   metrics_detail::windowIndices(spec_.from, to_, Ts_, points_, k0_, end_);
   if (spec_.kind == MetricSpec::Kind::kSteadyStateMaxAbs) half_.resize(1024);  // no allocation per step
   tail_start_ = startIndex(spec_.from + 0.0);  // never outside the band: the whole window
+  using K = MetricSpec::Kind;
+  if (!points_ && (spec_.kind == K::kL2 || spec_.kind == K::kRms)) simple_ = Simple::kSum;
+  if (!points_ && spec_.kind == K::kMaxAbs) simple_ = Simple::kMax;
 }
 
 size_t MetricAccumulator::startIndex(double start) const {
@@ -68,7 +71,7 @@ void MetricAccumulator::pushHalf(size_t k, double v) {
   }
 }
 
-void MetricAccumulator::push(const double* v) {
+void MetricAccumulator::pushGeneral(const double* v) {
   using K = MetricSpec::Kind;
   const size_t k = n_++;
   const int ch = spec_.channel;
@@ -200,13 +203,15 @@ MetricSet::MetricSet(const std::vector<MetricSpec>& specs, int outputs, int inpu
     if (idx < 0) throw Error("simulation.metrics." + s.name + ".signal: no history for signal '" + s.signal + "'");
     const int width = (s.signal == "u_ff" || s.signal == "u_fb" || s.signal == "u") ? inputs : outputs;
     acc_.emplace_back(s, width, Ts, horizon, kind);
-    signal_.push_back(idx);
+    static const Vec StepSignals::* const kField[] = {nullptr, &StepSignals::w, &StepSignals::fb_reference,
+                                                       &StepSignals::u_ff, &StepSignals::e, &StepSignals::u_fb,
+                                                       &StepSignals::u, &StepSignals::y};
+    signal_.push_back(kField[idx]);  // r (index 0) is s.ref.r: null here
   }
 }
 
 void MetricSet::push(const StepSignals& s) {
-  const Vec* const v[] = {&s.ref.r, &s.w, &s.fb_reference, &s.u_ff, &s.e, &s.u_fb, &s.u, &s.y};
-  for (size_t i = 0; i < acc_.size(); ++i) acc_[i].push(*v[signal_[i]]);
+  for (size_t i = 0; i < acc_.size(); ++i) acc_[i].push(signal_[i] ? s.*signal_[i] : s.ref.r);
 }
 
 void MetricSet::report(bool diverged, std::vector<std::pair<std::string, double>>& metrics,

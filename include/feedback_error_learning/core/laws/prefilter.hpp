@@ -43,6 +43,9 @@ class Prefilter {
   void outputInto(const Vec& r, Vec& w) const;
   void derivativesInto(const Vec& r, int max_order, Mat& d) const;
   void stateInto(Vec& xi) const;
+  /// outputInto, derivativesInto and stateInto in one pass over the channels (the engine's
+  /// per-step form; the same numbers).
+  void inputInto(const Vec& r, int max_order, Vec& w, Mat& d, Vec& xi) const;
   /// The stacked state xi_w (size numStates()).
   Vec state() const;
   void step(const Vec& r);

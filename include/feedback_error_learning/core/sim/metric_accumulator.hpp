@@ -36,7 +36,19 @@ class MetricAccumulator {
     if (v.size() >= m_) push(v.data());
     else pushShort(v);
   }
-  void push(const double* v);  ///< `channels` values
+  /// `channels` values. Held samples of l2, rms and max_abs (the default metrics) take an
+  /// inline path: the same operations as the general one (pushGeneral).
+  void push(const double* v) {
+    if (simple_ == Simple::kNo) {
+      pushGeneral(v);
+      return;
+    }
+    const size_t k = n_++;
+    if (k < k0_ || k >= end_) return;
+    const double mag = magnitudeAt(v);
+    if (simple_ == Simple::kSum) s_ += mag * mag;
+    else if (!(mag <= max_)) max_ = mag;
+  }
   size_t size() const { return n_; }
   int channels() const { return m_; }
   double Ts() const { return Ts_; }
@@ -52,7 +64,9 @@ class MetricAccumulator {
     size_t k;
     double v;
   };
-  void pushShort(const Vec& v);  // fewer entries than channels: the rest are 0
+  void pushShort(const Vec& v);
+  void pushGeneral(const double* v);
+  enum class Simple { kNo, kSum, kMax };  // held l2 / rms: kSum, held max_abs: kMax  // fewer entries than channels: the rest are 0
   double l2Unscaled() const;
   double magnitudeAt(const double* v) const { return metrics_detail::magnitude(v, m_, spec_.channel); }
   size_t startIndex(double start) const;  // first sample of the window [start, to)
@@ -64,6 +78,7 @@ class MetricAccumulator {
   int m_;
   double Ts_, to_;
   bool points_;
+  Simple simple_ = Simple::kNo;
   size_t k0_ = 0, end_ = 0, n_ = 0;
   std::vector<double> buf_;
   // sums (kL2, kRms): s_ over the window (points: the end weighted 1), s_last_ the same with
@@ -107,7 +122,7 @@ class MetricSet {
 
  private:
   std::vector<MetricAccumulator> acc_;
-  std::vector<int> signal_;
+  std::vector<const Vec StepSignals::*> signal_;  ///< the field each accumulator reads
 };
 
 }  // namespace fel
