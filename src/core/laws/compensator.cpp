@@ -72,8 +72,7 @@ void Compensator::requestLaw(const std::string& id, bool reset) {
   pending_reset_ = reset;
 }
 
-void Compensator::applyPending() {
-  if (pending_.empty()) return;
+void Compensator::applyPendingNow() {
   const std::string id = pending_;
   pending_.clear();
   if (pending_reset_) laws_.at(id)->reset();
@@ -81,15 +80,7 @@ void Compensator::applyPending() {
   if (id != active_) activate(id);
 }
 
-LearningLaw& Compensator::active() {
-  require(active_law_ != nullptr, "compensator: no law configured");
-  return *active_law_;
-}
-
-const LearningLaw& Compensator::active() const {
-  require(active_law_ != nullptr, "compensator: no law configured");
-  return *active_law_;
-}
+void Compensator::noLaw() { throw Error("compensator: no law configured"); }
 
 LearningLaw& Compensator::law(const std::string& id) {
   require(laws_.count(id) > 0, "compensator: unknown law '" + id + "'");

@@ -47,10 +47,18 @@ class Compensator {
   /// @throws Error (and queues nothing) if the id is unknown.
   void requestLaw(const std::string& id, bool reset = false);
   /// Applies a queued switch now (called at the start of every step by output()).
-  void applyPending();
+  void applyPending() {  // inline: called every step, nothing to do but on a switch
+    if (!pending_.empty()) applyPendingNow();
+  }
   const std::string& activeId() const { return active_; }
-  LearningLaw& active();
-  const LearningLaw& active() const;
+  LearningLaw& active() {
+    if (active_law_ == nullptr) noLaw();
+    return *active_law_;
+  }
+  const LearningLaw& active() const {
+    if (active_law_ == nullptr) noLaw();
+    return *active_law_;
+  }
   LearningLaw& law(const std::string& id);
   const LearningLaw& law(const std::string& id) const;
 
@@ -118,6 +126,8 @@ class Compensator {
   LearningGuard guard_;
   unsigned long long steps_ = 0;
   void tripGuard(double t, const std::string& cause);
+  void applyPendingNow();
+  [[noreturn]] static void noLaw();
   void cacheBounds() { active_bounds_ = guard_.params().boundsFor(active_); }
 };
 

@@ -96,6 +96,10 @@ class SignalHistory {
   /// Appends one sample (missing trailing entries are 0). Inline, into storage sized ahead
   /// (the reserve of the constructor, doubled when full): a few stores per step.
   void push(const Vec& v) {
+    if (m_ == 1 && v.size() >= 1 && n_ < data_.size()) {  // one channel: one store
+      data_[n_++] = v.data()[0];
+      return;
+    }
     const size_t m = static_cast<size_t>(m_), o = n_ * m;
     if (o + m > data_.size()) grow(o + m);
     double* d = data_.data() + o;
