@@ -288,7 +288,11 @@ void FeedbackControllerNode::onPlant(const ros::MessageEvent<msg::PlantOutput co
     process();
     return;
   }
-  if (!started_) return;
+  if (!started_) {  // realtime: the first y_k may come before the timer (every 50 ms) saw the gate open;
+    if (!gate_.open()) return;  // dropping them made the plant's first steps late (13-48 of 60 000)
+    started_ = true;
+    last_progress_ = ros::WallTime::now();
+  }
   // realtime: the latest feedforward held; FB only when the compensator fell silent.
   // fresh: not older than compensator_timeout steps, and not of a later step (a compensator
   // rejoining a running loop starts where its references start, ahead of the plant)

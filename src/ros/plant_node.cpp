@@ -170,6 +170,15 @@ void PlantNode::finish(bool div) {
            (ros::WallTime::now() - t_begin_).toSec());
   ROS_INFO("%s: timing plant: round trip y_k out -> u_k in: %s", pnh_.getNamespace().c_str(),
            describeMicros(delay_).c_str());
+  if (!opt_.lockstep()) {
+    std::string first;
+    for (std::size_t i = 0; i < first_late_.size() && i < late_; ++i) first += " " + std::to_string(first_late_[i]);
+    ROS_INFO("%s: timing plant_late: %llu late inputs of %llu steps, %llu after a wake-up more than Ts/2 late "
+             "in the period that sent y_k; %llu whose command came later, %llu whose command never came, %llu of "
+             "them before the first command; round trip of the late commands: %s; first late steps:%s",
+             pnh_.getNamespace().c_str(), late_, k_, late_after_wake_, stale_, late_ > stale_ ? late_ - stale_ : 0ULL,
+             late_at_start_, describeMicros(late_delay_).c_str(), first.c_str());
+  }
 }
 
 void PlantNode::onCommand(const ros::MessageEvent<msg::FeedbackCommand const>& ev) {
@@ -200,13 +209,19 @@ void PlantNode::handleCommand(const ros::MessageEvent<msg::FeedbackCommand const
     if (!input_.admit(ev, kCommandTopic, "feedback_controller", f)) return;
   }
   ros::WallTime sent;  // delay from y_k out to u_k in, on time or not (lockstep: the step's round trip)
+  double delay = -1.0;
   if (published_.find(m->step, sent)) {
-    delay_.record((ros::WallTime::now() - sent).toSec());
+    delay = (ros::WallTime::now() - sent).toSec();
+    delay_.record(delay);
     ++received_;
   }
   if (!opt_.lockstep()) {  // realtime: keep the latest; the wall-clock thread decides
-    if (m->step == k_) latest_ = m;
-    else if (m->step < k_) ++stale_;
+    if (m->step == k_) {
+      latest_ = m;
+    } else if (m->step < k_) {
+      ++stale_;
+      if (delay >= 0.0) late_delay_.record(delay);
+    }
     return;
   }
   if (m->step != k_) return;  // not the step we wait for (cannot happen in a lossless graph)
@@ -228,6 +243,7 @@ void PlantNode::realtimeLoop() {
   const auto period = std::chrono::duration<double>(sim_.Ts);
   Vec y_held(plant_->numOutputs());
   const Vec no_e;  // a held step has no e (empty, never resized: e_in_ keeps its storage)
+  double sent_woke = 0.0;  // how late the loop woke in the period that sent the y_k now waited for
   for (unsigned long long i = 1; !stop_; ++i) {
     const auto deadline = t0 + std::chrono::duration_cast<clock::duration>(period * static_cast<double>(i));
     std::this_thread::sleep_until(deadline);
@@ -251,6 +267,9 @@ void PlantNode::realtimeLoop() {
         running = endStep(e_in_, u_held_, y_in_);
       } else {
         ++late_;  // hold the previous input over this period
+        if (sent_woke > 0.5 * sim_.Ts) ++late_after_wake_;
+        if (received_ == 0) ++late_at_start_;
+        if (late_ <= first_late_.size()) first_late_[late_ - 1] = k_;
         if (++missing_ >= static_cast<unsigned long long>(opt_.command_timeout) && !command_lost_ && received_ > 0) {
           command_lost_ = true;  // the controller is silent: hold the safe input until it is back
           if (opt_.on_command_loss == "zero") u_held_.setZero();
@@ -264,6 +283,7 @@ void PlantNode::realtimeLoop() {
         running = endStep(no_e, u_held_, y_held);
       }
       o = takeOut();  // y_{k+1} and /clock, or the final LoopStatus
+      sent_woke = woke;
     }
     publishOut(o);  // after m_ is released: the data thread's commands are never held up by it
     if (!running) return;
@@ -437,6 +457,7 @@ void PlantNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
   st.add("num_steps", n_);
   st.add("late_inputs", late_);
   st.add("stale_inputs", stale_);
+  st.add("late_inputs_after_a_late_wakeup", late_after_wake_);
   if (!lost_peer_.empty()) st.add("lost " + lost_peer_ + " at step", lost_at_);
   st.add("max_input_delay [s]", delay_.max());
   st.add("p99_input_delay [s]", delay_.quantile(0.99));

@@ -71,6 +71,15 @@ class Realtime(unittest.TestCase):
                        for a in ms for x in a.status)
 
         diag.wait(reported, TIMEOUT, "late_inputs on /diagnostics")
+        # Where the late inputs came from: those after a late wake-up of the plant's loop thread
+        # are a part of the late inputs of the same report.
+        loops = [dict((kv.key, kv.value) for kv in x.values) for a in list(diag.msgs) for x in a.status
+                 if x.name.endswith("plant: loop") and any(kv.key == "late_inputs" for kv in x.values)]
+        for v in loops:
+            self.assertIn("late_inputs_after_a_late_wakeup", v)
+            self.assertLessEqual(int(v["late_inputs_after_a_late_wakeup"]), int(v["late_inputs"]))
+        print("realtime 1 kHz: last /diagnostics: %s late inputs, %s after a late wake-up of the plant's loop" % (
+            loops[-1]["late_inputs"], loops[-1]["late_inputs_after_a_late_wakeup"]), flush=True)
 
         def fallback_said(ms):
             return any("FB only" in x.message for a in ms for x in a.status)

@@ -30,6 +30,7 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <map>
@@ -114,6 +115,13 @@ class PlantNode {
   feedback_error_learning::FeedbackCommand::ConstPtr latest_;
   Vec u_held_;
   unsigned long long late_ = 0, stale_ = 0, received_ = 0;
+  // realtime: where late inputs come from. late_after_wake_: late steps whose y_k went out after
+  // the loop thread woke more than Ts/2 late (the plant's own thread was held up, so the round
+  // trip had less than half a period); late_delay_: the round trip of the commands that came too late.
+  unsigned long long late_after_wake_ = 0;
+  unsigned long long late_at_start_ = 0;  // late steps before the first command came (the graph starting)
+  std::array<unsigned long long, 8> first_late_{};  // the first late steps, for the log
+  LatencyStats late_delay_;
   LatencyStats delay_;  // y_k out -> u_k in [s], every command received (lockstep: the step's round trip)
   LatencyStats wake_;   // the loop thread's wake-up after its deadline t0 + i Ts [s]
   std::string rt_problem_;  // what the OS refused of simulation.realtime (empty: all applied)
