@@ -10,7 +10,9 @@ Rows (see bench/RESULTS.md for one run):
   lockstep  noguchi_3_3_alpha3 through roslaunch, processes and nodelets: us per step / round trip
   realtime  1 kHz for 60 s (--quick: 10 s), processes and nodelets, default scheduling and with
             simulation.realtime {priority: 50, lock_memory: true}: late share, p50/p99/max of the
-            wake-up latency and of the input latency (y_k out -> u_k in)
+            wake-up latency and of the input latency (y_k out -> u_k in), where the late inputs
+            came from (the plant's `timing plant_late` line); once more as nodelets with
+            cyclictest at FIFO 90 beside the graph
   engine    bench_engine: Simulation (FB only) / a hand-written loop of the same blocks
   laws      bench_laws (Google Benchmark): each law's step at the theses' sizes / FB only
   searches  bench_random_search: the three searches / their FB-only baseline
@@ -64,6 +66,19 @@ class Table:
 
 
 # ------------------------------------------------------------------------------------------------
+def histogram_of(text):
+    """cyclictest -h output: ({latency us: count}, overflows)."""
+    hist, over = {}, 0
+    for line in text.splitlines():
+        m = re.match(r"^(\d+)\s+(\d+)", line)
+        if m:
+            hist[int(m.group(1))] = int(m.group(2))
+        m = re.match(r"# Histogram Overflows: (\d+)", line)
+        if m:
+            over = int(m.group(1))
+    return hist, over
+
+
 def cyclictest(t, loops):
     exe = shutil.which("cyclictest")
     if not exe:
@@ -73,14 +88,7 @@ def cyclictest(t, loops):
     for label, prio in (("SCHED_OTHER", "0"), ("SCHED_FIFO 80", "80")):
         p = run([exe, "-q", "-m", "-i", "1000", "-l", str(loops), "-p", prio, "-h", "20000"], timeout=loops / 500 + 120,
                 check=False)
-        hist, over = {}, 0
-        for line in p.stdout.splitlines():
-            m = re.match(r"^(\d+)\s+(\d+)", line)
-            if m:
-                hist[int(m.group(1))] = int(m.group(2))
-            m = re.match(r"# Histogram Overflows: (\d+)", line)
-            if m:
-                over = int(m.group(1))
+        hist, over = histogram_of(p.stdout)
         mx = re.search(r"# Max Latencies: (\d+)", p.stdout)
         n = sum(hist.values()) + over
         if n == 0:
@@ -251,14 +259,54 @@ def realtime(t, master, tmp, seconds, floor):
                               os.path.join(tmp, "rt_%d.yaml" % nodelets),
                               {"realtime": {"priority": 50, "lock_memory": True}})
                 extra = ["config:=" + cfg]
-            s, _ = launch(master, out, seconds, mode="realtime", nodelets=nodelets, extra=extra)
-            r = s["realtime"]
-            t.add("realtime", "1 kHz %g s, %s" % (seconds, label),
-                  "late %.2f %%; wake p50/p99/max %.0f/%.0f/%.0f us" % (
-                      100 * r["late_share"], *(1e6 * r["wakeup_latency"][k] for k in ("p50", "p99", "max"))),
-                  "input latency p50/p99/max %.0f/%.0f/%.0f us" % tuple(
-                      1e6 * r["input_delay"][k] for k in ("p50", "p99", "max")),
-                  ("floor (cyclictest FIFO 80) p99 %d us" % base[1]) if base else "")
+            timing = {}
+            s, _ = launch(master, out, seconds, mode="realtime", nodelets=nodelets, extra=extra, timing=timing)
+            realtime_rows(t, "1 kHz %g s, %s" % (seconds, label), s, timing,
+                          ("floor (cyclictest FIFO 80) p99 %d us" % base[1]) if base else "")
+    # The machine's floor during a run: cyclictest at FIFO 90 (above every thread of the graph)
+    # beside the nodelets at FIFO 50, so its late wake-ups are those our threads cannot cause by
+    # running (only by what they make the kernel do).
+    exe = shutil.which("cyclictest")
+    if exe:
+        out = os.path.join(tmp, "rt_beside")
+        cfg = overlay(os.path.join(ROOT, "config/experiments/%s.yaml" % EXP), os.path.join(tmp, "rt_beside.yaml"),
+                      {"realtime": {"priority": 50, "lock_memory": True}})
+        loops = int(seconds * 1000)
+        ct = subprocess.Popen([exe, "-q", "-m", "-i", "1000", "-l", str(loops + 30000), "-p", "90", "-h", "20000"],
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        timing = {}
+        s, _ = launch(master, out, seconds, mode="realtime", nodelets=True, extra=["config:=" + cfg], timing=timing)
+        cout, _ = ct.communicate(timeout=seconds + 120)
+        hist, over = histogram_of(cout)
+        n = sum(hist.values()) + over
+        late = over + sum(c for us, c in hist.items() if us > 500)
+        realtime_rows(t, "1 kHz %g s, nodelets, FIFO 50 + mlockall, cyclictest FIFO 90 beside" % seconds, s, timing,
+                      "cyclictest beside: %d of %d wake-ups > 500 us late (%.3f %%)" % (late, n, 100.0 * late / max(n, 1)))
+
+
+def realtime_rows(t, what, s, timing, floor_text):
+    """The row of a realtime run and the row of where its late inputs came from (the plant's
+    `timing plant_late` line: late steps after a late wake-up of the plant's loop thread, and the
+    round trip of the commands that came too late)."""
+    r = s["realtime"]
+    t.add("realtime", what,
+          "late %.2f %%; wake p50/p99/max %.0f/%.0f/%.0f us" % (
+              100 * r["late_share"], *(1e6 * r["wakeup_latency"][k] for k in ("p50", "p99", "max"))),
+          "input latency p50/p99/max %.0f/%.0f/%.0f us" % tuple(1e6 * r["input_delay"][k] for k in ("p50", "p99", "max")),
+          floor_text)
+    m = re.search(r"(\d+) late inputs of (\d+) steps, (\d+) after a wake-up .*; (\d+) whose command came later, "
+                  r"(\d+) whose command never came, (\d+) of them before the first command", timing.get("plant_late", ""))
+    late_rt = re.search(r"p50 ([\d.]+) us, p99 ([\d.]+) us, max ([\d.]+) us, mean [\d.]+ us, n (\d+)",
+                        timing.get("plant_late", ""))
+    if m:
+        late, steps, after, later, never, start = (int(m.group(i)) for i in (1, 2, 3, 4, 5, 6))
+        t.add("realtime", "  where its late inputs came from",
+              "%d at the start (before the first command); in the run %d = %.3f %%, %d of them after the plant's "
+              "loop woke > Ts/2 late; of all %d, %d commands came later, %d never" % (
+                  start, late - start, 100.0 * (late - start) / max(steps, 1), after, late, later, never),
+              ("late commands' round trip p50/p99/max %.0f/%.0f/%.0f us (%s)" % (
+                  float(late_rt.group(1)), float(late_rt.group(2)), float(late_rt.group(3)), late_rt.group(4)))
+              if late_rt else "")
 
 
 # ------------------------------------------------------------------------------------------------
