@@ -289,7 +289,7 @@ void FeedbackControllerNode::onPlant(const ros::MessageEvent<msg::PlantOutput co
     return;
   }
   if (!started_) {  // realtime: the first y_k may come before the timer (every 50 ms) saw the gate open;
-    if (!gate_.open()) return;  // dropping them made the plant's first steps late (13-48 of 60 000)
+    if (!gate_.open()) return;  // each one dropped is a late step of the plant at the start
     started_ = true;
     last_progress_ = ros::WallTime::now();
   }

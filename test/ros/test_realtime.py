@@ -73,7 +73,9 @@ class Realtime(unittest.TestCase):
         diag.wait(reported, TIMEOUT, "late_inputs on /diagnostics")
         # Where the late inputs came from: those after a late wake-up of the plant's loop thread
         # are a part of the late inputs of the same report.
-        loops = [dict((kv.key, kv.value) for kv in x.values) for a in list(diag.msgs) for x in a.status
+        with diag.cv:
+            received = list(diag.msgs)
+        loops = [dict((kv.key, kv.value) for kv in x.values) for a in received for x in a.status
                  if x.name.endswith("plant: loop") and any(kv.key == "late_inputs" for kv in x.values)]
         for v in loops:
             self.assertIn("late_inputs_after_a_late_wakeup", v)
