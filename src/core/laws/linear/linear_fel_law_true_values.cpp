@@ -46,18 +46,22 @@ CMat LinearFelLaw::xwAt(cd s) const {
   return X;
 }
 
-TrueValues LinearFelLaw::solveIdentity(int m, int kappa, const std::function<CMat(cd)>& basis,
-                                       const std::function<CMat(cd)>& target) {
+namespace {
+
+// Theta X = T at the sample points: per point s, X gets w Re/Im of basis(s) (kappa x m) and T
+// w Re/Im of target(s) (m x m), each point weighted by w so that a large |target| does not
+// dominate.
+void sampleEquations(int m, int kappa, const std::function<CMat(cd)>& basis, const std::function<CMat(cd)>& target,
+                     Mat& X, Mat& T) {
   const auto pts = LinearFelLaw::samplePoints();
   const int cols_per = 2 * m;
-  Mat X(kappa, static_cast<int>(pts.size()) * cols_per);
-  Mat T(m, X.cols());
+  X.resize(kappa, static_cast<int>(pts.size()) * cols_per);
+  T.resize(m, X.cols());
   for (size_t i = 0; i < pts.size(); ++i) {
     const CMat b = basis(pts[i]);
     const CMat t = target(pts[i]);
     require(b.rows() == kappa && b.cols() == m && t.rows() == m && t.cols() == m,
             "true values: inconsistent basis size");
-    // Weight each sample so that large |target| does not dominate.
     const double w = 1.0 / std::max(1.0, t.cwiseAbs().maxCoeff());
     const int c0 = static_cast<int>(i) * cols_per;
     X.block(0, c0, kappa, m) = w * b.real();
@@ -65,6 +69,22 @@ TrueValues LinearFelLaw::solveIdentity(int m, int kappa, const std::function<CMa
     T.block(0, c0, m, m) = w * t.real();
     T.block(0, c0 + m, m, m) = w * t.imag();
   }
+}
+
+// The relative residual of the solved Theta, and exact zeros where round-off left |Theta_ij| < 1e-11.
+void finish(const Mat& X, const Mat& T, TrueValues& tv) {
+  const Mat res = tv.theta * X - T;
+  tv.residual = res.cwiseAbs().maxCoeff() / std::max(1.0, T.cwiseAbs().maxCoeff());
+  for (int i = 0; i < tv.theta.size(); ++i)
+    if (std::abs(tv.theta(i)) < 1e-11) tv.theta(i) = 0.0;
+}
+
+}  // namespace
+
+TrueValues LinearFelLaw::solveIdentity(int m, int kappa, const std::function<CMat(cd)>& basis,
+                                       const std::function<CMat(cd)>& target) {
+  Mat X, T;
+  sampleEquations(m, kappa, basis, target, X, T);
   TrueValues tv;
   if (kappa == 0) {
     tv.theta = Mat::Zero(m, 0);
@@ -79,11 +99,7 @@ TrueValues LinearFelLaw::solveIdentity(int m, int kappa, const std::function<CMa
   const Mat thetaS = svd.solve(T.transpose()).transpose();  // m x kappa (scaled coordinates)
   tv.theta = thetaS * scale.cwiseInverse().asDiagonal();
   tv.nullity = kappa - static_cast<int>(svd.rank());
-  const Mat res = tv.theta * X - T;
-  tv.residual = res.cwiseAbs().maxCoeff() / std::max(1.0, T.cwiseAbs().maxCoeff());
-  // Tidy exact zeros / integers printed from round-off.
-  for (int i = 0; i < tv.theta.size(); ++i)
-    if (std::abs(tv.theta(i)) < 1e-11) tv.theta(i) = 0.0;
+  finish(X, T, tv);
   return tv;
 }
 
@@ -92,21 +108,9 @@ TrueValues LinearFelLaw::solveIdentity(const ThetaStructure& st, const std::func
   // Theta X = T over the sample points, vec(Theta) = S theta_s: every equation
   // sum_j Theta(i, j) X(j, c) = T(i, c) is one row in theta_s.
   const int m = st.rows, kappa = st.cols, p = st.params;
-  const auto pts = LinearFelLaw::samplePoints();
-  const int cols = static_cast<int>(pts.size()) * 2 * m;
-  Mat X(kappa, cols), T(m, cols);
-  for (size_t i = 0; i < pts.size(); ++i) {
-    const CMat b = basis(pts[i]);
-    const CMat t = target(pts[i]);
-    require(b.rows() == kappa && b.cols() == m && t.rows() == m && t.cols() == m,
-            "true values: inconsistent basis size");
-    const double w = 1.0 / std::max(1.0, t.cwiseAbs().maxCoeff());
-    const int c0 = static_cast<int>(i) * 2 * m;
-    X.block(0, c0, kappa, m) = w * b.real();
-    X.block(0, c0 + m, kappa, m) = w * b.imag();
-    T.block(0, c0, m, m) = w * t.real();
-    T.block(0, c0 + m, m, m) = w * t.imag();
-  }
+  Mat X, T;
+  sampleEquations(m, kappa, basis, target, X, T);
+  const int cols = static_cast<int>(X.cols());
   Mat E = Mat::Zero(m * cols, p);
   Vec rhs(m * cols);
   for (int c = 0; c < cols; ++c)
@@ -126,10 +130,7 @@ TrueValues LinearFelLaw::solveIdentity(const ThetaStructure& st, const std::func
   TrueValues tv;
   st.toTheta(ps, tv.theta);
   tv.nullity = p - static_cast<int>(svd.rank());
-  const Mat res = tv.theta * X - T;
-  tv.residual = res.cwiseAbs().maxCoeff() / std::max(1.0, T.cwiseAbs().maxCoeff());
-  for (int i = 0; i < tv.theta.size(); ++i)
-    if (std::abs(tv.theta(i)) < 1e-11) tv.theta(i) = 0.0;
+  finish(X, T, tv);
   return tv;
 }
 
