@@ -57,8 +57,9 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
   events_pub_ = pnh_.advertise<msg::LiveEvent>("events", 100, true);
   const auto hints = ros::TransportHints().tcpNoDelay();
   input_.init(nh_, pnh_, "compensator");
-  ref_sub_ = nh_.subscribe("reference/output", 0, &CompensatorNode::onReference, this, hints);
-  fb_sub_ = nh_.subscribe("feedback_controller/command", 0, &CompensatorNode::onFeedback, this, hints);
+  ros::NodeHandle loop_nh = loopHandle(nh_, opt_.loop_thread, loop_);  // the loop topics' callbacks
+  ref_sub_ = loop_nh.subscribe("reference/output", 0, &CompensatorNode::onReference, this, hints);
+  fb_sub_ = loop_nh.subscribe("feedback_controller/command", 0, &CompensatorNode::onFeedback, this, hints);
   if (opt_.lockstep()) {  // the rejoin handshake (a respawned compensator)
     join_pub_ = pnh_.advertise<std_msgs::UInt64>("join_request", 1, true);
     join_sub_ = nh_.subscribe("feedback_controller/join", 1, &CompensatorNode::onJoin, this);

@@ -44,10 +44,11 @@ FeedbackControllerNode::FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHand
       ros::SubscriberStatusCallback());
   const auto hints = ros::TransportHints().tcpNoDelay();
   input_.init(nh_, pnh_, "feedback_controller");
-  plant_sub_ = nh_.subscribe("plant/output", 0, &FeedbackControllerNode::onPlant, this, hints);
-  ff_sub_ = nh_.subscribe("compensator/feedforward", 0, &FeedbackControllerNode::onFeedforward, this, hints);
+  ros::NodeHandle loop_nh = loopHandle(nh_, opt_.loop_thread, loop_);  // the loop topics' callbacks
+  plant_sub_ = loop_nh.subscribe("plant/output", 0, &FeedbackControllerNode::onPlant, this, hints);
+  ff_sub_ = loop_nh.subscribe("compensator/feedforward", 0, &FeedbackControllerNode::onFeedforward, this, hints);
   // r_k: realtime for the FB-only fallback; lockstep for FB only once the compensator is lost
-  ref_sub_ = nh_.subscribe("reference/output", 0, &FeedbackControllerNode::onReference, this, hints);
+  ref_sub_ = loop_nh.subscribe("reference/output", 0, &FeedbackControllerNode::onReference, this, hints);
   if (opt_.lockstep()) {  // the rejoin handshake of a respawned compensator
     join_pub_ = pnh_.advertise<std_msgs::UInt64>("join", 1, true);
     join_sub_ = nh_.subscribe("compensator/join_request", 1, &FeedbackControllerNode::onJoinRequest, this);

@@ -80,6 +80,7 @@ GraphOptions GraphOptions::parse(const config::ConfigNode& sim, const ros::NodeH
   }
   if (!nh.getParam("graph/nodes", o.nodes))
     o.nodes = {"plant", "reference", "feedback_controller", "compensator", "recorder"};
+  nh.param("graph/loop_thread", o.loop_thread, false);
   XmlRpc::XmlRpcValue extra;
   if (nh.getParam("graph/extra_consumers", extra)) {
     const bool list = extra.getType() == XmlRpc::XmlRpcValue::TypeArray;

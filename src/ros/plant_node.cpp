@@ -50,7 +50,8 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
   events_pub_ = pnh_.advertise<msg::LiveEvent>("events", 100, true);
   description_pub_ = pnh_.advertise<msg::PlantDescription>("description", 1, true);
   input_.init(nh_, pnh_, "plant");
-  cmd_sub_ = nh_.subscribe("feedback_controller/command", 0, &PlantNode::onCommand, this,
+  ros::NodeHandle loop_nh = loopHandle(nh_, opt_.loop_thread, loop_);  // the loop topic's callbacks
+  cmd_sub_ = loop_nh.subscribe("feedback_controller/command", 0, &PlantNode::onCommand, this,
                            ros::TransportHints().tcpNoDelay());
   ros::NodeHandle srv_nh(pnh_);
   srv_nh.setCallbackQueue(&srv_queue_);

@@ -5,7 +5,9 @@ difference <= ~tolerance (1e-9) on y, u_fb, u_ff, with the same number of rows.
 
 Private parameters: ns (experiment namespace), experiment (YAML path), horizon (the override
 given to the launch, '' for none), timeout (wall s), tolerance, expect_guard_trips (the number
-of divergence-guard trips both runs must report; default 0).
+of divergence-guard trips both runs must report; default 0), loop_threads and threads_of
+(optional: the process of node threads_of, e.g. the nodelet manager, has exactly loop_threads
+threads named fel_loop, loop_queue.hpp; checked while the graph still runs).
 The divergence guard's trips (summary.json guard_trips: step, law, cause) must be equal too, and
 the plant's measured round trip (summary.json lockstep) must be the graph's share of the run.
 """
@@ -13,10 +15,23 @@ import json
 import os
 import sys
 import unittest
+import xmlrpc.client
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import fel_rostest as ft  # noqa: E402
+import rosgraph  # noqa: E402
 import rospy  # noqa: E402
+
+
+def thread_names(ns, node):
+    """The names of the threads of the process of node ns/node (its XML-RPC getPid, /proc)."""
+    uri = rosgraph.Master("/check_lockstep").lookupNode("/%s/%s" % (ns.strip("/"), node))
+    pid = xmlrpc.client.ServerProxy(uri).getPid("/check_lockstep")[2]
+    names = []
+    for t in os.listdir("/proc/%d/task" % pid):
+        with open("/proc/%d/task/%s/comm" % (pid, t)) as f:
+            names.append(f.read().strip())
+    return names
 
 
 class LockstepEqualsOffline(unittest.TestCase):
@@ -26,6 +41,10 @@ class LockstepEqualsOffline(unittest.TestCase):
         horizon = str(rospy.get_param("~horizon", ""))
         tol = float(rospy.get_param("~tolerance", 1e-9))
         done = ft.wait_done(ns, float(rospy.get_param("~timeout", 600)))
+        if rospy.has_param("~threads_of"):  # graph/loop_thread: the loop's callbacks on one thread
+            names = thread_names(ns, rospy.get_param("~threads_of"))
+            print("%s: %d threads, %d named fel_loop" % (ns, len(names), names.count("fel_loop")), flush=True)
+            self.assertEqual(names.count("fel_loop"), int(rospy.get_param("~loop_threads")), names)
         self.assertFalse(done["diverged"], done)
         off = ft.run_offline(exp, horizon or None)
         na, nb, d_sel, d_all = ft.compare_traces(done["trace"], os.path.join(off, "trace.csv"))

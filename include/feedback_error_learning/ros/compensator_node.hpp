@@ -64,6 +64,7 @@
 #include "feedback_error_learning/SetLearningLaw.h"
 #include "feedback_error_learning/core/sim/engine.hpp"
 #include "feedback_error_learning/ros/graph_options.hpp"
+#include "feedback_error_learning/ros/loop_queue.hpp"
 #include "feedback_error_learning/ros/input_gate.hpp"
 #include "feedback_error_learning/ros/message_pool.hpp"
 #include "feedback_error_learning/ros/publish_gate.hpp"
@@ -198,6 +199,7 @@ class CompensatorNode {
 
   InputGate input_;
   ros::Publisher ff_pub_, status_pub_, events_pub_, join_pub_;
+  std::shared_ptr<LoopQueue> loop_;  ///< graph/loop_thread (declared before the subscribers it serves)
   ros::Subscriber ref_sub_, fb_sub_, join_sub_;
   ros::CallbackQueue srv_queue_;
   std::unique_ptr<ros::AsyncSpinner> srv_spinner_;

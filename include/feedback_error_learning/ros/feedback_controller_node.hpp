@@ -51,6 +51,7 @@
 #include "feedback_error_learning/Reference.h"
 #include "feedback_error_learning/core/sim/engine.hpp"
 #include "feedback_error_learning/ros/graph_options.hpp"
+#include "feedback_error_learning/ros/loop_queue.hpp"
 #include "feedback_error_learning/ros/input_gate.hpp"
 #include "feedback_error_learning/ros/message_pool.hpp"
 #include "feedback_error_learning/ros/publish_gate.hpp"
@@ -117,6 +118,7 @@ class FeedbackControllerNode {
   ros::CallbackQueue srv_queue_;
   std::unique_ptr<ReconfigureServer> tuning_;
   std::unique_ptr<ros::AsyncSpinner> srv_spinner_;
+  std::shared_ptr<LoopQueue> loop_;  ///< graph/loop_thread (declared before the subscribers it serves)
   ros::Subscriber plant_sub_, ff_sub_, ref_sub_, join_sub_;
   ros::WallTimer timer_;
   std::unique_ptr<diagnostic_updater::Updater> diag_;

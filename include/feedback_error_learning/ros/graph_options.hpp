@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /// @file graph_options.hpp
 /// Options of the node graph (DESIGN §4): the timing mode and its keys simulation.lockstep.* /
-/// simulation.realtime.*, and the launch-level `graph/nodes` and `graph/extra_consumers`
-/// parameters.
+/// simulation.realtime.*, and the launch-level `graph/nodes`, `graph/extra_consumers` and
+/// `graph/loop_thread` parameters.
 #pragma once
 
 #include <ros/ros.h>
@@ -44,6 +44,9 @@ struct GraphOptions {
   /// graph/extra_consumers: full names of nodes outside the graph (e.g. a `rosbag record`) that
   /// subscribe to all four loop topics; the start-up gate waits for them as for the recorder.
   std::vector<std::string> extra_consumers;
+  /// graph/loop_thread: the plant, controller and compensator call their loop-topic callbacks
+  /// on the process's one loop thread (loop_queue.hpp; for nodelets in one manager).
+  bool loop_thread = false;
   /// @throws config::ConfigError naming simulation.lockstep.<key> / simulation.realtime.<key>,
   ///         or graph/extra_consumers.
   static GraphOptions parse(const config::ConfigNode& simulation, const ros::NodeHandle& nh);

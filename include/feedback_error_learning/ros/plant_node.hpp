@@ -50,6 +50,7 @@
 #include "feedback_error_learning/core/sim/engine.hpp"
 #include "feedback_error_learning/core/sim/latency_stats.hpp"
 #include "feedback_error_learning/ros/graph_options.hpp"
+#include "feedback_error_learning/ros/loop_queue.hpp"
 #include "feedback_error_learning/ros/input_gate.hpp"
 #include "feedback_error_learning/ros/message_pool.hpp"
 #include "feedback_error_learning/ros/publish_gate.hpp"
@@ -134,6 +135,7 @@ class PlantNode {
   ros::WallTime shutdown_at_;       // lockstep, controller lost: shut down then
 
   ros::Publisher out_pub_, clock_pub_, status_pub_, events_pub_, description_pub_;
+  std::shared_ptr<LoopQueue> loop_;  ///< graph/loop_thread (declared before the subscribers it serves)
   ros::Subscriber cmd_sub_;
   InputGate input_;
   ros::CallbackQueue srv_queue_;
