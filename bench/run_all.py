@@ -7,7 +7,8 @@ next to its baseline measured in the same run.
 Rows (see bench/RESULTS.md for one run):
   floor     cyclictest (Debian rt-tests): wake-up latency of a 1 ms loop, SCHED_OTHER and FIFO 80
   raw       two-process roscpp round trip of 8 doubles with TCP_NODELAY (bench_ping_pong)
-  lockstep  noguchi_3_3_alpha3 through roslaunch, processes and nodelets: us per step / round trip
+  lockstep  noguchi_3_3_alpha3 through roslaunch, processes and nodelets (on their loop thread, the
+            default, and on the manager's queues): us per step / round trip
   realtime  1 kHz for 60 s (--quick: 10 s), processes and nodelets, default scheduling and with
             simulation.realtime {priority: 50, lock_memory: true}: late share, p50/p99/max of the
             wake-up latency and of the input latency (y_k out -> u_k in), where the late inputs
@@ -222,6 +223,7 @@ def lockstep(t, master, tmp, rtt, horizon):
     its compute time; compensator: u_k in -> u_ff_{k+1} out), p50 over the run."""
     per = {}
     cases = [("processes", False, ()), ("nodelets", True, ()),
+             ("nodelets on the manager's queues (loop_thread:=false)", True, ("loop_thread:=false",)),
              ("processes, /clock every step", False, ("clock_decimation:=1",))]
     for label, nodelets, extra in cases:
         timing = {}
@@ -243,6 +245,8 @@ def lockstep(t, master, tmp, rtt, horizon):
         t.add("lockstep", "  %s: controller compute, later input -> u_k out" % label, pm(latency_of(ctrl, "compute")))
         t.add("lockstep", "  %s: compensator, u_k in -> u_ff_{k+1} out" % label, pm(comp))
     t.add("lockstep", "nodelets against processes", "", "", "%.1f x faster" % (per["processes"] / per["nodelets"]))
+    t.add("lockstep", "nodelets: the loop thread (default) against the manager's queues", "", "",
+          "%.1f x faster" % (per["nodelets on the manager's queues (loop_thread:=false)"] / per["nodelets"]))
     t.add("lockstep", "/clock every 10 steps (default) against every step", "", "",
           "%.2f x faster" % (per["processes, /clock every step"] / per["processes"]))
 
