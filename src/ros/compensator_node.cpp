@@ -50,6 +50,15 @@ CompensatorNode::CompensatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(
   refs_.reset(2 * static_cast<size_t>(opt_.reference_window) + 16384);
   fbs_.reset(static_cast<size_t>(opt_.reference_window) + 16);
 
+  {
+    const size_t ch = static_cast<size_t>(comp_.numChannels()), in = static_cast<size_t>(comp_.numInputs());
+    ff_pool_.warm(kWarmMessages, [ch, in](msg::FeedforwardCommand& f) {
+      f.fb_reference.reserve(ch);
+      f.fb_reference_dot.reserve(ch);
+      f.u_ff.reserve(in);
+      f.w.reserve(ch);
+    });
+  }
   ff_pub_ = pnh_.advertise<msg::FeedforwardCommand>(
       "feedforward", 0, gate_.track("compensator/feedforward", nh_.getNamespace(), opt_.nodes, opt_.extra_consumers),
       ros::SubscriberStatusCallback());

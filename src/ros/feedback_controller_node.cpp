@@ -49,6 +49,7 @@ FeedbackControllerNode::FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHand
   ff_sub_ = loop_nh.subscribe("compensator/feedforward", 0, &FeedbackControllerNode::onFeedforward, this, hints);
   // r_k: realtime for the FB-only fallback; lockstep for FB only once the compensator is lost
   ref_sub_ = loop_nh.subscribe("reference/output", 0, &FeedbackControllerNode::onReference, this, hints);
+  if (!opt_.lockstep()) ready_pub_ = pnh_.advertise<std_msgs::UInt64>("ready", 1, true);  // the start handshake
   if (opt_.lockstep()) {  // the rejoin handshake of a respawned compensator
     join_pub_ = pnh_.advertise<std_msgs::UInt64>("join", 1, true);
     join_sub_ = nh_.subscribe("compensator/join_request", 1, &FeedbackControllerNode::onJoinRequest, this);
@@ -62,6 +63,13 @@ FeedbackControllerNode::FeedbackControllerNode(ros::NodeHandle nh, ros::NodeHand
   ffs_.reset(window);
   refs_.reset(window);
   zero_ff_ = Vec::Zero(inputs_);
+  const size_t ch = static_cast<size_t>(channels_), in = static_cast<size_t>(inputs_);
+  cmd_pool_.warm(kWarmMessages, [ch, in](msg::FeedbackCommand& c) {
+    c.e.reserve(ch);
+    c.u_fb.reserve(in);
+    c.u.reserve(in);
+    c.y.reserve(ch);
+  });
   events_pub_ = pnh_.advertise<msg::LiveEvent>("events", 100, true);
   ros::NodeHandle tune_nh(pnh_, "gains");
   tune_nh.setCallbackQueue(&srv_queue_);
@@ -343,7 +351,22 @@ void FeedbackControllerNode::onFeedforward(const ros::MessageEvent<msg::Feedforw
     process();
   } else if (!latest_ff_ || m->step > latest_ff_->step) {
     latest_ff_ = m;
+    announceReady();
   }
+}
+
+void FeedbackControllerNode::announceReady() {
+  if (ready_sent_ || opt_.lockstep() || !gate_.open()) return;
+  // y_0 is answered with the feedforward of step 0 or, without a compensator in the graph, r_0
+  // (onPlant); a feedforward of a later step means a loop already running (a restart).
+  unsigned long long rk = 0;
+  const bool can = opt_.has("compensator") ? latest_ff_ != nullptr : refs_.atOrBefore(0, rk);
+  if (!can) return;
+  std_msgs::UInt64 r;
+  r.data = 0;
+  ready_pub_.publish(r);  // latched, once
+  ready_sent_ = true;
+  ROS_INFO("%s: ready: y_0 can be answered (the plant's realtime clock may start)", pnh_.getNamespace().c_str());
 }
 
 void FeedbackControllerNode::onReference(const ros::MessageEvent<msg::Reference const>& ev) {
@@ -362,6 +385,7 @@ void FeedbackControllerNode::onReference(const ros::MessageEvent<msg::Reference 
   if (f == InputFault::kNone) f = checkStep(m->step, 0, n_ ? n_ - 1 : 0, refs_.has(m->step));
   if (!input_.admit(ev, kReferenceTopic, "reference", f)) return;
   refs_.put(m->step, m);
+  announceReady();
 }
 
 void FeedbackControllerNode::onJoinRequest(const ros::MessageEvent<std_msgs::UInt64 const>& ev) {
@@ -401,6 +425,10 @@ void FeedbackControllerNode::onTimer(const ros::WallTimerEvent&) {
     started_ = true;
     last_progress_ = ros::WallTime::now();
     process();
+  }
+  if (!opt_.lockstep()) {  // the inputs may all have come before the gate opened
+    std::lock_guard<std::mutex> lock(m_);
+    announceReady();
   }
   if (started_ && opt_.lockstep() && !fallback_) {  // the compensator lost: y_k waits for a feedforward that never comes
     std::lock_guard<std::mutex> lock(m_);

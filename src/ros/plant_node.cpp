@@ -41,6 +41,14 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
   n_ = sim_.numSteps();
   u_held_ = Vec::Zero(plant_->numInputs());
 
+  const size_t ny = static_cast<size_t>(plant_->numOutputs()), nx = static_cast<size_t>(plant_->numStates());
+  out_pool_.warm(kWarmMessages, [ny, nx](msg::PlantOutput& o) {
+    o.y.reserve(ny);
+    o.y_dot.reserve(ny);
+    o.x.reserve(nx);
+  });
+  clock_pool_.warm(kWarmMessages, [](rosgraph_msgs::Clock&) {});
+
   // 2. Topics, services, diagnostics.
   out_pub_ = pnh_.advertise<msg::PlantOutput>(
       "output", 0, gate_.track("plant/output", nh_.getNamespace(), opt_.nodes, opt_.extra_consumers),
@@ -53,6 +61,9 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pn
   ros::NodeHandle loop_nh = loopHandle(nh_, opt_.loop_thread, loop_);  // the loop topic's callbacks
   cmd_sub_ = loop_nh.subscribe("feedback_controller/command", 0, &PlantNode::onCommand, this,
                            ros::TransportHints().tcpNoDelay());
+  // realtime: the wall clock starts once the controller can answer y_0 (its ~ready, latched)
+  controller_ready_ = opt_.lockstep() || !opt_.has("feedback_controller");
+  if (!controller_ready_) ready_sub_ = nh_.subscribe("feedback_controller/ready", 1, &PlantNode::onReady, this);
   ros::NodeHandle srv_nh(pnh_);
   srv_nh.setCallbackQueue(&srv_queue_);
   set_param_srv_ = srv_nh.advertiseService("set_parameter", &PlantNode::onSetParameter, this);
@@ -291,13 +302,19 @@ void PlantNode::realtimeLoop() {
   }
 }
 
+void PlantNode::onReady(const ros::MessageEvent<std_msgs::UInt64 const>& ev) {
+  std::lock_guard<std::mutex> lock(m_);
+  if (!input_.admit(ev, "feedback_controller/ready", "feedback_controller", InputFault::kNone)) return;
+  controller_ready_ = true;
+}
+
 void PlantNode::onTimer(const ros::WallTimerEvent&) {
   const ros::WallTime now = ros::WallTime::now();
   Outgoing o;
   {
     std::lock_guard<std::mutex> lock(m_);
     if (!started_) {
-      if (gate_.open()) {
+      if (gate_.open() && controller_ready_) {
         started_ = true;
         t_begin_ = now;
         t_paced_ = std::chrono::steady_clock::now();
@@ -306,9 +323,11 @@ void PlantNode::onTimer(const ros::WallTimerEvent&) {
         o = takeOut();
         if (!opt_.lockstep()) rt_thread_ = std::thread(&PlantNode::realtimeLoop, this);
       } else if ((now - t_begin_).toSec() > opt_.startup_timeout && exit_code_ == 0) {
+        const std::string waiting = gate_.open() ? "feedback_controller/ready: the controller has neither the "
+                                                   "feedforward of step 0 nor r_0"
+                                                 : gate_.waiting();
         ROS_FATAL("%s: error: the graph did not connect within simulation.lockstep.startup_timeout = %g s "
-                  "(%s); check graph/nodes", pnh_.getNamespace().c_str(), opt_.startup_timeout,
-                  gate_.waiting().c_str());
+                  "(%s); check graph/nodes", pnh_.getNamespace().c_str(), opt_.startup_timeout, waiting.c_str());
         exit_code_ = 1;
         ros::requestShutdown();
       }
@@ -435,7 +454,8 @@ void PlantNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
   std::lock_guard<std::mutex> lock(m_);
   const double waited = (ros::WallTime::now() - t_step_).toSec();
   if (!started_)
-    st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for the graph: " + gate_.waiting());
+    st.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+               "waiting for the graph: " + (gate_.open() ? std::string("feedback_controller/ready") : gate_.waiting()));
   else if (finished_ && !stop_reason_.empty())
     st.summary(diagnostic_msgs::DiagnosticStatus::ERROR, stop_reason_);
   else if (finished_)

@@ -27,6 +27,12 @@ ReferenceNode::ReferenceNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh),
   reference_ = config::makeReference(r["reference"]);
   n_ = sim_.numSteps();
 
+  const size_t ch = static_cast<size_t>(reference_.size());
+  pool_.warm(static_cast<size_t>(opt_.reference_window) + kWarmMessages, [ch](msg::Reference& m) {
+    m.r.reserve(ch);
+    m.r_dot.reserve(ch);
+    m.r_ddot.reserve(ch);
+  });
   pub_ = pnh_.advertise<msg::Reference>(
       "output", 0, gate_.track("reference/output", nh_.getNamespace(), opt_.nodes, opt_.extra_consumers),
       ros::SubscriberStatusCallback());

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The adapters' per-step callbacks allocate nothing in steady state (issue #12). The plant,
 // reference, feedback controller and compensator nodes of an experiment run in this process,
-// in lockstep, on one spinner thread (as nodelets in a single-threaded manager); a counting
+// in lockstep and in realtime mode, on one spinner thread (as nodelets in a single-threaded
+// manager; realtime: plus the plant's wall-clock thread); a counting
 // malloc counts the allocations made inside our per-step code.
 //
 // What is counted: every malloc / calloc / realloc made while the calling thread is inside a
@@ -100,10 +101,16 @@ struct GraphRun {
 
 /// Runs the graph of namespace `ns` (its experiment loaded by allocation_nodes.test) for
 /// `horizon` s without its events; the allocations inside our per-step code in steady state.
-GraphRun runGraph(const std::string& ns, double horizon) {
+GraphRun runGraph(const std::string& ns, double horizon, const std::string& mode) {
   ros::param::del(ns + "/simulation/events");
   ros::param::set(ns + "/simulation/horizon", horizon);
-  ros::param::set(ns + "/simulation/mode", std::string("lockstep"));
+  ros::param::set(ns + "/simulation/mode", mode);
+  if (mode == "realtime") {
+    // The FB-only fallback and the command loss are faults, not per-step work (they log): a
+    // loaded machine must not reach them in 3 s, so their timeouts are the whole run.
+    ros::param::set(ns + "/simulation/realtime/compensator_timeout", 100000);
+    ros::param::set(ns + "/simulation/realtime/command_timeout", 100000);
+  }
   double Ts = 1e-3;
   ros::param::get(ns + "/simulation/Ts", Ts);
   const auto n = static_cast<unsigned long long>(std::llround(horizon / Ts));
@@ -184,7 +191,10 @@ TEST(NodeAllocation, TheCounterSeesOurAllocationsOnly) {
 class NodeAllocationRuns : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(NodeAllocationRuns, PerStepCallbacksAllocateNothing) {
-  const GraphRun r = runGraph(std::string("/") + GetParam(), 3.0);
+  const std::string ns = GetParam();
+  // alloc_rt_*: the same in realtime mode (the plant's wall-clock loop, held inputs, late steps,
+  // the controller on the latest feedforward, the compensator catching up)
+  const GraphRun r = runGraph("/" + ns, 3.0, ns.rfind("alloc_rt_", 0) == 0 ? "realtime" : "lockstep");
   ASSERT_TRUE(r.finished) << "the run did not finish (last plant step " << r.last_step << ")";
   EXPECT_GT(r.steps_counted, 2000u);
   if (r.guard_enabled) {
@@ -194,9 +204,11 @@ TEST_P(NodeAllocationRuns, PerStepCallbacksAllocateNothing) {
 }
 
 // alloc_linear: noguchi_3_3_alpha3 (linear FEL, prefilter, SISO servo); alloc_vfel: noguchi_5_5_1;
-// alloc_nn: morita_5_2_load_step (neural-network FEL, PID); alloc_mimo: noguchi_3_4_4_carts
+// alloc_nn: morita_5_2_load_step (neural-network FEL, PID); alloc_mimo: noguchi_3_4_4_carts;
+// alloc_rt_linear, alloc_rt_nn: the first and the third in realtime mode
 INSTANTIATE_TEST_SUITE_P(Experiments, NodeAllocationRuns,
-                         ::testing::Values("alloc_linear", "alloc_vfel", "alloc_nn", "alloc_mimo"));
+                         ::testing::Values("alloc_linear", "alloc_vfel", "alloc_nn", "alloc_mimo", "alloc_rt_linear",
+                                           "alloc_rt_nn"));
 
 }  // namespace
 

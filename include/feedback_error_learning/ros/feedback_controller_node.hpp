@@ -30,6 +30,10 @@
 /// static_gain K; none for tf, pd, pi); an accepted change holds from the next step computed,
 /// like a controller_parameter event, and is published on `~events` (LiveEvent, latched) when
 /// applied.
+/// realtime start: once its publisher is connected and it can answer y_0 (it holds the
+/// feedforward of step 0, or r_0 when the graph has no compensator), the controller publishes
+/// `~ready` (std_msgs/UInt64 0, latched); the plant starts its wall clock only then, so the
+/// first periods are not late because the graph was still starting.
 /// Every input message is checked before use (InputGate): lengths against the plant's
 /// dimensions, NaN / Inf, its step and its publisher; a refused one is counted and dropped.
 #pragma once
@@ -77,6 +81,7 @@ class FeedbackControllerNode {
   void onJoinRequest(const ros::MessageEvent<std_msgs::UInt64 const>& ev);  // lockstep rejoin
   InputFault checkStepOf(unsigned long long step, bool buffered) const;
   void onTimer(const ros::WallTimerEvent&);
+  void announceReady();  // realtime: ~ready once y_0 can be answered; caller holds m_
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st);
   void process();  // lockstep: computes every step whose inputs are complete
   std::vector<ReconfigureServer::Param> tuningParams() const;  // caller holds m_
@@ -114,7 +119,8 @@ class FeedbackControllerNode {
   // after the earlier (split by which was later) and the compute time from it to u_k out
   StepTimes y_at_, ff_at_;
   LatencyStats ff_after_y_, y_after_ff_, compute_;
-  ros::Publisher pub_, events_pub_, join_pub_;
+  ros::Publisher pub_, events_pub_, join_pub_, ready_pub_;
+  bool ready_sent_ = false;  // realtime: ~ready published
   ros::CallbackQueue srv_queue_;
   std::unique_ptr<ReconfigureServer> tuning_;
   std::unique_ptr<ros::AsyncSpinner> srv_spinner_;

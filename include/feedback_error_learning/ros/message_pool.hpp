@@ -5,7 +5,9 @@
 /// process, e.g. a nodelet, even holds it in its own buffers), so a message is handed out again
 /// only when the pool holds its last reference. Its vectors keep their capacity, so filling it
 /// with the same sizes as last time allocates nothing. The pool grows (allocating) while more
-/// messages are in flight than it has, i.e. during the first steps.
+/// messages are in flight than it has; warm() makes that many at start-up, with the capacity
+/// of their vectors reserved, so a backlog of up to that many messages in the subscribers'
+/// queues (realtime: a consumer behind the plant's clock) allocates nothing either.
 #pragma once
 
 #include <boost/make_shared.hpp>
@@ -15,6 +17,10 @@
 
 namespace fel {
 namespace graph {
+
+/// How many messages each node's pool makes before the run (MessagePool::warm): a backlog of
+/// this many periods in a consumer's queue stays allocation-free (the reference adds its window).
+constexpr size_t kWarmMessages = 64;
 
 template <class M>
 class MessagePool {
@@ -33,6 +39,18 @@ class MessagePool {
     slots_.push_back(boost::make_shared<M>());
     next_ = 0;
     return slots_.back();
+  }
+  /// Makes the pool hold at least `n` messages, each prepared by `prepare(M&)` (reserve the
+  /// capacity of its vectors); before the run, off the per-step path.
+  template <class F>
+  void warm(size_t n, F prepare) {
+    slots_.reserve(n);
+    std::vector<boost::shared_ptr<M>> held;  // all held at once: acquire() makes new ones
+    held.reserve(n);
+    while (held.size() < n) {
+      held.push_back(acquire());
+      prepare(*held.back());
+    }
   }
   size_t size() const { return slots_.size(); }
 

@@ -17,7 +17,9 @@
 /// waits for FeedbackCommand k, checks divergence like the engine, steps with u_k and moves to
 /// k+1 (not before t_start + k / simulation.lockstep.max_rate when that is set). At the horizon
 /// it publishes a final LoopStatus (finished) and idles.
-/// realtime: the same loop driven by a wall-clock thread at Ts; u_k not there at t_k + Ts ->
+/// realtime: the wall clock starts once the graph is connected and the controller has said on
+/// `feedback_controller/ready` that it can answer y_0 (both within
+/// simulation.lockstep.startup_timeout); then the same loop driven by a wall-clock thread at Ts; u_k not there at t_k + Ts ->
 /// the previous u is held and the step is counted late; after simulation.realtime.command_timeout
 /// periods without a command the plant holds simulation.realtime.on_command_loss (zero | last)
 /// until a command comes again (diagnostics ERROR, LoopStatus.command_lost, lost_at).
@@ -42,6 +44,7 @@
 #include <vector>
 
 #include <rosgraph_msgs/Clock.h>
+#include <std_msgs/UInt64.h>
 
 #include "feedback_error_learning/FeedbackCommand.h"
 #include "feedback_error_learning/LoopStatus.h"
@@ -81,6 +84,7 @@ class PlantNode {
   void onCommand(const ros::MessageEvent<feedback_error_learning::FeedbackCommand const>& ev);
   void handleCommand(const ros::MessageEvent<feedback_error_learning::FeedbackCommand const>& ev);  // holds m_
   void onTimer(const ros::WallTimerEvent&);
+  void onReady(const ros::MessageEvent<std_msgs::UInt64 const>& ev);  // realtime start handshake
   void onSlowTimer(const ros::WallTimerEvent&);  // the slow lane: 1 Hz diagnostics and LoopStatus
   Outgoing takeOut();                            // caller holds m_
   void publishOut(const Outgoing& o);            // caller does not hold m_
@@ -107,6 +111,7 @@ class PlantNode {
   std::mutex m_;  // guards everything below (data thread, service thread, realtime thread)
   unsigned long long k_ = 0;
   bool started_ = false, finished_ = false, diverged_ = false;
+  bool controller_ready_ = false;  // realtime: feedback_controller/ready came (or no controller in graph/nodes)
   double diverged_at_ = -1.0;
   std::vector<std::pair<std::string, double>> pending_;
   ros::WallTime t_begin_, t_step_;  // start of the run, publication of y_k
@@ -136,7 +141,7 @@ class PlantNode {
 
   ros::Publisher out_pub_, clock_pub_, status_pub_, events_pub_, description_pub_;
   std::shared_ptr<LoopQueue> loop_;  ///< graph/loop_thread (declared before the subscribers it serves)
-  ros::Subscriber cmd_sub_;
+  ros::Subscriber cmd_sub_, ready_sub_;
   InputGate input_;
   ros::CallbackQueue srv_queue_;
   std::unique_ptr<ros::AsyncSpinner> srv_spinner_;
