@@ -11,7 +11,7 @@
   <arg name="mode" default="yaml" doc="lockstep | realtime | yaml (simulation.mode of the YAML, itself lockstep by default)"/>
   <arg name="nodelets" default="false" doc="run the five blocks as nodelets in one manager"/>
   <arg name="manager_threads" default="0" doc="nodelets: worker threads of the manager (1: single-threaded, every callback in order on one thread); 0: the nodelet default (one per CPU)"/>
-  <arg name="loop_thread" default="$(arg nodelets)" doc="on by default with nodelets: the plant's, controller's and compensator's loop-topic callbacks on one thread of their process (nodelets: no hand-off between the manager's threads within a step; see doc/ros_api.md)"/>
+  <arg name="loop_thread" default="$(arg nodelets)" doc="on by default with nodelets: the plant's, reference's, controller's and compensator's loop-topic callbacks on one thread of their process (nodelets: no hand-off between the manager's threads within a step; see doc/ros_api.md)"/>
   <arg name="record" default="false" doc="record a bag from the start"/>
   <arg name="bag_name" default="$(arg exp).bag" doc="bag file name (in out)"/>
   <arg name="out" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/fel/' + arg('exp'))" doc="output directory of trace.csv, summary.json and the bags: $ROS_HOME/fel/EXP (ROS_HOME defaults to ~/.ros)"/>

@@ -37,7 +37,8 @@ ReferenceNode::ReferenceNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh),
       "output", 0, gate_.track("reference/output", nh_.getNamespace(), opt_.nodes, opt_.extra_consumers),
       ros::SubscriberStatusCallback());
   input_.init(nh_, pnh_, "reference");
-  plant_sub_ = nh_.subscribe("plant/output", 0, &ReferenceNode::onPlant, this, ros::TransportHints().tcpNoDelay());
+  ros::NodeHandle loop_nh = loopHandle(nh_, opt_.loop_thread, loop_);  // y_k on the loop's thread
+  plant_sub_ = loop_nh.subscribe("plant/output", 0, &ReferenceNode::onPlant, this, ros::TransportHints().tcpNoDelay());
   diag_ = std::make_unique<diagnostic_updater::Updater>(nh_, pnh_, pnh_.getNamespace());
   diag_->setHardwareID("reference generator");
   diag_->add("reference", [this](diagnostic_updater::DiagnosticStatusWrapper& st) {

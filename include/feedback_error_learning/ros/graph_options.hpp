@@ -44,7 +44,7 @@ struct GraphOptions {
   /// graph/extra_consumers: full names of nodes outside the graph (e.g. a `rosbag record`) that
   /// subscribe to all four loop topics; the start-up gate waits for them as for the recorder.
   std::vector<std::string> extra_consumers;
-  /// graph/loop_thread: the plant, controller and compensator call their loop-topic callbacks
+  /// graph/loop_thread: the plant, reference, controller and compensator call their loop-topic callbacks
   /// on the process's one loop thread (loop_queue.hpp; for nodelets in one manager).
   bool loop_thread = false;
   /// @throws config::ConfigError naming simulation.lockstep.<key> / simulation.realtime.<key>,

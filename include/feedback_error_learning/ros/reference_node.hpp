@@ -19,6 +19,7 @@
 #include "feedback_error_learning/Reference.h"
 #include "feedback_error_learning/core/sim/engine.hpp"
 #include "feedback_error_learning/ros/graph_options.hpp"
+#include "feedback_error_learning/ros/loop_queue.hpp"
 #include "feedback_error_learning/ros/input_gate.hpp"
 #include "feedback_error_learning/ros/message_pool.hpp"
 #include "feedback_error_learning/ros/publish_gate.hpp"
@@ -50,6 +51,7 @@ class ReferenceNode {
   unsigned long long n_ = 0, next_ = 0, plant_step_ = 0;
   bool started_ = false;
   ros::Publisher pub_;
+  std::shared_ptr<LoopQueue> loop_;  ///< graph/loop_thread (declared before the subscriber it serves)
   ros::Subscriber plant_sub_;
   InputGate input_;  // plant/output: only its step is used (and checked), and its publisher
   bool have_plant_step_ = false;
