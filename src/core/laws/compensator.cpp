@@ -22,6 +22,7 @@ Compensator::Compensator(const Compensator& o)
   if (!active_.empty()) active_law_ = laws_.at(active_).get();
   active_bounds_ = o.active_bounds_;
   uses_rates_ = o.uses_rates_;
+  cacheCheckpointed();
 }
 
 Compensator& Compensator::operator=(const Compensator& o) {
@@ -98,6 +99,7 @@ void Compensator::setLearningEnabled(bool on) {
   if (on && guard_.tripped()) {
     guard_.clear();
     guard_.forgetCheckpoints();
+    active_checkpointed_ = false;
   }
 }
 
@@ -106,6 +108,7 @@ void Compensator::reset() {
   for (auto& kv : laws_) kv.second->reset();
   guard_.clear();
   guard_.forgetCheckpoints();
+  active_checkpointed_ = false;
 }
 
 void Compensator::resetLaw(const std::string& id) {
@@ -113,6 +116,7 @@ void Compensator::resetLaw(const std::string& id) {
   if (id == active_) {
     guard_.clear();
     guard_.forgetCheckpoints();
+    active_checkpointed_ = false;
   }
 }
 
@@ -185,9 +189,11 @@ void Compensator::outputInto(const LawInput& in, LawOutput& out) {
 void Compensator::update(const LawInput& in, const LawOutput& out, const LawFeedback& fb,
                          double Ts) {
   LearningLaw& a = active();
-  if (guard_.enabled() && !guard_.tripped() && !guard_.hasCheckpoint(active_) &&
-      a.parameterMaxAbs() <= active_bounds_.theta)
+  if (guard_.enabled() && !guard_.tripped() && !active_checkpointed_ &&
+      a.parameterMaxAbs() <= active_bounds_.theta) {
     guard_.checkpoint(active_, a);  // the parameters the law starts from
+    active_checkpointed_ = true;
+  }
   a.update(in, out, fb, Ts);
   prefilter_.step(in.r);
   ++steps_;
@@ -200,7 +206,22 @@ void Compensator::update(const LawInput& in, const LawOutput& out, const LawFeed
       return;
     }
   }
-  if (guard_.checkpointDue(steps_)) guard_.checkpoint(active_, a);
+  if (checkpointDue()) {
+    guard_.checkpoint(active_, a);
+    active_checkpointed_ = true;
+  }
+}
+
+bool Compensator::checkpointDue() {
+  // = guard_.checkpointDue(steps_) (steps_ a multiple of the period), with a division only at
+  // the multiples: due_at_ is a multiple of due_period_, so a steps_ less than a period below it
+  // is none. Recomputed whenever that does not hold (the period changed, steps_ was set).
+  const unsigned long long cs = guard_.params().checkpoint_steps;
+  if (cs == 0) return false;
+  if (cs == due_period_ && steps_ < due_at_ && due_at_ - steps_ < cs) return false;
+  due_period_ = cs;
+  due_at_ = (steps_ / cs + 1) * cs;
+  return steps_ % cs == 0;
 }
 
 StateBlocks Compensator::state() const {

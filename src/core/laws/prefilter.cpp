@@ -28,13 +28,9 @@ Prefilter::Prefilter(Params p, double Ts) : p_(std::move(p)) {
     ss.D = Mat::Zero(ss.numStates(), 1);
     ch_.emplace_back(ss, Ts);
   }
+  for (const auto& l : p_.L) num_states_ += l.degree();
 }
 
-int Prefilter::numStates() const {
-  int n = 0;
-  for (const auto& l : p_.L) n += l.degree();
-  return n;
-}
 
 Vec Prefilter::output(const Vec& r) const {
   Vec w;
@@ -149,32 +145,31 @@ void Prefilter::inputInto(const Vec& r, int max_order, Vec& w, Mat& d, Vec& xi) 
   const Eigen::Index rows = max_order + 1;
   if (w.size() != m) w.resize(m);
   if (d.rows() != rows || d.cols() != m) d.resize(rows, m);
-  const int ns = numStates();
-  if (xi.size() != ns) xi.resize(ns);
+  if (xi.size() != num_states_) xi.resize(num_states_);
   double* xo = xi.data();
   for (int i = 0; i < m; ++i) {
     const auto ui = static_cast<size_t>(i);
     const int rho = p_.L[ui].degree();
     const double c = lead_[ui], ri = r[i];
     double* di = d.data() + static_cast<Eigen::Index>(i) * rows;  // column i
-    for (Eigen::Index j = 0; j < rows; ++j) di[j] = 0.0;
     if (rho == 0) {
       w[i] = ri / c;
       di[0] = ri / c;
+      for (Eigen::Index j = 1; j < rows; ++j) di[j] = 0.0;
       continue;
     }
+    // Rows j < rho from the state, row rho (if asked for) from r_k, the ones above 0: every
+    // entry written once (the numbers of derivativesInto).
     const double* x = ch_[ui].state().data();
     w[i] = x[0] / c;
-    const double* lm = monic_[ui].data();
-    const int top = std::min(max_order, rho);
-    for (int j = 0; j <= top; ++j) {
-      if (j < rho) {
-        di[j] = x[j] / c;
-      } else {
-        double s = ri;
-        for (int k = 0; k < rho; ++k) s -= lm[k] * x[k];
-        di[j] = s / c;
-      }
+    const Eigen::Index exact = std::min<Eigen::Index>(rows, rho);
+    for (Eigen::Index j = 0; j < exact; ++j) di[j] = x[j] / c;
+    if (rows > rho) {
+      const double* lm = monic_[ui].data();
+      double s = ri;
+      for (int k = 0; k < rho; ++k) s -= lm[k] * x[k];
+      di[rho] = s / c;
+      for (Eigen::Index j = rho + 1; j < rows; ++j) di[j] = 0.0;
     }
     for (int j = 0; j < rho; ++j) *xo++ = x[j];
   }
@@ -198,10 +193,12 @@ void Prefilter::stateInto(Vec& xi) const {
 }
 
 void Prefilter::step(const Vec& r) {
-  if (r.size() != size()) throw Error("prefilter: reference has wrong size");
-  for (int i = 0; i < size(); ++i) {
+  const int m = size();
+  if (r.size() != m) throw Error("prefilter: reference has wrong size");
+  const double* ri = r.data();
+  for (int i = 0; i < m; ++i) {
     auto& b = ch_[static_cast<size_t>(i)];
-    if (b.numStates()) b.stepScalar(r(i));
+    if (b.numStates()) b.stepScalar(ri[i]);
   }
 }
 

@@ -11,5 +11,41 @@ void gemvLarge(const Mat& A, const Vec& x, Vec& y) {
   y.noalias() += A * x;
 }
 
+namespace {
+// Row i of A x for a fixed R x C, summed as gemvAdd's dynamic path sums it: one row (Eigen's
+// dot) from the first product on, more rows from 0.
+template <int R, int C>
+inline double rowProduct(const double* a, const double* x, int i) {
+  if (R == 1) {
+    double c = a[0] * x[0];
+    for (int j = 1; j < C; ++j) c += a[j] * x[j];
+    return c;
+  }
+  double c = 0.0;
+  for (int j = 0; j < C; ++j) c += a[i + j * R] * x[j];
+  return c;
+}
+
+template <int R, int C>
+void setKernel(const double* a, const double* x, double* y) {
+  for (int i = 0; i < R; ++i) y[i] = 0.0 + rowProduct<R, C>(a, x, i);
+}
+
+template <int R, int C>
+void addKernel(const double* a, const double* x, double* y) {
+  for (int i = 0; i < R; ++i) y[i] += rowProduct<R, C>(a, x, i);
+}
+
+#define FEL_GEMV_ROW(K, R) {K<R, 1>, K<R, 2>, K<R, 3>, K<R, 4>}
+}  // namespace
+
+const GemvKernel kGemvSet[kKernelMax][kKernelMax] = {
+    FEL_GEMV_ROW(setKernel, 1), FEL_GEMV_ROW(setKernel, 2), FEL_GEMV_ROW(setKernel, 3),
+    FEL_GEMV_ROW(setKernel, 4)};
+const GemvKernel kGemvAdd[kKernelMax][kKernelMax] = {
+    FEL_GEMV_ROW(addKernel, 1), FEL_GEMV_ROW(addKernel, 2), FEL_GEMV_ROW(addKernel, 3),
+    FEL_GEMV_ROW(addKernel, 4)};
+#undef FEL_GEMV_ROW
+
 }  // namespace detail
 }  // namespace fel

@@ -35,6 +35,16 @@ void Plant::outputAt(const Eigen::Ref<const Vec>&, Vec&) const {
 
 void Plant::outputRateAt(const Eigen::Ref<const Vec>&, Vec& y_dot) const { y_dot.resize(0); }
 
+const Vec& Plant::disturbedInput(const Vec& u, double t) const {
+  const Vec& d = disturbance(t);
+  if (d.size() == 0) return u;
+  if (d.size() != u.size())
+    throw Error("plant.disturbance: has " + std::to_string(d.size()) + " channels, the plant has " +
+                std::to_string(u.size()) + " inputs");
+  ud_ = u + d;
+  return ud_;
+}
+
 void Plant::assignState(const Vec&) {
   throw Error("plant '" + type() + "': its state cannot be set");
 }

@@ -161,8 +161,10 @@ bool Simulation::stepOnce() {
     }
   }
   if (!has_e_dot && ci.e_dot.size() != 0) ci.e_dot.resize(0);
-  vec::copy(ci.y, s.y);
-  vec::copy(ci.u_ff, s.u_ff);
+  if (controller_->usesLoopSignals()) {
+    vec::copy(ci.y, s.y);
+    vec::copy(ci.u_ff, s.u_ff);
+  }
   vec::copy(s.e, ci.e);
   controller_->outputInto(ci, s.u_fb);
   vec::sum(s.u, s.u_fb, s.u_ff);
@@ -176,10 +178,12 @@ bool Simulation::stepOnce() {
     ++k_;
     return false;
   }
-  vec::copy(fb_.e, s.e);  // same sizes every step: no allocation
-  vec::copy(fb_.u_fb, s.u_fb);
-  vec::copy(fb_.u, s.u);
-  vec::copy(fb_.y, s.y);
+  if (compensator_.active().usesFeedback()) {  // same sizes every step: no allocation
+    vec::copy(fb_.e, s.e);
+    vec::copy(fb_.u_fb, s.u_fb);
+    vec::copy(fb_.u, s.u);
+    vec::copy(fb_.y, s.y);
+  }
   compensator_.update(in, out, fb_, p_.Ts);
   controller_->step(ci);
   plant_->step(s.u, p_.Ts);

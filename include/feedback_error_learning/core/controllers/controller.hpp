@@ -43,6 +43,9 @@ class FeedbackController {
   /// True when output() reads ControllerInput::e_dot (derivative feedback): the engine then
   /// computes it, and only then.
   virtual bool usesErrorRate() const { return false; }
+  /// True when output() or step() read ControllerInput::y or ::u_ff (the disturbance
+  /// observer): the engine fills them only then. The default says yes.
+  virtual bool usesLoopSignals() const { return true; }
   virtual void step(const ControllerInput& in) = 0;
   virtual void reset() = 0;
   virtual Vec state() const { return Vec(); }

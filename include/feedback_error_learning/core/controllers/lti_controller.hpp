@@ -33,6 +33,7 @@ class LtiController : public FeedbackController {
   int numOutputs() const override { return p_.K.rows(); }
   void outputInto(const ControllerInput& in, Vec& u) const override;
   bool usesErrorRate() const override { return p_.rate_gain.size() > 0; }
+  bool usesLoopSignals() const override { return false; }
   void step(const ControllerInput& in) override { block_.step(in.e); }
   void reset() override { block_.reset(); }
   Vec state() const override { return block_.state(); }

@@ -49,6 +49,7 @@ class ParallelPid : public FeedbackController {
   int numOutputs() const override { return static_cast<int>(p_.Kp.size()); }
   void outputInto(const ControllerInput& in, Vec& u) const override;
   void step(const ControllerInput& in) override;
+  bool usesLoopSignals() const override { return false; }
   void reset() override;
   /// [x_I (m entries), x_f (m entries)] (FOH: the shifted states xi = x - G2 e).
   Vec state() const override;

@@ -57,6 +57,7 @@ class PidController : public FeedbackController {
   /// @throws Error when derivative = rate and the loop gives no e_dot.
   void outputInto(const ControllerInput& in, Vec& u) const override;
   bool usesErrorRate() const override { return p_.derivative == Derivative::kRate; }
+  bool usesLoopSignals() const override { return false; }
   void step(const ControllerInput& in) override;
   void reset() override;
   Vec state() const override;

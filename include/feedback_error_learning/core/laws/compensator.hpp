@@ -125,10 +125,19 @@ class Compensator {
   bool learning_enabled_ = true;
   LearningGuard guard_;
   unsigned long long steps_ = 0;
+  /// guard_.hasCheckpoint(active_), cached (a string comparison every step otherwise): set
+  /// wherever the active law or the guard's checkpoints change.
+  bool active_checkpointed_ = false;
+  unsigned long long due_period_ = 0, due_at_ = 0;  ///< checkpointDue()'s next multiple
+  bool checkpointDue();
+  void cacheCheckpointed() { active_checkpointed_ = guard_.hasCheckpoint(active_); }
   void tripGuard(double t, const std::string& cause);
   void applyPendingNow();
   [[noreturn]] static void noLaw();
-  void cacheBounds() { active_bounds_ = guard_.params().boundsFor(active_); }
+  void cacheBounds() {
+    active_bounds_ = guard_.params().boundsFor(active_);
+    cacheCheckpointed();
+  }
 };
 
 }  // namespace fel

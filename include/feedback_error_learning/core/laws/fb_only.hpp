@@ -22,6 +22,7 @@ class FbOnlyLaw : public LearningLaw {
   /// Without the prefilter fb_reference_dot is r_dot.
   bool usesReferenceRates() const override { return !use_prefilter_; }
   void update(const LawInput&, const LawOutput&, const LawFeedback&, double) override {}
+  bool usesFeedback() const override { return false; }
   double parameterMaxAbs() const override { return 0.0; }  ///< no parameters (the guard's test)
   void reset() override {}
   std::unique_ptr<LearningLaw> clone() const override { return std::make_unique<FbOnlyLaw>(*this); }

@@ -91,6 +91,9 @@ class LearningLaw {
   /// samples the reference's rates only if a configured law says so (otherwise they are left
   /// empty); the ROS graph and the continuous-time loop always provide them.
   virtual bool usesReferenceRates() const { return false; }
+  /// True when update() reads its LawFeedback (every law that learns): the engine fills it only
+  /// then. The default says yes.
+  virtual bool usesFeedback() const { return true; }
   /// Back to the initial parameters and zero filter states.
   virtual void reset() = 0;
   virtual void start() {}

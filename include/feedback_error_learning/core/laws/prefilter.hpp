@@ -29,7 +29,7 @@ class Prefilter {
 
   int size() const { return static_cast<int>(p_.L.size()); }
   /// Total state dimension rho = sum deg l_i.
-  int numStates() const;
+  int numStates() const { return num_states_; }
   int degree(int channel) const { return p_.L[static_cast<size_t>(channel)].degree(); }
   const Params& params() const { return p_; }
 
@@ -69,6 +69,7 @@ class Prefilter {
   std::vector<LtiBlock> ch_;   // state-only realizations of 1/l_i^monic
   std::vector<double> lead_;   // c_i
   std::vector<std::vector<double>> monic_;  // ascending coefficients of l_i^monic (no leading 1)
+  int num_states_ = 0;         // sum deg l_i
 };
 
 }  // namespace fel

@@ -4,9 +4,12 @@
 /// general matrix-vector dispatch (a few hundred instructions per call for a 2 x 2 block), with
 /// the same rounding as Eigen 3.4's product evaluators: each entry of A x is summed over the
 /// columns in order, starting from 0, and then added to y; a one-row A takes Eigen's dot
-/// product, as Eigen does. So the result is bit for bit the one of `y.noalias() = A * x` /
-/// `y.noalias() += A * x` (checked by the engine's before/after traces), at a fraction of the cost.
-/// Larger blocks go to Eigen.
+/// product (summed from the first product, not from 0), as Eigen does. So the result is bit for
+/// bit the one of `y.noalias() = A * x` / `y.noalias() += A * x` (checked by the engine's
+/// before/after traces), at a fraction of the cost.
+///
+/// Blocks of up to 4 x 4 go to kernels of their fixed shape (fully unrolled, one indirect call
+/// through a table); the other small blocks to a loop over the dynamic sizes; larger ones to Eigen.
 #pragma once
 
 #include "feedback_error_learning/core/types.hpp"
@@ -17,11 +20,25 @@ namespace detail {
 /// The large blocks' path, out of line so that the small path inlines into its callers.
 void gemvAddLarge(const Mat& A, const Vec& x, Vec& y);
 void gemvLarge(const Mat& A, const Vec& x, Vec& y);
+/// A kernel of one fixed shape R x C: y = 0 + A x (kSet) or y += A x (kAdd), A column-major.
+using GemvKernel = void (*)(const double* a, const double* x, double* y);
+constexpr Eigen::Index kKernelMax = 4;
+extern const GemvKernel kGemvSet[kKernelMax][kKernelMax];
+extern const GemvKernel kGemvAdd[kKernelMax][kKernelMax];
+/// True when a rows x cols block has a fixed-shape kernel.
+inline bool hasKernel(Eigen::Index rows, Eigen::Index cols) {
+  return static_cast<unsigned long>(rows - 1) < static_cast<unsigned long>(kKernelMax) &&
+         static_cast<unsigned long>(cols - 1) < static_cast<unsigned long>(kKernelMax);
+}
 }  // namespace detail
 
 /// y += A x. @pre x.size() == A.cols(), y.size() == A.rows(), x and y do not overlap.
 inline __attribute__((always_inline)) void gemvAdd(const Mat& A, const Vec& x, Vec& y) {
   const Eigen::Index rows = A.rows(), cols = A.cols();
+  if (detail::hasKernel(rows, cols)) {
+    detail::kGemvAdd[rows - 1][cols - 1](A.data(), x.data(), y.data());
+    return;
+  }
   if (rows * cols > 256) {
     detail::gemvAddLarge(A, x, y);
     return;
@@ -44,6 +61,11 @@ inline __attribute__((always_inline)) void gemvAdd(const Mat& A, const Vec& x, V
 /// entry written once as 0.0 + (A x)_i (no memset).
 inline __attribute__((always_inline)) void gemv(const Mat& A, const Vec& x, Vec& y) {
   const Eigen::Index rows = A.rows(), cols = A.cols();
+  if (detail::hasKernel(rows, cols)) {
+    if (y.size() != rows) y.resize(rows);
+    detail::kGemvSet[rows - 1][cols - 1](A.data(), x.data(), y.data());
+    return;
+  }
   if (rows * cols > 256) {
     detail::gemvLarge(A, x, y);
     return;

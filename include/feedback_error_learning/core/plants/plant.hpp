@@ -113,15 +113,10 @@ class Plant {
   }
   /// u + d(t), or u itself without a disturbance (a member buffer; no allocation).
   /// @throws Error when d has another size than u.
+  /// Inline for the test alone (every step); the rest out of line (disturbedInput).
   const Vec& inputWithDisturbance(const Vec& u, double t) const {
     if (!disturbance_) return u;
-    const Vec& d = disturbance(t);
-    if (d.size() == 0) return u;
-    if (d.size() != u.size())
-      throw Error("plant.disturbance: has " + std::to_string(d.size()) + " channels, the plant has " +
-                  std::to_string(u.size()) + " inputs");
-    ud_ = u + d;
-    return ud_;
+    return disturbedInput(u, t);
   }
   /// setStateAt's state part (ODE plants: OdePlant::setState).
   virtual void assignState(const Vec& x);
@@ -140,6 +135,8 @@ class Plant {
   double t_ = 0.0;
 
  private:
+  /// inputWithDisturbance() with a disturbance configured.
+  const Vec& disturbedInput(const Vec& u, double t) const;
   InputDisturbanceInto disturbance_;
   mutable Vec d_, ud_;
   double time_base_ = 0.0, time_ts_ = 0.0;
