@@ -139,6 +139,27 @@ void Prefilter::setState(const Vec& xi) {
   }
 }
 
+namespace {
+// inputInto() of one channel of degree rho >= 1 at state x: rows j < rho of its derivatives
+// column di from the state, row rho (if asked for) from r_k, the ones above 0, every entry
+// written once (the numbers of derivativesInto); its state to xo. Inline with a constant rho
+// for the usual degrees (the loops unrolled).
+inline __attribute__((always_inline)) void channelInput(int rho, const double* x, const double* lm,
+                                                        double c, double ri, Eigen::Index rows,
+                                                        double* di, double* xo) {
+  if (rows <= rho) {
+    for (Eigen::Index j = 0; j < rows; ++j) di[j] = x[j] / c;
+  } else {
+    for (int j = 0; j < rho; ++j) di[j] = x[j] / c;
+    double s = ri;
+    for (int k = 0; k < rho; ++k) s -= lm[k] * x[k];
+    di[rho] = s / c;
+    for (Eigen::Index j = rho + 1; j < rows; ++j) di[j] = 0.0;
+  }
+  for (int j = 0; j < rho; ++j) xo[j] = x[j];
+}
+}  // namespace
+
 void Prefilter::inputInto(const Vec& r, int max_order, Vec& w, Mat& d, Vec& xi) const {
   const int m = size();
   if (r.size() != m) throw Error("prefilter: reference has wrong size");
@@ -158,20 +179,16 @@ void Prefilter::inputInto(const Vec& r, int max_order, Vec& w, Mat& d, Vec& xi) 
       for (Eigen::Index j = 1; j < rows; ++j) di[j] = 0.0;
       continue;
     }
-    // Rows j < rho from the state, row rho (if asked for) from r_k, the ones above 0: every
-    // entry written once (the numbers of derivativesInto).
     const double* x = ch_[ui].state().data();
+    const double* lm = monic_[ui].data();
     w[i] = x[0] / c;
-    const Eigen::Index exact = std::min<Eigen::Index>(rows, rho);
-    for (Eigen::Index j = 0; j < exact; ++j) di[j] = x[j] / c;
-    if (rows > rho) {
-      const double* lm = monic_[ui].data();
-      double s = ri;
-      for (int k = 0; k < rho; ++k) s -= lm[k] * x[k];
-      di[rho] = s / c;
-      for (Eigen::Index j = rho + 1; j < rows; ++j) di[j] = 0.0;
+    switch (rho) {
+      case 1: channelInput(1, x, lm, c, ri, rows, di, xo); break;
+      case 2: channelInput(2, x, lm, c, ri, rows, di, xo); break;
+      case 3: channelInput(3, x, lm, c, ri, rows, di, xo); break;
+      default: channelInput(rho, x, lm, c, ri, rows, di, xo); break;
     }
-    for (int j = 0; j < rho; ++j) *xo++ = x[j];
+    xo += rho;
   }
 }
 

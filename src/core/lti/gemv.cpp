@@ -36,6 +36,25 @@ void addKernel(const double* a, const double* x, double* y) {
   for (int i = 0; i < R; ++i) y[i] += rowProduct<R, C>(a, x, i);
 }
 
+// x <- Ad x + Bd u as gemv then gemvAdd into a scratch: the new state is formed whole before x
+// is overwritten.
+template <int N, int M>
+void ltiStepKernel(const double* ad, const double* bd, double* x, const double* u) {
+  double t[N];
+  for (int i = 0; i < N; ++i) t[i] = 0.0 + rowProduct<N, N>(ad, x, i);
+  for (int i = 0; i < N; ++i) t[i] += rowProduct<N, M>(bd, u, i);
+  for (int i = 0; i < N; ++i) x[i] = t[i];
+}
+
+// The same with one input u, Bd's column added entry by entry (LtiBlock::stepScalar).
+template <int N>
+void ltiStepScalarKernel(const double* ad, const double* bd, double* x, double u) {
+  double t[N];
+  for (int i = 0; i < N; ++i) t[i] = 0.0 + rowProduct<N, N>(ad, x, i);
+  for (int i = 0; i < N; ++i) t[i] += bd[i] * u;
+  for (int i = 0; i < N; ++i) x[i] = t[i];
+}
+
 #define FEL_GEMV_ROW(K, R) {K<R, 1>, K<R, 2>, K<R, 3>, K<R, 4>}
 }  // namespace
 
@@ -45,6 +64,11 @@ const GemvKernel kGemvSet[kKernelMax][kKernelMax] = {
 const GemvKernel kGemvAdd[kKernelMax][kKernelMax] = {
     FEL_GEMV_ROW(addKernel, 1), FEL_GEMV_ROW(addKernel, 2), FEL_GEMV_ROW(addKernel, 3),
     FEL_GEMV_ROW(addKernel, 4)};
+const LtiStepKernel kLtiStep[kKernelMax][kKernelMax] = {
+    FEL_GEMV_ROW(ltiStepKernel, 1), FEL_GEMV_ROW(ltiStepKernel, 2), FEL_GEMV_ROW(ltiStepKernel, 3),
+    FEL_GEMV_ROW(ltiStepKernel, 4)};
+const LtiStepScalarKernel kLtiStepScalar[kKernelMax] = {ltiStepScalarKernel<1>, ltiStepScalarKernel<2>,
+                                                        ltiStepScalarKernel<3>, ltiStepScalarKernel<4>};
 #undef FEL_GEMV_ROW
 
 }  // namespace detail

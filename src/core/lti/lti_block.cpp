@@ -51,15 +51,18 @@ void LtiBlock::step(const Vec& u) {
   if (u.size() != numInputs()) badInputSize(u.size(), numInputs());
   if (hold_ == Hold::kFoh && fresh_) x_ = -g2_ * u;
   fresh_ = false;
-  gemv(d_.Ad, x_, tmp_);
-  gemvAdd(d_.Bd, u, tmp_);
-  x_.swap(tmp_);
+  ltiStep(d_.Ad, d_.Bd, x_, u, tmp_);
 }
 
 void LtiBlock::stepScalar(double u) {
   require(numInputs() == 1, "LTI block: stepScalar needs a single-input block");
   if (hold_ == Hold::kFoh && fresh_) x_ = -g2_.col(0) * u;
   fresh_ = false;
+  const Eigen::Index n = x_.size();
+  if (detail::hasKernel(n, 1)) {
+    detail::kLtiStepScalar[n - 1](d_.Ad.data(), d_.Bd.data(), x_.data(), u);
+    return;
+  }
   gemv(d_.Ad, x_, tmp_);
   const double* b = d_.Bd.data();  // tmp_ += Bd.col(0) * u, entry by entry
   double* t = tmp_.data();

@@ -60,9 +60,7 @@ void LtiPlant::step(const Vec& u, double Ts) {
                 std::to_string(numInputs()));
   if (zoh_.Ts != Ts) zoh_ = discretizeZoh(p_.ss, Ts);
   // The disturbance is held at its value at the start of the period (ZOH), like u.
-  gemv(zoh_.Ad, x_, tmp_);
-  gemvAdd(zoh_.Bd, inputWithDisturbance(u, t_), tmp_);
-  x_.swap(tmp_);
+  ltiStep(zoh_.Ad, zoh_.Bd, x_, inputWithDisturbance(u, t_), tmp_);
   advanceTime(Ts);
 }
 

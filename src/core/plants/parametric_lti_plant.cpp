@@ -42,9 +42,8 @@ void ParametricLtiPlant::step(const Vec& u, double Ts) {
   require(Ts > 0.0, "plant step: Ts must be > 0");
   if (zoh_.Ts != Ts) zoh_ = discretizeZoh(ss_, Ts);
   // The disturbance is held at its value at the start of the period (ZOH), like u.
-  gemv(zoh_.Ad, x_, tmp_);  // = Ad x + Bd (u + d), as Eigen's "product + product" assignment
-  gemvAdd(zoh_.Bd, inputWithDisturbance(u, t_), tmp_);
-  x_.swap(tmp_);
+  // = Ad x + Bd (u + d), as Eigen's "product + product" assignment
+  ltiStep(zoh_.Ad, zoh_.Bd, x_, inputWithDisturbance(u, t_), tmp_);
   advanceTime(Ts);
 }
 

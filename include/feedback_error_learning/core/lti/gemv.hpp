@@ -25,6 +25,12 @@ using GemvKernel = void (*)(const double* a, const double* x, double* y);
 constexpr Eigen::Index kKernelMax = 4;
 extern const GemvKernel kGemvSet[kKernelMax][kKernelMax];
 extern const GemvKernel kGemvAdd[kKernelMax][kKernelMax];
+/// The discrete LTI step x <- Ad x + Bd u of one fixed shape (N states, M inputs), in place.
+using LtiStepKernel = void (*)(const double* ad, const double* bd, double* x, const double* u);
+extern const LtiStepKernel kLtiStep[kKernelMax][kKernelMax];
+/// The same for one input given as a scalar, Bd's column added as x_i += b_i u.
+using LtiStepScalarKernel = void (*)(const double* ad, const double* bd, double* x, double u);
+extern const LtiStepScalarKernel kLtiStepScalar[kKernelMax];
 /// True when a rows x cols block has a fixed-shape kernel.
 inline bool hasKernel(Eigen::Index rows, Eigen::Index cols) {
   return static_cast<unsigned long>(rows - 1) < static_cast<unsigned long>(kKernelMax) &&
@@ -83,6 +89,20 @@ inline __attribute__((always_inline)) void gemv(const Mat& A, const Vec& x, Vec&
     for (Eigen::Index j = 0; j < cols; ++j) c += a[i + j * rows] * xs[j];
     ys[i] = 0.0 + c;
   }
+}
+
+/// x <- Ad x + Bd u, the numbers of gemv(Ad, x, tmp); gemvAdd(Bd, u, tmp); x.swap(tmp), in one
+/// fixed-shape kernel for up to 4 states and inputs (tmp is then not used).
+/// @pre Ad square of x's size, Bd with Ad's rows and u's size as columns.
+inline __attribute__((always_inline)) void ltiStep(const Mat& Ad, const Mat& Bd, Vec& x, const Vec& u, Vec& tmp) {
+  const Eigen::Index n = Ad.rows(), m = Bd.cols();
+  if (detail::hasKernel(n, m)) {
+    detail::kLtiStep[n - 1][m - 1](Ad.data(), Bd.data(), x.data(), u.data());
+    return;
+  }
+  gemv(Ad, x, tmp);
+  gemvAdd(Bd, u, tmp);
+  x.swap(tmp);
 }
 
 }  // namespace fel
