@@ -212,17 +212,6 @@ void Compensator::update(const LawInput& in, const LawOutput& out, const LawFeed
   }
 }
 
-bool Compensator::checkpointDue() {
-  // = guard_.checkpointDue(steps_) (steps_ a multiple of the period), with a division only at
-  // the multiples: due_at_ is a multiple of due_period_, so a steps_ less than a period below it
-  // is none. Recomputed whenever that does not hold (the period changed, steps_ was set).
-  const unsigned long long cs = guard_.params().checkpoint_steps;
-  if (cs == 0) return false;
-  if (cs == due_period_ && steps_ < due_at_ && due_at_ - steps_ < cs) return false;
-  due_period_ = cs;
-  due_at_ = (steps_ / cs + 1) * cs;
-  return steps_ % cs == 0;
-}
 
 StateBlocks Compensator::state() const {
   StateBlocks s;

@@ -13,9 +13,11 @@ void FbOnlyLaw::outputInto(const LawInput& in, LawOutput& o) const {
   } else {
     vec::copy(o.fb_reference, in.w);
     if (in.w_derivs.rows() > 1) {  // row 1 of w_derivs: w'
-      const Eigen::Index m = in.w_derivs.cols();
+      const Eigen::Index m = in.w_derivs.cols(), rows = in.w_derivs.rows();
       if (o.fb_reference_dot.size() != m) o.fb_reference_dot.resize(m);
-      for (Eigen::Index i = 0; i < m; ++i) o.fb_reference_dot[i] = in.w_derivs(1, i);
+      const double* d = in.w_derivs.data() + 1;  // column-major: entry (1, i) at 1 + i rows
+      double* f = o.fb_reference_dot.data();
+      for (Eigen::Index i = 0; i < m; ++i) f[i] = d[i * rows];
     } else {
       o.fb_reference_dot.resize(0);
     }

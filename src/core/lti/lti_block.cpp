@@ -36,7 +36,7 @@ Vec LtiBlock::output(const Vec& u) const {
   return y;
 }
 
-void LtiBlock::outputInto(const Vec& u, Vec& y) const {
+void LtiBlock::outputSlow(const Vec& u, Vec& y) const {
   if (u.size() != numInputs()) badInputSize(u.size(), numInputs());
   // FOH before the first step: xi_0 = -G2 u_0, so that the continuous state starts at x = 0.
   if (hold_ == Hold::kFoh && fresh_) {
@@ -47,14 +47,14 @@ void LtiBlock::outputInto(const Vec& u, Vec& y) const {
   gemvAdd(d_.D, u, y);
 }
 
-void LtiBlock::step(const Vec& u) {
+void LtiBlock::stepSlow(const Vec& u) {
   if (u.size() != numInputs()) badInputSize(u.size(), numInputs());
   if (hold_ == Hold::kFoh && fresh_) x_ = -g2_ * u;
   fresh_ = false;
   ltiStep(d_.Ad, d_.Bd, x_, u, tmp_);
 }
 
-void LtiBlock::stepScalar(double u) {
+void LtiBlock::stepScalarSlow(double u) {
   require(numInputs() == 1, "LTI block: stepScalar needs a single-input block");
   if (hold_ == Hold::kFoh && fresh_) x_ = -g2_.col(0) * u;
   fresh_ = false;

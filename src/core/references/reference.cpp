@@ -44,7 +44,7 @@ ReferenceSample Reference::sample(double t) const {
 
 void Reference::sampleInto(double t, ReferenceSample& s) const { sampleInto(t, s, true); }
 
-void Reference::sampleInto(double t, ReferenceSample& s, bool rates) const {
+void Reference::sampleSlow(double t, ReferenceSample& s, bool rates) const {
   const int m = size();
   if (!rates) {
     if (s.r.size() != m) s.r.resize(m);

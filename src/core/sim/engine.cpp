@@ -105,20 +105,6 @@ Simulation::Simulation(SimulationParams p, std::unique_ptr<Plant> plant, Referen
                        continuous ? SignalHistory::Samples::kPoints : SignalHistory::Samples::kHeld);
 }
 
-bool SimulationParams::diverged(const Vec& e, const Vec& u, const Vec& y) const {
-  // Entry by entry (no Eigen reductions on the per-step path): an entry that is not finite or
-  // above the bound in magnitude.
-  const double bound = divergence_bound;
-  auto bad = [bound](const Vec& v) {
-    for (Eigen::Index i = 0; i < v.size(); ++i) {
-      const double a = std::abs(v[i]);
-      if (!std::isfinite(a) || a > bound) return true;
-    }
-    return false;
-  };
-  return bad(e) || bad(u) || bad(y);
-}
-
 void Simulation::applyEvent(const ScheduledEvent& ev) {
   switch (ev.kind) {
     case ScheduledEvent::Kind::kPlantParameter: plant_->setParameter(ev.name, ev.value); break;

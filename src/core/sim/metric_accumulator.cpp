@@ -25,6 +25,7 @@ MetricAccumulator::MetricAccumulator(const MetricSpec& spec, int channels, doubl
   require(spec.channel < channels, "simulation.metrics." + spec.name + ".channel: the signal '" + spec.signal +
                                        "' has " + std::to_string(channels) + " channels");
   metrics_detail::windowIndices(spec_.from, to_, Ts_, points_, k0_, end_);
+  span_ = end_ > k0_ ? end_ - k0_ : 0;
   if (spec_.kind == MetricSpec::Kind::kSteadyStateMaxAbs) half_.resize(1024);  // no allocation per step
   tail_start_ = startIndex(spec_.from + 0.0);  // never outside the band: the whole window
   using K = MetricSpec::Kind;
@@ -211,7 +212,9 @@ MetricSet::MetricSet(const std::vector<MetricSpec>& specs, int outputs, int inpu
 }
 
 void MetricSet::push(const StepSignals& s) {
-  for (size_t i = 0; i < acc_.size(); ++i) acc_[i].push(signal_[i] ? s.*signal_[i] : s.ref.r);
+  MetricAccumulator* a = acc_.data();
+  const Vec StepSignals::* const* f = signal_.data();
+  for (size_t i = 0, n = acc_.size(); i < n; ++i) a[i].push(f[i] ? s.*f[i] : s.ref.r);
 }
 
 void MetricSet::report(bool diverged, std::vector<std::pair<std::string, double>>& metrics,

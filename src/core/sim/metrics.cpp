@@ -76,10 +76,12 @@ SignalHistory::SignalHistory(int channels, double Ts, size_t reserve, Samples ki
   // uninitialised, so pages are touched only as samples arrive); entries from n_ * m_ on are
   // not samples.
   data_.resize((reserve + (kind == Samples::kPoints ? 1 : 0)) * static_cast<size_t>(std::max(channels, 0)));
+  single_capacity_ = m_ == 1 ? data_.size() : 0;
 }
 
 void SignalHistory::grow(size_t entries) {
   data_.resize(std::max(entries, 2 * data_.size()));
+  single_capacity_ = m_ == 1 ? data_.size() : 0;
 }
 
 namespace metrics_detail {

@@ -129,7 +129,17 @@ class Compensator {
   /// wherever the active law or the guard's checkpoints change.
   bool active_checkpointed_ = false;
   unsigned long long due_period_ = 0, due_at_ = 0;  ///< checkpointDue()'s next multiple
-  bool checkpointDue();
+  /// = guard_.checkpointDue(steps_) (steps_ a multiple of the period), with a division only at
+  /// the multiples: due_at_ is a multiple of due_period_, so a steps_ less than a period below
+  /// it is none. Recomputed whenever that does not hold (the period changed, steps_ was set).
+  bool checkpointDue() {
+    const unsigned long long cs = guard_.params().checkpoint_steps;
+    if (cs == 0) return false;
+    if (cs == due_period_ && steps_ < due_at_ && due_at_ - steps_ < cs) return false;
+    due_period_ = cs;
+    due_at_ = (steps_ / cs + 1) * cs;
+    return steps_ % cs == 0;
+  }
   void cacheCheckpointed() { active_checkpointed_ = guard_.hasCheckpoint(active_); }
   void tripGuard(double t, const std::string& cause);
   void applyPendingNow();

@@ -6,6 +6,7 @@
 /// advances x_{k+1} = Ad x_k + Bd u_k.
 #pragma once
 
+#include "feedback_error_learning/core/lti/gemv.hpp"
 #include "feedback_error_learning/core/lti/state_space.hpp"
 #include "feedback_error_learning/core/lti/transfer_function.hpp"
 
@@ -33,15 +34,38 @@ class LtiBlock {
 
   /// y_k = C x_k + D u_k. @pre u.size() == numInputs()
   Vec output(const Vec& u) const;
-  /// output() into y (no allocation once y has its size).
-  void outputInto(const Vec& u, Vec& y) const;
+  /// output() into y (no allocation once y has its size). Inline: the common case (input of
+  /// the right size, not a FOH block's first output) is two small products.
+  void outputInto(const Vec& u, Vec& y) const {
+    if (u.size() != numInputs() || (hold_ == Hold::kFoh && fresh_)) {
+      outputSlow(u, y);
+      return;
+    }
+    gemv(d_.C, x_, y);  // = C x + D u, as Eigen's "product + product" assignment
+    gemvAdd(d_.D, u, y);
+  }
   /// y_k = C x_k (valid for strictly proper ZOH blocks, or when the input is unknown yet).
   Vec stateOutput() const { return d_.C * x_; }
   void stateOutputInto(Vec& y) const { y.noalias() = d_.C * x_; }
-  /// x_{k+1} = Ad x_k + Bd u_k.
-  void step(const Vec& u);
+  /// x_{k+1} = Ad x_k + Bd u_k. Inline like outputInto().
+  void step(const Vec& u) {
+    if (u.size() != numInputs() || (hold_ == Hold::kFoh && fresh_)) {
+      stepSlow(u);
+      return;
+    }
+    fresh_ = false;
+    ltiStep(d_.Ad, d_.Bd, x_, u, tmp_);
+  }
   /// step() for a single-input block, without building a vector.
-  void stepScalar(double u);
+  void stepScalar(double u) {
+    const Eigen::Index n = x_.size();
+    if (numInputs() != 1 || (hold_ == Hold::kFoh && fresh_) || !detail::hasKernel(n, 1)) {
+      stepScalarSlow(u);
+      return;
+    }
+    fresh_ = false;
+    detail::kLtiStepScalar[n - 1](d_.Ad.data(), d_.Bd.data(), x_.data(), u);
+  }
   const Vec& state() const { return x_; }
   void setState(const Vec& x);
   /// Sets the block to the continuous-time state x of its realization at an instant where the
@@ -50,6 +74,11 @@ class LtiBlock {
   void reset() { x_.setZero(numStates()); fresh_ = true; }
 
  private:
+  /// The general forms of outputInto, step and stepScalar: size checks, the FOH start, and
+  /// blocks beyond the fixed-shape kernels.
+  void outputSlow(const Vec& u, Vec& y) const;
+  void stepSlow(const Vec& u);
+  void stepScalarSlow(double u);
   StateSpace ss_;
   DiscreteStateSpace d_;
   Vec x_;

@@ -52,12 +52,23 @@ class Reference {
   void sampleInto(double t, ReferenceSample& s) const;
   /// With rates = false only r is sampled (r_dot and r_ddot are left empty): the engine's form
   /// when no configured law reads them (Compensator::usesReferenceRates).
-  void sampleInto(double t, ReferenceSample& s, bool rates) const;
+  /// Inline for rates = false with the sizes already right (every step of the engine).
+  void sampleInto(double t, ReferenceSample& s, bool rates) const {
+    const int m = size();
+    if (rates || s.r.size() != m || s.r_dot.size() != 0 || s.r_ddot.size() != 0) {
+      sampleSlow(t, s, rates);
+      return;
+    }
+    double* r = s.r.data();
+    for (int i = 0; i < m; ++i) r[i] = channels_[static_cast<size_t>(i)]->value(t);
+  }
   const ReferenceChannel& channel(int i) const { return *channels_.at(static_cast<size_t>(i)); }
   /// The earliest nextBreak(t) of the channels.
   double nextBreak(double t) const;
 
  private:
+  /// sampleInto() in general (sizing s, the rates).
+  void sampleSlow(double t, ReferenceSample& s, bool rates) const;
   std::vector<std::unique_ptr<ReferenceChannel>> channels_;
 };
 

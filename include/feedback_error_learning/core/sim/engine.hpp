@@ -15,6 +15,7 @@
 ///      plant.step(u_k, Ts)
 #pragma once
 
+#include <cmath>
 #include <functional>
 #include <map>
 #include <memory>
@@ -77,7 +78,21 @@ struct SimulationParams {
   /// The divergence test of a step: any of e, u, y non-finite or above divergence_bound in
   /// magnitude. The engine and the ROS plant node both use it, so that lockstep and offline
   /// stop at the same step.
-  bool diverged(const Vec& e, const Vec& u, const Vec& y) const;
+  bool diverged(const Vec& e, const Vec& u, const Vec& y) const {
+    return outside(e) || outside(u) || outside(y);
+  }
+
+ private:
+  /// An entry of v not finite or above divergence_bound in magnitude; entry by entry (no Eigen
+  /// reductions on the per-step path), inline (every step).
+  bool outside(const Vec& v) const {
+    const double* d = v.data();
+    for (Eigen::Index i = 0, n = v.size(); i < n; ++i) {
+      const double a = std::abs(d[i]);
+      if (!std::isfinite(a) || a > divergence_bound) return true;
+    }
+    return false;
+  }
 };
 
 /// Outcome of a run.

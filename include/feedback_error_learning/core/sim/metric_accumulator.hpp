@@ -44,7 +44,7 @@ class MetricAccumulator {
       return;
     }
     const size_t k = n_++;
-    if (k < k0_ || k >= end_) return;
+    if (k - k0_ >= span_) return;  // outside [k0_, end_) (k < k0_ wraps around)
     const double mag = magnitudeAt(v);
     if (simple_ == Simple::kSum) s_ += mag * mag;
     else if (!(mag <= max_)) max_ = mag;
@@ -80,6 +80,7 @@ class MetricAccumulator {
   bool points_;
   Simple simple_ = Simple::kNo;
   size_t k0_ = 0, end_ = 0, n_ = 0;
+  size_t span_ = 0;  // end_ - k0_, 0 for an empty window
   std::vector<double> buf_;
   // sums (kL2, kRms): s_ over the window (points: the end weighted 1), s_last_ the same with
   // the last sample weighted 1/2 (the trapezoidal sum if that sample is the window's last).

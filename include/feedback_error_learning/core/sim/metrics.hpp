@@ -96,7 +96,7 @@ class SignalHistory {
   /// Appends one sample (missing trailing entries are 0). Inline, into storage sized ahead
   /// (the reserve of the constructor, doubled when full): a few stores per step.
   void push(const Vec& v) {
-    if (m_ == 1 && v.size() >= 1 && n_ < data_.size()) {  // one channel: one store
+    if (n_ < single_capacity_ && v.size() >= 1) {  // one channel: one store
       data_[n_++] = v.data()[0];
       return;
     }
@@ -145,6 +145,7 @@ class SignalHistory {
   Samples kind_ = Samples::kHeld;
   size_t n_ = 0;
   std::vector<double, HistoryAllocator<double>> data_;
+  size_t single_capacity_ = 0;  // data_.size() with one channel, else 0 (push's one-store test)
 };
 
 /// A metric as a run reports it (the engine and the ROS recorder alike): +inf when the run
