@@ -208,13 +208,29 @@ MetricSet::MetricSet(const std::vector<MetricSpec>& specs, int outputs, int inpu
                                                        &StepSignals::u_ff, &StepSignals::e, &StepSignals::u_fb,
                                                        &StepSignals::u, &StepSignals::y};
     signal_.push_back(kField[idx]);  // r (index 0) is s.ref.r: null here
+    const size_t i = acc_.size() - 1;
+    share_prev_.push_back(i > 0 && acc_[i].simple() && acc_[i - 1].simple() && signal_[i] == signal_[i - 1] &&
+                          acc_[i].spec().channel == acc_[i - 1].spec().channel &&
+                          acc_[i].channels() == acc_[i - 1].channels());
   }
 }
 
 void MetricSet::push(const StepSignals& s) {
   MetricAccumulator* a = acc_.data();
   const Vec StepSignals::* const* f = signal_.data();
-  for (size_t i = 0, n = acc_.size(); i < n; ++i) a[i].push(f[i] ? s.*f[i] : s.ref.r);
+  const char* share = share_prev_.data();
+  double mag = 0.0;  // the last simple accumulator's magnitude
+  for (size_t i = 0, n = acc_.size(); i < n; ++i) {
+    const Vec& v = f[i] ? s.*f[i] : s.ref.r;
+    if (!a[i].simple() || v.size() < a[i].channels()) {
+      a[i].push(v);
+      continue;
+    }
+    // Magnitudes are pure functions of the sample: taken once for a group of accumulators
+    // (the default l2, rms and max_abs of e), outside the windows too.
+    if (!share[i]) mag = a[i].magnitudeOf(v.data());
+    a[i].pushMagnitude(mag);
+  }
 }
 
 void MetricSet::report(bool diverged, std::vector<std::pair<std::string, double>>& metrics,

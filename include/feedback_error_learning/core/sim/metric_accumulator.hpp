@@ -45,9 +45,18 @@ class MetricAccumulator {
     }
     const size_t k = n_++;
     if (k - k0_ >= span_) return;  // outside [k0_, end_) (k < k0_ wraps around)
-    const double mag = magnitudeAt(v);
-    if (simple_ == Simple::kSum) s_ += mag * mag;
-    else if (!(mag <= max_)) max_ = mag;
+    addMagnitude(magnitudeAt(v));
+  }
+  /// True when push() takes the inline path (held l2, rms, max_abs): then push(v) is
+  /// pushMagnitude(magnitudeOf(v)), which lets accumulators of the same signal and channel
+  /// share one magnitude (MetricSet::push).
+  bool simple() const { return simple_ != Simple::kNo; }
+  double magnitudeOf(const double* v) const { return magnitudeAt(v); }
+  /// push() of a sample of magnitude `mag`. @pre simple()
+  void pushMagnitude(double mag) {
+    const size_t k = n_++;
+    if (k - k0_ >= span_) return;
+    addMagnitude(mag);
   }
   size_t size() const { return n_; }
   int channels() const { return m_; }
@@ -65,6 +74,10 @@ class MetricAccumulator {
     double v;
   };
   void pushShort(const Vec& v);
+  void addMagnitude(double mag) {
+    if (simple_ == Simple::kSum) s_ += mag * mag;
+    else if (!(mag <= max_)) max_ = mag;
+  }
   void pushGeneral(const double* v);
   enum class Simple { kNo, kSum, kMax };  // held l2 / rms: kSum, held max_abs: kMax  // fewer entries than channels: the rest are 0
   double l2Unscaled() const;
@@ -124,6 +137,9 @@ class MetricSet {
  private:
   std::vector<MetricAccumulator> acc_;
   std::vector<const Vec StepSignals::*> signal_;  ///< the field each accumulator reads
+  /// Accumulator i takes the magnitude of accumulator i - 1 (both simple(), the same signal,
+  /// channel and width: the same number).
+  std::vector<char> share_prev_;
 };
 
 }  // namespace fel
