@@ -3,8 +3,9 @@
 /// The per-step copies and sums of the loop's small dynamic vectors, entry by entry: Eigen's
 /// general assignment costs tens of instructions for a vector of one or two entries. The same
 /// numbers as d = s, d = a - b, d = a + b; d is resized only when its size differs (no
-/// allocation once sized). A single entry (the SISO loops) is written without a loop: the
-/// compiler vectorizes the loops, whose set-up costs more than the one entry.
+/// allocation once sized). A single entry (the SISO loops) is written without a loop, and so
+/// is a copy of two: the compiler turns the loops into vector code or a memcpy/memset call,
+/// whose set-up costs more than the entries.
 #pragma once
 
 #include "feedback_error_learning/core/types.hpp"
@@ -19,6 +20,11 @@ inline void copy(Vec& d, const Vec& s) {
   double* di = d.data();
   if (n == 1) {
     di[0] = si[0];
+    return;
+  }
+  if (n == 2) {  // a second-order state
+    di[0] = si[0];
+    di[1] = si[1];
     return;
   }
   for (Eigen::Index i = 0; i < n; ++i) di[i] = si[i];

@@ -55,6 +55,14 @@ void ltiStepScalarKernel(const double* ad, const double* bd, double* x, double u
   for (int i = 0; i < N; ++i) x[i] = t[i];
 }
 
+// y = C x + D u with one output row: gemv's 0 + C x, then gemvAdd's += D u (each a dot product).
+template <int N, int M>
+void ltiOutput1Kernel(const double* c, const double* d, const double* x, const double* u, double* y) {
+  double v = 0.0 + rowProduct<1, N>(c, x, 0);
+  v += rowProduct<1, M>(d, u, 0);
+  y[0] = v;
+}
+
 #define FEL_GEMV_ROW(K, R) {K<R, 1>, K<R, 2>, K<R, 3>, K<R, 4>}
 }  // namespace
 
@@ -69,6 +77,9 @@ const LtiStepKernel kLtiStep[kKernelMax][kKernelMax] = {
     FEL_GEMV_ROW(ltiStepKernel, 4)};
 const LtiStepScalarKernel kLtiStepScalar[kKernelMax] = {ltiStepScalarKernel<1>, ltiStepScalarKernel<2>,
                                                         ltiStepScalarKernel<3>, ltiStepScalarKernel<4>};
+const LtiOutputKernel kLtiOutput1[kKernelMax][kKernelMax] = {
+    FEL_GEMV_ROW(ltiOutput1Kernel, 1), FEL_GEMV_ROW(ltiOutput1Kernel, 2), FEL_GEMV_ROW(ltiOutput1Kernel, 3),
+    FEL_GEMV_ROW(ltiOutput1Kernel, 4)};
 #undef FEL_GEMV_ROW
 
 }  // namespace detail

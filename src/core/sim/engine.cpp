@@ -116,6 +116,20 @@ void Simulation::applyEvent(const ScheduledEvent& ev) {
   }
 }
 
+// Inline: called once a step, from stepOnce() (and runContinuous()).
+inline void Simulation::record(const StepSignals& s) {
+  metrics_.push(s);
+  if (!p_.record_history) return;
+  hist_[kR].push(s.ref.r);
+  hist_[kW].push(s.w);
+  hist_[kFbRef].push(s.fb_reference);
+  hist_[kUff].push(s.u_ff);
+  hist_[kE].push(s.e);
+  hist_[kUfb].push(s.u_fb);
+  hist_[kU].push(s.u);
+  hist_[kY].push(s.y);
+}
+
 bool Simulation::stepOnce() {
   if (diverged_) return false;
   const double t = static_cast<double>(k_) * p_.Ts;
@@ -204,19 +218,6 @@ SimulationResult Simulation::result() const {
 // simulation.integrator: continuous (the loop: continuous_loop.hpp, the solver:
 // continuous_solver.hpp). Kept apart from stepOnce(): the sampled path does not see it.
 // ---------------------------------------------------------------------------------------------
-void Simulation::record(const StepSignals& s) {
-  metrics_.push(s);
-  if (!p_.record_history) return;
-  hist_[kR].push(s.ref.r);
-  hist_[kW].push(s.w);
-  hist_[kFbRef].push(s.fb_reference);
-  hist_[kUff].push(s.u_ff);
-  hist_[kE].push(s.e);
-  hist_[kUfb].push(s.u_fb);
-  hist_[kU].push(s.u);
-  hist_[kY].push(s.y);
-}
-
 SimulationResult Simulation::runContinuous(const std::function<void(const StepSignals&)>& observer) {
   require(k_ == 0, "simulation.integrator: a continuous-time run starts at t = 0 (run() once)");
   ContinuousLoop loop(*plant_, reference_, *controller_, compensator_);

@@ -31,6 +31,9 @@ extern const LtiStepKernel kLtiStep[kKernelMax][kKernelMax];
 /// The same for one input given as a scalar, Bd's column added as x_i += b_i u.
 using LtiStepScalarKernel = void (*)(const double* ad, const double* bd, double* x, double u);
 extern const LtiStepScalarKernel kLtiStepScalar[kKernelMax];
+/// The output y = C x + D u of a one-output block of one fixed shape (N states, M inputs).
+using LtiOutputKernel = void (*)(const double* c, const double* d, const double* x, const double* u, double* y);
+extern const LtiOutputKernel kLtiOutput1[kKernelMax][kKernelMax];
 /// True when a rows x cols block has a fixed-shape kernel.
 inline bool hasKernel(Eigen::Index rows, Eigen::Index cols) {
   return static_cast<unsigned long>(rows - 1) < static_cast<unsigned long>(kKernelMax) &&
@@ -89,6 +92,19 @@ inline __attribute__((always_inline)) void gemv(const Mat& A, const Vec& x, Vec&
     for (Eigen::Index j = 0; j < cols; ++j) c += a[i + j * rows] * xs[j];
     ys[i] = 0.0 + c;
   }
+}
+
+/// y = C x + D u, the numbers of gemv(C, x, y); gemvAdd(D, u, y), in one fixed-shape kernel for
+/// one output, up to 4 states and inputs. @pre C and D with the same rows, x and u their columns.
+inline __attribute__((always_inline)) void ltiOutput(const Mat& C, const Mat& D, const Vec& x, const Vec& u, Vec& y) {
+  const Eigen::Index n = C.cols(), m = D.cols();
+  if (C.rows() == 1 && detail::hasKernel(n, m)) {
+    if (y.size() != 1) y.resize(1);
+    detail::kLtiOutput1[n - 1][m - 1](C.data(), D.data(), x.data(), u.data(), y.data());
+    return;
+  }
+  gemv(C, x, y);
+  gemvAdd(D, u, y);
 }
 
 /// x <- Ad x + Bd u, the numbers of gemv(Ad, x, tmp); gemvAdd(Bd, u, tmp); x.swap(tmp), in one

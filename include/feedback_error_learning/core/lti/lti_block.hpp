@@ -41,8 +41,7 @@ class LtiBlock {
       outputSlow(u, y);
       return;
     }
-    gemv(d_.C, x_, y);  // = C x + D u, as Eigen's "product + product" assignment
-    gemvAdd(d_.D, u, y);
+    ltiOutput(d_.C, d_.D, x_, u, y);  // = C x + D u, as Eigen's "product + product" assignment
   }
   /// y_k = C x_k (valid for strictly proper ZOH blocks, or when the input is unknown yet).
   Vec stateOutput() const { return d_.C * x_; }
