@@ -180,10 +180,14 @@ void Compensator::outputInto(const LawInput& in, LawOutput& out) {
   }
   a.outputInto(in, out);
   if (!guard_.enabled() || guard_.feedforwardWithin(active_bounds_, out.u_ff)) return;
+  feedforwardOutside(in, out);
+}
+
+void Compensator::feedforwardOutside(const LawInput& in, LawOutput& out) {
   const std::string cause = guard_.checkFeedforward(active_, out.u_ff);
   if (cause.empty()) return;
   tripGuard(in.t, cause);
-  a.safeOutputInto(in, out);
+  active().safeOutputInto(in, out);
 }
 
 void Compensator::update(const LawInput& in, const LawOutput& out, const LawFeedback& fb,
@@ -199,19 +203,21 @@ void Compensator::update(const LawInput& in, const LawOutput& out, const LawFeed
   ++steps_;
   if (!guard_.enabled() || guard_.tripped()) return;
   const double theta_max = a.parameterMaxAbs(), eps = a.epsilonNorm();
-  if (!guard_.parametersWithin(active_bounds_, theta_max, eps)) {
-    const std::string cause = guard_.checkParameters(active_, theta_max, eps);
-    if (!cause.empty()) {
-      tripGuard(in.t, cause);
-      return;
-    }
-  }
+  if (!guard_.parametersWithin(active_bounds_, theta_max, eps) && parametersOutside(in.t, theta_max, eps))
+    return;
   if (checkpointDue()) {
     guard_.checkpoint(active_, a);
     active_checkpointed_ = true;
   }
 }
 
+
+bool Compensator::parametersOutside(double t, double theta_max, double eps) {
+  const std::string cause = guard_.checkParameters(active_, theta_max, eps);
+  if (cause.empty()) return false;
+  tripGuard(t, cause);
+  return true;
+}
 
 StateBlocks Compensator::state() const {
   StateBlocks s;

@@ -17,7 +17,8 @@ void FbOnlyLaw::outputInto(const LawInput& in, LawOutput& o) const {
       if (o.fb_reference_dot.size() != m) o.fb_reference_dot.resize(m);
       const double* d = in.w_derivs.data() + 1;  // column-major: entry (1, i) at 1 + i rows
       double* f = o.fb_reference_dot.data();
-      for (Eigen::Index i = 0; i < m; ++i) f[i] = d[i * rows];
+      if (m == 1) f[0] = d[0];
+      else for (Eigen::Index i = 0; i < m; ++i) f[i] = d[i * rows];
     } else {
       o.fb_reference_dot.resize(0);
     }

@@ -55,7 +55,7 @@ void LtiPlant::step(const Vec& u, double Ts) {
     OdePlant::step(u, Ts);
     return;
   }
-  if (u.size() != numInputs())  // checked every step: no message unless it fails
+  if (u.size() != p_.ss.numInputs())  // checked every step: no message unless it fails
     throw Error("plant input has size " + std::to_string(u.size()) + ", expected " +
                 std::to_string(numInputs()));
   if (zoh_.Ts != Ts) zoh_ = discretizeZoh(p_.ss, Ts);

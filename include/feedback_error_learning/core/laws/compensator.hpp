@@ -142,6 +142,10 @@ class Compensator {
   }
   void cacheCheckpointed() { active_checkpointed_ = guard_.hasCheckpoint(active_); }
   void tripGuard(double t, const std::string& cause);
+  /// The guard's tests when a per-step form found a value outside (out of line: the string of
+  /// the cause stays off the per-step path). parametersOutside: true when it tripped.
+  void feedforwardOutside(const LawInput& in, LawOutput& out);
+  bool parametersOutside(double t, double theta_max, double eps);
   void applyPendingNow();
   [[noreturn]] static void noLaw();
   void cacheBounds() {

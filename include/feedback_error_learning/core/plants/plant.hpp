@@ -123,14 +123,16 @@ class Plant {
   /// t_ += Ts, counted so that t_ = t_base + n Ts: after k equal steps from 0, t_ == k Ts
   /// exactly (the engine's t_k), instead of drifting by repeated addition (1e-10 after 1e5
   /// steps of 1 ms), which would shift a disturbance step or edge by a period. Rebases when Ts
-  /// changes or t_ was set elsewhere.
+  /// changes or t_ was set elsewhere (t_ is then not the value this function last wrote, which
+  /// is always time_base_ + time_steps_ Ts: the test without recomputing it).
   void advanceTime(double Ts) {
-    if (Ts != time_ts_ || t_ != time_base_ + static_cast<double>(time_steps_) * Ts) {
+    if (Ts != time_ts_ || t_ != time_written_) {
       time_base_ = t_;
       time_steps_ = 0;
       time_ts_ = Ts;
     }
     t_ = time_base_ + static_cast<double>(++time_steps_) * Ts;
+    time_written_ = t_;
   }
   double t_ = 0.0;
 
@@ -140,6 +142,7 @@ class Plant {
   InputDisturbanceInto disturbance_;
   mutable Vec d_, ud_;
   double time_base_ = 0.0, time_ts_ = 0.0;
+  double time_written_ = 0.0;  // = time_base_ + time_steps_ * time_ts_
   unsigned long long time_steps_ = 0;
 };
 
