@@ -209,15 +209,7 @@ void Prefilter::stateInto(Vec& xi) const {
   }
 }
 
-void Prefilter::step(const Vec& r) {
-  const int m = size();
-  if (r.size() != m) throw Error("prefilter: reference has wrong size");
-  const double* ri = r.data();
-  for (int i = 0; i < m; ++i) {
-    auto& b = ch_[static_cast<size_t>(i)];
-    if (b.numStates()) b.stepScalar(ri[i]);
-  }
-}
+void Prefilter::badSize() { throw Error("prefilter: reference has wrong size"); }
 
 void Prefilter::reset() {
   for (auto& b : ch_) b.reset();

@@ -48,7 +48,16 @@ class Prefilter {
   void inputInto(const Vec& r, int max_order, Vec& w, Mat& d, Vec& xi) const;
   /// The stacked state xi_w (size numStates()).
   Vec state() const;
-  void step(const Vec& r);
+  /// Inline (every step): each channel's block steps with its r_i.
+  void step(const Vec& r) {
+    const int m = size();
+    if (r.size() != m) badSize();
+    const double* ri = r.data();
+    for (int i = 0; i < m; ++i) {
+      auto& b = ch_[static_cast<size_t>(i)];
+      if (b.numStates()) b.stepScalar(ri[i]);
+    }
+  }
   void reset();
 
   /// @name Continuous-time form (simulation.integrator: continuous)
@@ -63,6 +72,7 @@ class Prefilter {
   ///@}
 
  private:
+  [[noreturn]] static void badSize();
   /// Rows 0..max_order of channel i of derivatives() from its state x (deg l_i entries).
   void channelDerivatives(int i, const double* x, double r, int max_order, Mat& d) const;
   Params p_;
