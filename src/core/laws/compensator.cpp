@@ -22,6 +22,7 @@ Compensator::Compensator(const Compensator& o)
   if (!active_.empty()) active_law_ = laws_.at(active_).get();
   active_bounds_ = o.active_bounds_;
   uses_rates_ = o.uses_rates_;
+  cacheCheckpointed();
 }
 
 Compensator& Compensator::operator=(const Compensator& o) {
@@ -98,6 +99,7 @@ void Compensator::setLearningEnabled(bool on) {
   if (on && guard_.tripped()) {
     guard_.clear();
     guard_.forgetCheckpoints();
+    active_checkpointed_ = false;
   }
 }
 
@@ -106,6 +108,7 @@ void Compensator::reset() {
   for (auto& kv : laws_) kv.second->reset();
   guard_.clear();
   guard_.forgetCheckpoints();
+  active_checkpointed_ = false;
 }
 
 void Compensator::resetLaw(const std::string& id) {
@@ -113,6 +116,7 @@ void Compensator::resetLaw(const std::string& id) {
   if (id == active_) {
     guard_.clear();
     guard_.forgetCheckpoints();
+    active_checkpointed_ = false;
   }
 }
 
@@ -176,31 +180,43 @@ void Compensator::outputInto(const LawInput& in, LawOutput& out) {
   }
   a.outputInto(in, out);
   if (!guard_.enabled() || guard_.feedforwardWithin(active_bounds_, out.u_ff)) return;
+  feedforwardOutside(in, out);
+}
+
+void Compensator::feedforwardOutside(const LawInput& in, LawOutput& out) {
   const std::string cause = guard_.checkFeedforward(active_, out.u_ff);
   if (cause.empty()) return;
   tripGuard(in.t, cause);
-  a.safeOutputInto(in, out);
+  active().safeOutputInto(in, out);
 }
 
 void Compensator::update(const LawInput& in, const LawOutput& out, const LawFeedback& fb,
                          double Ts) {
   LearningLaw& a = active();
-  if (guard_.enabled() && !guard_.tripped() && !guard_.hasCheckpoint(active_) &&
-      a.parameterMaxAbs() <= active_bounds_.theta)
+  if (guard_.enabled() && !guard_.tripped() && !active_checkpointed_ &&
+      a.parameterMaxAbs() <= active_bounds_.theta) {
     guard_.checkpoint(active_, a);  // the parameters the law starts from
+    active_checkpointed_ = true;
+  }
   a.update(in, out, fb, Ts);
   prefilter_.step(in.r);
   ++steps_;
   if (!guard_.enabled() || guard_.tripped()) return;
   const double theta_max = a.parameterMaxAbs(), eps = a.epsilonNorm();
-  if (!guard_.parametersWithin(active_bounds_, theta_max, eps)) {
-    const std::string cause = guard_.checkParameters(active_, theta_max, eps);
-    if (!cause.empty()) {
-      tripGuard(in.t, cause);
-      return;
-    }
+  if (!guard_.parametersWithin(active_bounds_, theta_max, eps) && parametersOutside(in.t, theta_max, eps))
+    return;
+  if (checkpointDue()) {
+    guard_.checkpoint(active_, a);
+    active_checkpointed_ = true;
   }
-  if (guard_.checkpointDue(steps_)) guard_.checkpoint(active_, a);
+}
+
+
+bool Compensator::parametersOutside(double t, double theta_max, double eps) {
+  const std::string cause = guard_.checkParameters(active_, theta_max, eps);
+  if (cause.empty()) return false;
+  tripGuard(t, cause);
+  return true;
 }
 
 StateBlocks Compensator::state() const {

@@ -28,13 +28,9 @@ Prefilter::Prefilter(Params p, double Ts) : p_(std::move(p)) {
     ss.D = Mat::Zero(ss.numStates(), 1);
     ch_.emplace_back(ss, Ts);
   }
+  for (const auto& l : p_.L) num_states_ += l.degree();
 }
 
-int Prefilter::numStates() const {
-  int n = 0;
-  for (const auto& l : p_.L) n += l.degree();
-  return n;
-}
 
 Vec Prefilter::output(const Vec& r) const {
   Vec w;
@@ -143,40 +139,56 @@ void Prefilter::setState(const Vec& xi) {
   }
 }
 
+namespace {
+// inputInto() of one channel of degree rho >= 1 at state x: rows j < rho of its derivatives
+// column di from the state, row rho (if asked for) from r_k, the ones above 0, every entry
+// written once (the numbers of derivativesInto); its state to xo. Inline with a constant rho
+// for the usual degrees (the loops unrolled).
+inline __attribute__((always_inline)) void channelInput(int rho, const double* x, const double* lm,
+                                                        double c, double ri, Eigen::Index rows,
+                                                        double* di, double* xo) {
+  if (rows <= rho) {
+    for (Eigen::Index j = 0; j < rows; ++j) di[j] = x[j] / c;
+  } else {
+    for (int j = 0; j < rho; ++j) di[j] = x[j] / c;
+    double s = ri;
+    for (int k = 0; k < rho; ++k) s -= lm[k] * x[k];
+    di[rho] = s / c;
+    for (Eigen::Index j = rho + 1; j < rows; ++j) di[j] = 0.0;
+  }
+  for (int j = 0; j < rho; ++j) xo[j] = x[j];
+}
+}  // namespace
+
 void Prefilter::inputInto(const Vec& r, int max_order, Vec& w, Mat& d, Vec& xi) const {
   const int m = size();
   if (r.size() != m) throw Error("prefilter: reference has wrong size");
   const Eigen::Index rows = max_order + 1;
   if (w.size() != m) w.resize(m);
   if (d.rows() != rows || d.cols() != m) d.resize(rows, m);
-  const int ns = numStates();
-  if (xi.size() != ns) xi.resize(ns);
+  if (xi.size() != num_states_) xi.resize(num_states_);
   double* xo = xi.data();
   for (int i = 0; i < m; ++i) {
     const auto ui = static_cast<size_t>(i);
     const int rho = p_.L[ui].degree();
     const double c = lead_[ui], ri = r[i];
     double* di = d.data() + static_cast<Eigen::Index>(i) * rows;  // column i
-    for (Eigen::Index j = 0; j < rows; ++j) di[j] = 0.0;
     if (rho == 0) {
       w[i] = ri / c;
       di[0] = ri / c;
+      for (Eigen::Index j = 1; j < rows; ++j) di[j] = 0.0;
       continue;
     }
     const double* x = ch_[ui].state().data();
-    w[i] = x[0] / c;
     const double* lm = monic_[ui].data();
-    const int top = std::min(max_order, rho);
-    for (int j = 0; j <= top; ++j) {
-      if (j < rho) {
-        di[j] = x[j] / c;
-      } else {
-        double s = ri;
-        for (int k = 0; k < rho; ++k) s -= lm[k] * x[k];
-        di[j] = s / c;
-      }
+    w[i] = x[0] / c;
+    switch (rho) {
+      case 1: channelInput(1, x, lm, c, ri, rows, di, xo); break;
+      case 2: channelInput(2, x, lm, c, ri, rows, di, xo); break;
+      case 3: channelInput(3, x, lm, c, ri, rows, di, xo); break;
+      default: channelInput(rho, x, lm, c, ri, rows, di, xo); break;
     }
-    for (int j = 0; j < rho; ++j) *xo++ = x[j];
+    xo += rho;
   }
 }
 
@@ -197,13 +209,7 @@ void Prefilter::stateInto(Vec& xi) const {
   }
 }
 
-void Prefilter::step(const Vec& r) {
-  if (r.size() != size()) throw Error("prefilter: reference has wrong size");
-  for (int i = 0; i < size(); ++i) {
-    auto& b = ch_[static_cast<size_t>(i)];
-    if (b.numStates()) b.stepScalar(r(i));
-  }
-}
+void Prefilter::badSize() { throw Error("prefilter: reference has wrong size"); }
 
 void Prefilter::reset() {
   for (auto& b : ch_) b.reset();

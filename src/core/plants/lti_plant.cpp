@@ -55,14 +55,12 @@ void LtiPlant::step(const Vec& u, double Ts) {
     OdePlant::step(u, Ts);
     return;
   }
-  if (u.size() != numInputs())  // checked every step: no message unless it fails
+  if (u.size() != p_.ss.numInputs())  // checked every step: no message unless it fails
     throw Error("plant input has size " + std::to_string(u.size()) + ", expected " +
                 std::to_string(numInputs()));
   if (zoh_.Ts != Ts) zoh_ = discretizeZoh(p_.ss, Ts);
   // The disturbance is held at its value at the start of the period (ZOH), like u.
-  gemv(zoh_.Ad, x_, tmp_);
-  gemvAdd(zoh_.Bd, inputWithDisturbance(u, t_), tmp_);
-  x_.swap(tmp_);
+  ltiStep(zoh_.Ad, zoh_.Bd, x_, inputWithDisturbance(u, t_), tmp_);
   advanceTime(Ts);
 }
 

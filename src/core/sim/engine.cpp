@@ -105,20 +105,6 @@ Simulation::Simulation(SimulationParams p, std::unique_ptr<Plant> plant, Referen
                        continuous ? SignalHistory::Samples::kPoints : SignalHistory::Samples::kHeld);
 }
 
-bool SimulationParams::diverged(const Vec& e, const Vec& u, const Vec& y) const {
-  // Entry by entry (no Eigen reductions on the per-step path): an entry that is not finite or
-  // above the bound in magnitude.
-  const double bound = divergence_bound;
-  auto bad = [bound](const Vec& v) {
-    for (Eigen::Index i = 0; i < v.size(); ++i) {
-      const double a = std::abs(v[i]);
-      if (!std::isfinite(a) || a > bound) return true;
-    }
-    return false;
-  };
-  return bad(e) || bad(u) || bad(y);
-}
-
 void Simulation::applyEvent(const ScheduledEvent& ev) {
   switch (ev.kind) {
     case ScheduledEvent::Kind::kPlantParameter: plant_->setParameter(ev.name, ev.value); break;
@@ -128,6 +114,20 @@ void Simulation::applyEvent(const ScheduledEvent& ev) {
     case ScheduledEvent::Kind::kLawParameter: compensator_.law(ev.law).setGain(ev.name, ev.value); break;
     case ScheduledEvent::Kind::kControllerParameter: controller_->setGain(ev.name, ev.value); break;
   }
+}
+
+// Inline: called once a step, from stepOnce() (and runContinuous()).
+inline void Simulation::record(const StepSignals& s) {
+  metrics_.push(s);
+  if (!p_.record_history) return;
+  hist_[kR].push(s.ref.r);
+  hist_[kW].push(s.w);
+  hist_[kFbRef].push(s.fb_reference);
+  hist_[kUff].push(s.u_ff);
+  hist_[kE].push(s.e);
+  hist_[kUfb].push(s.u_fb);
+  hist_[kU].push(s.u);
+  hist_[kY].push(s.y);
 }
 
 bool Simulation::stepOnce() {
@@ -161,8 +161,10 @@ bool Simulation::stepOnce() {
     }
   }
   if (!has_e_dot && ci.e_dot.size() != 0) ci.e_dot.resize(0);
-  vec::copy(ci.y, s.y);
-  vec::copy(ci.u_ff, s.u_ff);
+  if (controller_->usesLoopSignals()) {
+    vec::copy(ci.y, s.y);
+    vec::copy(ci.u_ff, s.u_ff);
+  }
   vec::copy(s.e, ci.e);
   controller_->outputInto(ci, s.u_fb);
   vec::sum(s.u, s.u_fb, s.u_ff);
@@ -176,10 +178,12 @@ bool Simulation::stepOnce() {
     ++k_;
     return false;
   }
-  vec::copy(fb_.e, s.e);  // same sizes every step: no allocation
-  vec::copy(fb_.u_fb, s.u_fb);
-  vec::copy(fb_.u, s.u);
-  vec::copy(fb_.y, s.y);
+  if (compensator_.active().usesFeedback()) {  // same sizes every step: no allocation
+    vec::copy(fb_.e, s.e);
+    vec::copy(fb_.u_fb, s.u_fb);
+    vec::copy(fb_.u, s.u);
+    vec::copy(fb_.y, s.y);
+  }
   compensator_.update(in, out, fb_, p_.Ts);
   controller_->step(ci);
   plant_->step(s.u, p_.Ts);
@@ -214,19 +218,6 @@ SimulationResult Simulation::result() const {
 // simulation.integrator: continuous (the loop: continuous_loop.hpp, the solver:
 // continuous_solver.hpp). Kept apart from stepOnce(): the sampled path does not see it.
 // ---------------------------------------------------------------------------------------------
-void Simulation::record(const StepSignals& s) {
-  metrics_.push(s);
-  if (!p_.record_history) return;
-  hist_[kR].push(s.ref.r);
-  hist_[kW].push(s.w);
-  hist_[kFbRef].push(s.fb_reference);
-  hist_[kUff].push(s.u_ff);
-  hist_[kE].push(s.e);
-  hist_[kUfb].push(s.u_fb);
-  hist_[kU].push(s.u);
-  hist_[kY].push(s.y);
-}
-
 SimulationResult Simulation::runContinuous(const std::function<void(const StepSignals&)>& observer) {
   require(k_ == 0, "simulation.integrator: a continuous-time run starts at t = 0 (run() once)");
   ContinuousLoop loop(*plant_, reference_, *controller_, compensator_);

@@ -125,10 +125,33 @@ class Compensator {
   bool learning_enabled_ = true;
   LearningGuard guard_;
   unsigned long long steps_ = 0;
+  /// guard_.hasCheckpoint(active_), cached (a string comparison every step otherwise): set
+  /// wherever the active law or the guard's checkpoints change.
+  bool active_checkpointed_ = false;
+  unsigned long long due_period_ = 0, due_at_ = 0;  ///< checkpointDue()'s next multiple
+  /// = guard_.checkpointDue(steps_) (steps_ a multiple of the period), with a division only at
+  /// the multiples: due_at_ is a multiple of due_period_, so a steps_ less than a period below
+  /// it is none. Recomputed whenever that does not hold (the period changed, steps_ was set).
+  bool checkpointDue() {
+    const unsigned long long cs = guard_.params().checkpoint_steps;
+    if (cs == 0) return false;
+    if (cs == due_period_ && steps_ < due_at_ && due_at_ - steps_ < cs) return false;
+    due_period_ = cs;
+    due_at_ = (steps_ / cs + 1) * cs;
+    return steps_ % cs == 0;
+  }
+  void cacheCheckpointed() { active_checkpointed_ = guard_.hasCheckpoint(active_); }
   void tripGuard(double t, const std::string& cause);
+  /// The guard's tests when a per-step form found a value outside (out of line: the string of
+  /// the cause stays off the per-step path). parametersOutside: true when it tripped.
+  void feedforwardOutside(const LawInput& in, LawOutput& out);
+  bool parametersOutside(double t, double theta_max, double eps);
   void applyPendingNow();
   [[noreturn]] static void noLaw();
-  void cacheBounds() { active_bounds_ = guard_.params().boundsFor(active_); }
+  void cacheBounds() {
+    active_bounds_ = guard_.params().boundsFor(active_);
+    cacheCheckpointed();
+  }
 };
 
 }  // namespace fel

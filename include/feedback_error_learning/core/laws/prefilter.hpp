@@ -29,7 +29,7 @@ class Prefilter {
 
   int size() const { return static_cast<int>(p_.L.size()); }
   /// Total state dimension rho = sum deg l_i.
-  int numStates() const;
+  int numStates() const { return num_states_; }
   int degree(int channel) const { return p_.L[static_cast<size_t>(channel)].degree(); }
   const Params& params() const { return p_; }
 
@@ -48,7 +48,16 @@ class Prefilter {
   void inputInto(const Vec& r, int max_order, Vec& w, Mat& d, Vec& xi) const;
   /// The stacked state xi_w (size numStates()).
   Vec state() const;
-  void step(const Vec& r);
+  /// Inline (every step): each channel's block steps with its r_i.
+  void step(const Vec& r) {
+    const int m = size();
+    if (r.size() != m) badSize();
+    const double* ri = r.data();
+    for (int i = 0; i < m; ++i) {
+      auto& b = ch_[static_cast<size_t>(i)];
+      if (b.numStates()) b.stepScalar(ri[i]);
+    }
+  }
   void reset();
 
   /// @name Continuous-time form (simulation.integrator: continuous)
@@ -63,12 +72,14 @@ class Prefilter {
   ///@}
 
  private:
+  [[noreturn]] static void badSize();
   /// Rows 0..max_order of channel i of derivatives() from its state x (deg l_i entries).
   void channelDerivatives(int i, const double* x, double r, int max_order, Mat& d) const;
   Params p_;
   std::vector<LtiBlock> ch_;   // state-only realizations of 1/l_i^monic
   std::vector<double> lead_;   // c_i
   std::vector<std::vector<double>> monic_;  // ascending coefficients of l_i^monic (no leading 1)
+  int num_states_ = 0;         // sum deg l_i
 };
 
 }  // namespace fel

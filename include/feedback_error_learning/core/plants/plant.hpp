@@ -113,36 +113,36 @@ class Plant {
   }
   /// u + d(t), or u itself without a disturbance (a member buffer; no allocation).
   /// @throws Error when d has another size than u.
+  /// Inline for the test alone (every step); the rest out of line (disturbedInput).
   const Vec& inputWithDisturbance(const Vec& u, double t) const {
     if (!disturbance_) return u;
-    const Vec& d = disturbance(t);
-    if (d.size() == 0) return u;
-    if (d.size() != u.size())
-      throw Error("plant.disturbance: has " + std::to_string(d.size()) + " channels, the plant has " +
-                  std::to_string(u.size()) + " inputs");
-    ud_ = u + d;
-    return ud_;
+    return disturbedInput(u, t);
   }
   /// setStateAt's state part (ODE plants: OdePlant::setState).
   virtual void assignState(const Vec& x);
   /// t_ += Ts, counted so that t_ = t_base + n Ts: after k equal steps from 0, t_ == k Ts
   /// exactly (the engine's t_k), instead of drifting by repeated addition (1e-10 after 1e5
   /// steps of 1 ms), which would shift a disturbance step or edge by a period. Rebases when Ts
-  /// changes or t_ was set elsewhere.
+  /// changes or t_ was set elsewhere (t_ is then not the value this function last wrote, which
+  /// is always time_base_ + time_steps_ Ts: the test without recomputing it).
   void advanceTime(double Ts) {
-    if (Ts != time_ts_ || t_ != time_base_ + static_cast<double>(time_steps_) * Ts) {
+    if (Ts != time_ts_ || t_ != time_written_) {
       time_base_ = t_;
       time_steps_ = 0;
       time_ts_ = Ts;
     }
     t_ = time_base_ + static_cast<double>(++time_steps_) * Ts;
+    time_written_ = t_;
   }
   double t_ = 0.0;
 
  private:
+  /// inputWithDisturbance() with a disturbance configured.
+  const Vec& disturbedInput(const Vec& u, double t) const;
   InputDisturbanceInto disturbance_;
   mutable Vec d_, ud_;
   double time_base_ = 0.0, time_ts_ = 0.0;
+  double time_written_ = 0.0;  // = time_base_ + time_steps_ * time_ts_
   unsigned long long time_steps_ = 0;
 };
 
