@@ -1,10 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/core/laws/linear/adaptation_gain.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <cstring>
 #include <limits>
 
 namespace fel {
@@ -109,52 +107,23 @@ void ThetaStructure::toTheta(const Eigen::Ref<const Vec>& ps, Mat& theta) const 
 // AdaptationGain: sampled time
 // ---------------------------------------------------------------------------------------------
 namespace {
-#if defined(__GNUC__)
-/// Two doubles as one vector register (GCC / Clang vector extension: SSE2 on x86-64, NEON on
-/// AArch64); each lane is an IEEE product or sum as the scalar one is (no FMA at this build's
-/// flags, as for the scalar code).
-typedef double V2 __attribute__((vector_size(16)));
-inline V2 load2(const double* p) {
-  V2 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-inline void store2(double* p, V2 v) { std::memcpy(p, &v, sizeof v); }
-#endif
-/// y += a x over n entries, each y_i + (a x_i) rounded as the scalar expression is, two entries
-/// at a time.
-inline void axpy(double* __restrict y, double a, const double* __restrict x, int n) {
-  int i = 0;
-#if defined(__GNUC__)
-  const V2 va = {a, a};
-  for (; i + 1 < n; i += 2) store2(y + i, load2(y + i) + va * load2(x + i));
-#endif
-  for (; i < n; ++i) y[i] += a * x[i];
-}
-/// y -= a x (see axpy).
-inline void axmy(double* __restrict y, double a, const double* __restrict x, int n) {
-  int i = 0;
-#if defined(__GNUC__)
-  const V2 va = {a, a};
-  for (; i + 1 < n; i += 2) store2(y + i, load2(y + i) - va * load2(x + i));
-#endif
-  for (; i < n; ++i) y[i] -= a * x[i];
-}
 /// M += (s u) v^T for the column-major rows x cols M, entry by entry as Eigen's outer product
 /// `M.noalias() += (s * u) * v.transpose()` does it (M(i, j) += v_j (s u_i)): the same numbers
-/// without its dynamic-size dispatch. The products s u_i are formed once, into `su` (rows
-/// entries, not aliasing M), and each column is one axpy; a single row is one axpy along it
-/// (v_j (s u_0) either way: a product of two numbers is the same in either order).
-inline void addOuter(double* M, int rows, double s, const double* u, int cols, const double* v, double* su) {
-  if (rows == 1) return axpy(M, s * u[0], v, cols);  // a row (SISO Theta, B): contiguous
-  for (int i = 0; i < rows; ++i) su[i] = s * u[i];
-  for (int j = 0; j < cols; ++j) axpy(M + static_cast<std::ptrdiff_t>(j) * rows, v[j], su, rows);
+/// without its dynamic-size dispatch.
+inline void addOuter(double* M, int rows, double s, const double* u, int cols, const double* v) {
+  for (int j = 0; j < cols; ++j) {
+    double* col = M + static_cast<std::ptrdiff_t>(j) * rows;
+    const double vj = v[j];
+    for (int i = 0; i < rows; ++i) col[i] += vj * (s * u[i]);
+  }
 }
-/// M -= (s u) v^T, as `M.noalias() -= (s * u) * v.transpose()` (see addOuter).
-inline void subOuter(double* M, int rows, double s, const double* u, int cols, const double* v, double* su) {
-  if (rows == 1) return axmy(M, s * u[0], v, cols);
-  for (int i = 0; i < rows; ++i) su[i] = s * u[i];
-  for (int j = 0; j < cols; ++j) axmy(M + static_cast<std::ptrdiff_t>(j) * rows, v[j], su, rows);
+/// M -= (s u) v^T, as `M.noalias() -= (s * u) * v.transpose()`.
+inline void subOuter(double* M, int rows, double s, const double* u, int cols, const double* v) {
+  for (int j = 0; j < cols; ++j) {
+    double* col = M + static_cast<std::ptrdiff_t>(j) * rows;
+    const double vj = v[j];
+    for (int i = 0; i < rows; ++i) col[i] -= vj * (s * u[i]);
+  }
 }
 }  // namespace
 
@@ -306,9 +275,7 @@ void AdaptationGain::errorModelStep(Mat& theta, const Vec& eps, const Eigen::Ref
     const double n2 = xit.squaredNorm();
     const double g = n2 > 1e-300 ? -std::expm1(-p_.alpha * n2 * Ts) / n2 : p_.alpha * Ts;
     // theta += (g eps) xi~^T
-    su_.resize(eps.size());
-    addOuter(theta.data(), static_cast<int>(eps.size()), g, eps.data(), static_cast<int>(xit.size()), xit.data(),
-             su_.data());
+    addOuter(theta.data(), static_cast<int>(eps.size()), g, eps.data(), static_cast<int>(xit.size()), xit.data());
     return;
   }
   double a = 1.0, wgt = Ts;
@@ -323,9 +290,8 @@ void AdaptationGain::errorModelStep(Mat& theta, const Vec& eps, const Eigen::Ref
   }
   const int k = static_cast<int>(xit.size()), m = static_cast<int>(target.size());
   const double* x = xit.data();
-  su_.resize(std::max(k, m));  // the same size every step: no allocation once warm
-  addOuter(A_.data(), k, wgt, x, k, x, su_.data());
-  addOuter(B_.data(), m, wgt, target.data(), k, x, su_.data());
+  addOuter(A_.data(), k, wgt, x, k, x);
+  addOuter(B_.data(), m, wgt, target.data(), k, x);
   if (++since_resync_ >= p_.resync_steps) {
     // Theta = B A^{-1}; A is symmetric positive definite (sigma^-1 I + Gram), so LDLT.
     resync(theta);
@@ -333,16 +299,19 @@ void AdaptationGain::errorModelStep(Mat& theta, const Vec& eps, const Eigen::Ref
   }
   // Sherman–Morrison: with c = w / a, P_{k+1} = (P - c g g^T / (1 + c xi~^T g)) / a, g = P xi~,
   // and P_{k+1} xi~ = g / (a (1 + c xi~^T g)); Theta_{k+1} = Theta_k + w eps xi~^T P_{k+1}.
-  // g = P xi~ as Eigen's gemv sums it: g_i = 0 + P_i0 x_0 + P_i1 x_1 + ... in column order,
-  // here accumulated a column at a time (the same sums, over contiguous columns).
-  g_.setZero(k);
-  for (int j = 0; j < k; ++j) axpy(g_.data(), x[j], P_.data() + static_cast<std::ptrdiff_t>(j) * k, k);
-  const double* g = g_.data();
+  g_.resize(k);
+  double* g = g_.data();
+  const double* P = P_.data();
+  for (int i = 0; i < k; ++i) {  // g = P xi~ as Eigen's gemv: each row summed in column order from 0
+    double v = 0.0;
+    for (int j = 0; j < k; ++j) v += P[i + j * k] * x[j];
+    g[i] = v;
+  }
   const double c = wgt / a;
   const double d = 1.0 + c * xit.dot(g_);
-  subOuter(P_.data(), k, c / d, g, k, g, su_.data());
+  subOuter(P_.data(), k, c / d, g, k, g);
   if (a != 1.0) P_ /= a;
-  addOuter(theta.data(), m, wgt / (a * d), eps.data(), k, g, su_.data());
+  addOuter(theta.data(), m, wgt / (a * d), eps.data(), k, g);
 }
 
 void AdaptationGain::setInformation(const Mat& A, const Mat& B, Mat& theta) {

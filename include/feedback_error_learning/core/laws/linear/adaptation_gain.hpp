@@ -157,7 +157,6 @@ class AdaptationGain {
   Mat A_, B_;  ///< information matrix and its target (variable / forgetting)
   Mat P_;      ///< A^{-1}
   Vec g_;      ///< P xi~ (buffer)
-  Vec su_;     ///< s u of the rank-one updates (buffer)
   Vec ps_;     ///< theta_s (structured)
   int since_resync_ = 0;
   /// resync()'s decomposition of A, kept (sized at reset()): the periodic resync allocates
