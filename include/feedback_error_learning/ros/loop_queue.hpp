@@ -2,13 +2,13 @@
 /// @file loop_queue.hpp
 /// One callback queue and one thread for the loop's data callbacks of every node in a process
 /// (launch parameter graph/loop_thread, launch argument loop_thread:=true). Meant for nodelets:
-/// with it, the plant's, the reference's, the controller's and the compensator's subscriptions to the loop
-/// topics are all called on this one thread, so a message published by one of them is taken
-/// off the queue by the thread that published it, after its callback returns, with no wake-up
-/// of another thread. In a nodelet manager's own queues every hand-off between two nodelets is
-/// two wake-ups (the manager's dispatch thread, then a worker), which is most of a lockstep
-/// step's time. The recorder and every timer, service and diagnostics callback
-/// stay on their own queues.
+/// with it, the plant's, the reference's, the controller's and the compensator's subscriptions
+/// to the loop topics are all called on this one thread, so a message published by one of them
+/// is taken off the queue by the thread that published it, after its callback returns, with no
+/// wake-up of another thread. In a nodelet manager's own queues every hand-off between two
+/// nodelets is two wake-ups (the manager's dispatch thread, then a worker), which is most of a
+/// lockstep step's time. The recorder and every timer, service and diagnostics callback stay on
+/// their own queues.
 ///
 /// The thread is named kThreadName. It is started by the first node that asks for the queue
 /// and stopped when the last one lets its handle go; a node keeps its handle until its

@@ -19,8 +19,8 @@
 /// it publishes a final LoopStatus (finished) and idles.
 /// realtime: the wall clock starts once the graph is connected and the controller has said on
 /// `feedback_controller/ready` that it can answer y_0 (both within
-/// simulation.lockstep.startup_timeout); then the same loop driven by a wall-clock thread at Ts; u_k not there at t_k + Ts ->
-/// the previous u is held and the step is counted late; after simulation.realtime.command_timeout
+/// simulation.lockstep.startup_timeout); then the same loop runs on a wall-clock thread at Ts:
+/// u_k not there at t_k + Ts -> the previous u is held and the step is counted late; after simulation.realtime.command_timeout
 /// periods without a command the plant holds simulation.realtime.on_command_loss (zero | last)
 /// until a command comes again (diagnostics ERROR, LoopStatus.command_lost, lost_at).
 /// lockstep: a command of step k missing for 2 x simulation.lockstep.peer_timeout s (wall)
