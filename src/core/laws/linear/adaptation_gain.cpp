@@ -117,13 +117,25 @@ inline void addOuter(double* M, int rows, double s, const double* u, int cols, c
     for (int i = 0; i < rows; ++i) col[i] += vj * (s * u[i]);
   }
 }
-/// M -= (s u) v^T, as `M.noalias() -= (s * u) * v.transpose()`.
-inline void subOuter(double* M, int rows, double s, const double* u, int cols, const double* v) {
-  for (int j = 0; j < cols; ++j) {
-    double* col = M + static_cast<std::ptrdiff_t>(j) * rows;
-    const double vj = v[j];
-    for (int i = 0; i < rows; ++i) col[i] -= vj * (s * u[i]);
+/// S += s x x^T for the symmetric n x n S, as S(i, j) += s (x_i x_j): x_i x_j = x_j x_i
+/// exactly, so each pair is computed once, on the lower triangle, and copied to the upper one;
+/// an exactly symmetric S stays so.
+inline void addSymOuter(double* S, int n, double s, const double* x) {
+  for (int j = 0; j < n; ++j) {
+    double* col = S + static_cast<std::ptrdiff_t>(j) * n;
+    const double xj = x[j];
+    col[j] += s * (xj * xj);
+    for (int i = j + 1; i < n; ++i) {
+      const double v = col[i] + s * (x[i] * xj);
+      col[i] = v;
+      S[j + static_cast<std::ptrdiff_t>(i) * n] = v;
+    }
   }
+}
+/// Makes the n x n S exactly symmetric from its lower triangle.
+inline void mirrorLower(double* S, int n) {
+  for (int j = 0; j < n; ++j)
+    for (int i = j + 1; i < n; ++i) S[j + static_cast<std::ptrdiff_t>(i) * n] = S[i + static_cast<std::ptrdiff_t>(j) * n];
 }
 }  // namespace
 
@@ -219,6 +231,9 @@ void AdaptationGain::resync(Mat& theta) {
     return;
   }
   P_ = ldlt_.solve(Mat::Identity(A_.rows(), A_.cols()));
+  // The solve's columns differ from its rows in the last bits; the rank-one update keeps P
+  // exactly symmetric (addSymOuter), so it starts from an exactly symmetric P.
+  mirrorLower(P_.data(), static_cast<int>(P_.rows()));
   // Solved straight into Theta^T: no temporary, and the same numbers as the former
   // theta = solve(B^T).transpose() (solving into a k x m buffer and transposing it is not).
   theta.transpose() = ldlt_.solve(B_.transpose());
@@ -290,7 +305,7 @@ void AdaptationGain::errorModelStep(Mat& theta, const Vec& eps, const Eigen::Ref
   }
   const int k = static_cast<int>(xit.size()), m = static_cast<int>(target.size());
   const double* x = xit.data();
-  addOuter(A_.data(), k, wgt, x, k, x);
+  addSymOuter(A_.data(), k, wgt, x);
   addOuter(B_.data(), m, wgt, target.data(), k, x);
   if (++since_resync_ >= p_.resync_steps) {
     // Theta = B A^{-1}; A is symmetric positive definite (sigma^-1 I + Gram), so LDLT.
@@ -309,13 +324,14 @@ void AdaptationGain::errorModelStep(Mat& theta, const Vec& eps, const Eigen::Ref
   }
   const double c = wgt / a;
   const double d = 1.0 + c * xit.dot(g_);
-  subOuter(P_.data(), k, c / d, g, k, g);
+  addSymOuter(P_.data(), k, -(c / d), g);
   if (a != 1.0) P_ /= a;
   addOuter(theta.data(), m, wgt / (a * d), eps.data(), k, g);
 }
 
 void AdaptationGain::setInformation(const Mat& A, const Mat& B, Mat& theta) {
   A_ = A;
+  mirrorLower(A_.data(), static_cast<int>(A_.rows()));  // the triangle the LDLT reads
   B_ = B;
   resync(theta);
 }
