@@ -122,7 +122,7 @@ void LinearFelLaw::reset() {
   theta_ = theta_init_;
   gain_.reset(theta_init_);
   start();
-  last_eps_ = 0.0;
+  last_eps_sq_ = 0.0;
   updates_ = 0;
 }
 
@@ -134,7 +134,7 @@ void LinearFelLaw::start() {
 
 void LinearFelLaw::gradientStep(const Vec& teach, const Vec& xi, double Ts) {
   if (!learning_enabled_) return;
-  last_eps_ = teach.norm();
+  last_eps_sq_ = teach.squaredNorm();
   gain_.gradientStep(theta_, teach, xi, Ts);
   ++updates_;
 }
@@ -146,7 +146,7 @@ void LinearFelLaw::errorModelStep(double Ts) {
   const auto xit = ro.head(k);
   eps_ = target;
   eps_.noalias() -= theta_ * xit;
-  last_eps_ = eps_.norm();
+  last_eps_sq_ = eps_.squaredNorm();  // the root when asked (epsilonNorm): off the step's path
   if (!learning_enabled_) return;
   ++updates_;
   gain_.errorModelStep(theta_, eps_, target, xit, Ts);
@@ -168,7 +168,7 @@ void LinearFelLaw::setGain(const std::string& name, double value) {
 LawStatus LinearFelLaw::status() const {
   LawStatus s = LearningLaw::status();
   s.gain_type = gainTypeName(gain_.type());
-  s.epsilon_norm = last_eps_;
+  s.epsilon_norm = epsilonNorm();
   return s;
 }
 
@@ -209,7 +209,7 @@ void LinearFelLaw::saveState(StateWriter& w) const {
   w.vec("v2", v2_.state());
   if (!reg_.empty()) reg_.saveState(w.sub("regressor."));
   gain_.saveState(w.sub("gain."));
-  w.scalar("last_eps", last_eps_);
+  w.scalar("last_eps", epsilonNorm());
 }
 
 void LinearFelLaw::loadState(const StateReader& r) {
@@ -220,7 +220,8 @@ void LinearFelLaw::loadState(const StateReader& r) {
   else r.vec("v2", 0);
   if (!reg_.empty()) reg_.loadState(r.sub("regressor."));
   gain_.loadState(r.sub("gain."));
-  last_eps_ = r.scalar("last_eps");
+  const double e = r.scalar("last_eps");
+  last_eps_sq_ = e * e;  // sqrt(e e) = e exactly (no over- or underflow at these sizes)
 }
 
 void LinearFelLaw::setParameters(const std::map<std::string, Mat>& p) {
@@ -361,11 +362,11 @@ void LinearFelLaw::continuousSample(const LawInput& in, const LawFeedback& fb, c
   if (!learning_enabled_) return;
   ++updates_;
   if (reg_.empty()) {
-    last_eps_ = fb.u_fb.norm();
+    last_eps_sq_ = fb.u_fb.squaredNorm();
   } else {
     if (seriesOutput()) out_c_.fb_reference = thxi_c_;  // same size every sample: no allocation
     continuousErrorModel(out_c_, fb, x);
-    last_eps_ = eps_c_.norm();
+    last_eps_sq_ = eps_c_.squaredNorm();
   }
 }
 

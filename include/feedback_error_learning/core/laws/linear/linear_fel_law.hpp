@@ -24,6 +24,8 @@
 /// errorModelDerivative.
 #pragma once
 
+#include <cmath>
+
 #include <complex>
 #include <functional>
 #include <map>
@@ -84,7 +86,7 @@ class LinearFelLaw : public LearningLaw {
   void outputInto(const LawInput& in, LawOutput& out) const override;
   LawStatus status() const override;
   double parameterMaxAbs() const override;
-  double epsilonNorm() const override { return last_eps_; }
+  double epsilonNorm() const override { return std::sqrt(last_eps_sq_); }
   /// "theta" (always); "A", "B" (information matrix, variable / forgetting gain).
   std::map<std::string, Mat> parameters() const override;
   void parametersInto(std::map<std::string, Mat>& out) const override;
@@ -229,7 +231,7 @@ class LinearFelLaw : public LearningLaw {
   int v1_states_ = 0; ///< number of leading v1_ states that are xi_v (the rest: prefilter copy)
   Vec eps_;
   mutable Vec xi_buf_;
-  double last_eps_ = 0.0;
+  double last_eps_sq_ = 0.0;  ///< |eps|^2 of the last update (|teach|^2 for the gradient laws)
   // Continuous-time scratch: Theta, xi at the state of the last continuousOutput().
   mutable Mat th_c_;
   mutable Vec xi_c_, thxi_c_, v2in_c_, yu_c_, ro_c_, eps_c_;
