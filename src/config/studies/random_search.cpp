@@ -338,8 +338,9 @@ class StreamingMetrics {
       const double d = s.w[i] - s.y[i];
       e2 += d * d;
     }
-    const double a = std::sqrt(e2);
-    if (!(a <= max_)) max_ = a;
+    // max |e| as the root of max |e|^2 (the root is monotone, so the same number, NaN too):
+    // no square root per step.
+    if (!(e2 <= max2_)) max2_ = e2;
     if (points_) {
       const auto k = s.k;
       all_ += (k == 0 || k == end_ ? 0.5 : 1.0) * e2;
@@ -356,7 +357,7 @@ class StreamingMetrics {
     m.l2 = std::sqrt(all_ * Ts_);
     m.final_rms = end_ > final0_ ? std::sqrt(fin_ / static_cast<double>(end_ - final0_)) : 0.0;
     m.mid_rms = mid1_ > mid0_ ? std::sqrt(mid_ / static_cast<double>(mid1_ - mid0_)) : 0.0;
-    m.max_abs = max_;
+    m.max_abs = std::sqrt(max2_);
     m.diverged = diverged;
     return m;
   }
@@ -364,7 +365,7 @@ class StreamingMetrics {
  private:
   bool points_ = false;
   unsigned long long final0_ = 0, mid0_ = 0, mid1_ = 0, end_ = 0;
-  double Ts_ = 0.0, all_ = 0.0, fin_ = 0.0, mid_ = 0.0, max_ = 0.0;
+  double Ts_ = 0.0, all_ = 0.0, fin_ = 0.0, mid_ = 0.0, max2_ = 0.0;
 };
 
 }  // namespace
