@@ -2,6 +2,7 @@
 #include "feedback_error_learning/core/laws/linear/error_model_regressor.hpp"
 #include "feedback_error_learning/core/lti/gemv.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace fel {
@@ -32,6 +33,7 @@ ErrorModelRegressor::ErrorModelRegressor(const TfMatrix& tf, int y_inputs, doubl
   sC_.build(C_);
   sD_.build(D_);
   sparse_ = sAd_.use && sB1_.use && sBp_.use && sC_.use && sD_.use;
+  bAd_.build(Ad_);
   reset();
 }
 
@@ -51,7 +53,52 @@ void ErrorModelRegressor::SparseRows::build(const Mat& M) {
   }
 }
 
+void ErrorModelRegressor::DiagonalBlocks::build(const Mat& M) {
+  use = false;
+  start.clear();
+  size.clear();
+  val.clear();
+  const int n = static_cast<int>(M.rows());
+  if (n == 0 || M.cols() != n) return;
+  int s = 0;
+  while (s < n) {
+    // Grow [s, e) until no entry links it to a state outside.
+    int e = s + 1;
+    for (bool grown = true; grown;) {
+      grown = false;
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          if (M(i, j) == 0.0) continue;
+          const bool in_i = i >= s && i < e, in_j = j >= s && j < e;
+          if (in_i == in_j) continue;
+          if (std::min(i, j) < s) return;  // links back to an earlier block: not block diagonal
+          e = std::max(i, j) + 1;
+          grown = true;
+        }
+    }
+    if (e - s > 4) return;
+    start.push_back(s);
+    size.push_back(e - s);
+    for (int j = s; j < e; ++j)
+      for (int i = s; i < e; ++i) val.push_back(M(i, j));
+    s = e;
+  }
+  use = true;
+}
+
 namespace {
+/// y = A x for a dense N x N block (column-major): each row summed in column order from 0.
+template <int N>
+inline void blockProduct(const double* a, const double* x, double* y) {
+#pragma GCC unroll 4
+  for (int i = 0; i < N; ++i) {
+    double s = 0.0;
+#pragma GCC unroll 4
+    for (int j = 0; j < N; ++j) s += a[i + j * N] * x[j];
+    y[i] = 0.0 + s;
+  }
+}
+
 /// y_i = 0 + s_i or y_i += s_i, s_i the sum over the nonzero entries of row i in column order
 /// of M(i, j) x_j, started at 0 (the dense gemv's row sums; see SparseRows).
 template <bool kAdd>
@@ -107,7 +154,23 @@ const Vec& ErrorModelRegressor::advance(const Vec& v) {
     // The products below over the nonzero entries only (the same numbers, see SparseRows).
     if (has_prev_) {
       tmp_.resize(x_.size());
-      sparseProduct<false>(sAd_.start, sAd_.col, sAd_.val, x_.data(), tmp_.data());
+      if (bAd_.use) {
+        const double* a = bAd_.val.data();
+        for (size_t b = 0; b < bAd_.start.size(); ++b) {
+          const int o = bAd_.start[b], n = bAd_.size[b];
+          const double* xb = x_.data() + o;
+          double* yb = tmp_.data() + o;
+          switch (n) {
+            case 1: blockProduct<1>(a, xb, yb); break;
+            case 2: blockProduct<2>(a, xb, yb); break;
+            case 3: blockProduct<3>(a, xb, yb); break;
+            default: blockProduct<4>(a, xb, yb); break;
+          }
+          a += n * n;
+        }
+      } else {
+        sparseProduct<false>(sAd_.start, sAd_.col, sAd_.val, x_.data(), tmp_.data());
+      }
       sparseProduct<true>(sBp_.start, sBp_.col, sBp_.val, prev_.data(), tmp_.data());
       if (foh_) sparseProduct<true>(sB1_.start, sB1_.col, sB1_.val, v.data(), tmp_.data());
       x_.swap(tmp_);

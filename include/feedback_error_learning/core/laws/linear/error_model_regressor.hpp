@@ -69,6 +69,18 @@ class ErrorModelRegressor {
     void build(const Mat& M);
   };
   SparseRows sAd_, sB1_, sBp_, sC_, sD_;
+  /// Ad as the dense diagonal blocks it is (one per realized column, the discretized companion
+  /// form is dense): each block's product unrolled at its size (<= 4), without the index loads
+  /// and the varying trip counts of the sparse rows. Each row is summed in column order from 0
+  /// as before; the zeros inside a block add +-0, which changes nothing for a finite state.
+  struct DiagonalBlocks {
+    bool use = false;
+    std::vector<int> start, size;  ///< block b: states [start[b], start[b] + size[b])
+    std::vector<double> val;       ///< the blocks, one after the other, column-major
+    /// use = false unless M is block diagonal with square blocks of size <= 4.
+    void build(const Mat& M);
+  };
+  DiagonalBlocks bAd_;
   bool sparse_ = false;  ///< all five can take the sparse products
   bool foh_ = false;
   Vec x_, prev_, tmp_, out_;
