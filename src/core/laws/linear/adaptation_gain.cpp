@@ -241,7 +241,9 @@ void AdaptationGain::resync(Mat& theta) {
 }
 
 void AdaptationGain::gradientStep(Mat& theta, const Vec& teach, const Vec& xi, double Ts) const {
-  theta.noalias() += (p_.alpha * Ts) * teach * xi.transpose();
+  // theta += ((alpha Ts) teach) xi^T, entry by entry as Eigen's outer product (addOuter).
+  addOuter(theta.data(), static_cast<int>(teach.size()), p_.alpha * Ts, teach.data(), static_cast<int>(xi.size()),
+           xi.data());
 }
 
 void AdaptationGain::structuredRegressor(const Eigen::Ref<const Vec>& xit) const {
