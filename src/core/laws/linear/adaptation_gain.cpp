@@ -111,6 +111,11 @@ namespace {
 /// `M.noalias() += (s * u) * v.transpose()` does it (M(i, j) += v_j (s u_i)): the same numbers
 /// without its dynamic-size dispatch.
 inline void addOuter(double* M, int rows, double s, const double* u, int cols, const double* v) {
+  if (rows == 1) {  // one row (SISO): the same products without the column loop's inner loop
+    const double su = s * u[0];
+    for (int j = 0; j < cols; ++j) M[j] += v[j] * su;
+    return;
+  }
   for (int j = 0; j < cols; ++j) {
     double* col = M + static_cast<std::ptrdiff_t>(j) * rows;
     const double vj = v[j];
@@ -120,7 +125,9 @@ inline void addOuter(double* M, int rows, double s, const double* u, int cols, c
 /// S += s x x^T for the symmetric n x n S, as S(i, j) += s (x_i x_j): x_i x_j = x_j x_i
 /// exactly, so each pair is computed once, on the lower triangle, and copied to the upper one;
 /// an exactly symmetric S stays so.
-inline void addSymOuter(double* S, int n, double s, const double* x) {
+inline void addSymOuter(double* S, int n, double s, const double* x);
+
+inline void addSymOuterAny(double* S, int n, double s, const double* x) {
   for (int j = 0; j < n; ++j) {
     double* col = S + static_cast<std::ptrdiff_t>(j) * n;
     const double xj = x[j];
@@ -132,6 +139,47 @@ inline void addSymOuter(double* S, int n, double s, const double* x) {
     }
   }
 }
+/// addSymOuter and g = P x (each row summed in column order from 0) at a fixed size K, fully
+/// unrolled: the same operations in the same order, without the triangle's varying trip counts
+/// (the thesis's regressors have 3 to 8 entries).
+template <int K>
+void symOuterK(double* S, double s, const double* x) {
+#pragma GCC unroll 8
+  for (int j = 0; j < K; ++j) {
+    double* col = S + j * K;
+    const double xj = x[j];
+    col[j] += s * (xj * xj);
+#pragma GCC unroll 8
+    for (int i = j + 1; i < K; ++i) {
+      const double v = col[i] + s * (x[i] * xj);
+      col[i] = v;
+      S[j + i * K] = v;
+    }
+  }
+}
+template <int K>
+void gemvK(const double* P, const double* x, double* g) {
+#pragma GCC unroll 8
+  for (int i = 0; i < K; ++i) {
+    double v = 0.0;
+#pragma GCC unroll 8
+    for (int j = 0; j < K; ++j) v += P[i + j * K] * x[j];
+    g[i] = v;
+  }
+}
+using SymOuterFn = void (*)(double*, double, const double*);
+using GemvFn = void (*)(const double*, const double*, double*);
+constexpr int kFixedMax = 8;
+constexpr SymOuterFn kSymOuter[kFixedMax + 1] = {nullptr, symOuterK<1>, symOuterK<2>, symOuterK<3>, symOuterK<4>,
+                                                 symOuterK<5>, symOuterK<6>, symOuterK<7>, symOuterK<8>};
+constexpr GemvFn kGemv[kFixedMax + 1] = {nullptr, gemvK<1>, gemvK<2>, gemvK<3>, gemvK<4>,
+                                         gemvK<5>, gemvK<6>, gemvK<7>, gemvK<8>};
+
+inline void addSymOuter(double* S, int n, double s, const double* x) {
+  if (n >= 1 && n <= kFixedMax) kSymOuter[n](S, s, x);
+  else addSymOuterAny(S, n, s, x);
+}
+
 /// Makes the n x n S exactly symmetric from its lower triangle.
 inline void mirrorLower(double* S, int n) {
   for (int j = 0; j < n; ++j)
@@ -319,10 +367,14 @@ void AdaptationGain::errorModelStep(Mat& theta, const Vec& eps, const Eigen::Ref
   g_.resize(k);
   double* g = g_.data();
   const double* P = P_.data();
-  for (int i = 0; i < k; ++i) {  // g = P xi~ as Eigen's gemv: each row summed in column order from 0
-    double v = 0.0;
-    for (int j = 0; j < k; ++j) v += P[i + j * k] * x[j];
-    g[i] = v;
+  if (k >= 1 && k <= kFixedMax) {
+    kGemv[k](P, x, g);
+  } else {
+    for (int i = 0; i < k; ++i) {  // g = P xi~ as Eigen's gemv: each row summed in column order from 0
+      double v = 0.0;
+      for (int j = 0; j < k; ++j) v += P[i + j * k] * x[j];
+      g[i] = v;
+    }
   }
   const double c = wgt / a;
   const double d = 1.0 + c * xit.dot(g_);
