@@ -99,6 +99,27 @@ inline void blockProduct(const double* a, const double* x, double* y) {
   }
 }
 
+/// y = 0 + A x or y += A x for a dense R x cols A (column-major, R <= 8), accumulated column by
+/// column: each row still sees its products in column order from 0 (the sparse rows' sums,
+/// with the zeros adding +-0), but the R rows go side by side, unrolled, without index loads.
+template <int R, bool kAdd>
+void denseColumns(const double* a, int cols, const double* x, double* y) {
+  double acc[R];
+#pragma GCC unroll 8
+  for (int i = 0; i < R; ++i) acc[i] = 0.0;
+  for (int j = 0; j < cols; ++j) {
+    const double xj = x[j];
+    const double* col = a + j * R;
+#pragma GCC unroll 8
+    for (int i = 0; i < R; ++i) acc[i] += col[i] * xj;
+  }
+#pragma GCC unroll 8
+  for (int i = 0; i < R; ++i) {
+    if (kAdd) y[i] += acc[i];
+    else y[i] = 0.0 + acc[i];
+  }
+}
+
 /// y_i = 0 + s_i or y_i += s_i, s_i the sum over the nonzero entries of row i in column order
 /// of M(i, j) x_j, started at 0 (the dense gemv's row sums; see SparseRows).
 template <bool kAdd>
@@ -112,6 +133,25 @@ inline void sparseProduct(const std::vector<int>& start, const std::vector<int>&
     for (int e = start[i]; e < start[i + 1]; ++e) s += v[e] * x[c[e]];
     if (kAdd) y[i] += s;
     else y[i] = 0.0 + s;
+  }
+}
+
+/// M's product by denseColumns when it has at most 8 rows, else by its sparse rows S (the same
+/// numbers for a finite x).
+template <bool kAdd, class Rows>
+inline void smallProduct(const Mat& M, const Rows& S, const double* x, double* y) {
+  const int cols = static_cast<int>(M.cols());
+  const double* a = M.data();
+  switch (M.rows()) {
+    case 1: denseColumns<1, kAdd>(a, cols, x, y); return;
+    case 2: denseColumns<2, kAdd>(a, cols, x, y); return;
+    case 3: denseColumns<3, kAdd>(a, cols, x, y); return;
+    case 4: denseColumns<4, kAdd>(a, cols, x, y); return;
+    case 5: denseColumns<5, kAdd>(a, cols, x, y); return;
+    case 6: denseColumns<6, kAdd>(a, cols, x, y); return;
+    case 7: denseColumns<7, kAdd>(a, cols, x, y); return;
+    case 8: denseColumns<8, kAdd>(a, cols, x, y); return;
+    default: sparseProduct<kAdd>(S.start, S.col, S.val, x, y); return;
   }
 }
 
@@ -171,15 +211,15 @@ const Vec& ErrorModelRegressor::advance(const Vec& v) {
       } else {
         sparseProduct<false>(sAd_.start, sAd_.col, sAd_.val, x_.data(), tmp_.data());
       }
-      sparseProduct<true>(sBp_.start, sBp_.col, sBp_.val, prev_.data(), tmp_.data());
-      if (foh_) sparseProduct<true>(sB1_.start, sB1_.col, sB1_.val, v.data(), tmp_.data());
+      smallProduct<true>(Bp_, sBp_, prev_.data(), tmp_.data());
+      if (foh_) smallProduct<true>(B1_, sB1_, v.data(), tmp_.data());
       x_.swap(tmp_);
     }
     prev_ = v;
     has_prev_ = true;
     out_.resize(C_.rows());
-    sparseProduct<false>(sC_.start, sC_.col, sC_.val, x_.data(), out_.data());
-    sparseProduct<true>(sD_.start, sD_.col, sD_.val, v.data(), out_.data());
+    smallProduct<false>(C_, sC_, x_.data(), out_.data());
+    smallProduct<true>(D_, sD_, v.data(), out_.data());
     return out_;
   }
   if (has_prev_) {
