@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <limits>
 
 namespace fel {
@@ -122,68 +123,99 @@ inline void addOuter(double* M, int rows, double s, const double* u, int cols, c
     for (int i = 0; i < rows; ++i) col[i] += vj * (s * u[i]);
   }
 }
-/// S += s x x^T for the symmetric n x n S, as S(i, j) += s (x_i x_j): x_i x_j = x_j x_i
-/// exactly, so each pair is computed once, on the lower triangle, and copied to the upper one;
-/// an exactly symmetric S stays so.
-inline void addSymOuter(double* S, int n, double s, const double* x);
-
-inline void addSymOuterAny(double* S, int n, double s, const double* x) {
-  for (int j = 0; j < n; ++j) {
-    double* col = S + static_cast<std::ptrdiff_t>(j) * n;
-    const double xj = x[j];
-    col[j] += s * (xj * xj);
-    for (int i = j + 1; i < n; ++i) {
-      const double v = col[i] + s * (x[i] * xj);
-      col[i] = v;
-      S[j + static_cast<std::ptrdiff_t>(i) * n] = v;
-    }
+/// M -= (s u) v^T, as `M.noalias() -= (s * u) * v.transpose()`.
+inline void subOuter(double* M, int rows, double s, const double* u, int cols, const double* v) {
+  for (int j = 0; j < cols; ++j) {
+    double* col = M + static_cast<std::ptrdiff_t>(j) * rows;
+    const double vj = v[j];
+    for (int i = 0; i < rows; ++i) col[i] -= vj * (s * u[i]);
   }
 }
-/// addSymOuter and g = P x (each row summed in column order from 0) at a fixed size K, fully
-/// unrolled: the same operations in the same order, without the triangle's varying trip counts
-/// (the thesis's regressors have 3 to 8 entries).
-template <int K>
-void symOuterK(double* S, double s, const double* x) {
+/// The variable gain's per-step products at a fixed size K (the thesis's regressors have 3 to 8
+/// entries), fully unrolled: M (K x K) += or -= (s u) u^T as addOuter / subOuter do it
+/// (M(i, j) +-= u_j (s u_i), s u_i taken once per i: the same number each time), and g = P x with
+/// each row summed in column order from 0. The same operations in the same order as the loops,
+/// so the same numbers; only the loop control and the repeated products go.
+///
+/// Why not the symmetric form (one triangle as s (u_i u_j), copied to the other): it was
+/// measured, and is worse. On the coupled carts with the forgetting gain at lambda = 0.3 its
+/// input left the solve of every step by up to 4.9 after the plant change (this form: 0.02),
+/// because with forgetting P winds up in the directions the regressor no longer excites, and
+/// there the two roundings part quickly.
+template <int K, bool kSub>
+void squareOuterK(double* M, double s, const double* u) {
+  alignas(16) double su[K + 1];
+#pragma GCC unroll 8
+  for (int i = 0; i < K; ++i) su[i] = s * u[i];
 #pragma GCC unroll 8
   for (int j = 0; j < K; ++j) {
-    double* col = S + j * K;
-    const double xj = x[j];
-    col[j] += s * (xj * xj);
-#pragma GCC unroll 8
-    for (int i = j + 1; i < K; ++i) {
-      const double v = col[i] + s * (x[i] * xj);
-      col[i] = v;
-      S[j + i * K] = v;
+    double* col = M + j * K;
+    const double uj = u[j];
+    // Two entries per instruction (GCC's vector extension): the same products and sums lane by
+    // lane.
+    typedef double V2 __attribute__((vector_size(16)));
+    const V2 ujv = {uj, uj};
+#pragma GCC unroll 4
+    for (int i = 0; i + 1 < K; i += 2) {
+      V2 sv, c;
+      std::memcpy(&sv, su + i, sizeof sv);
+      std::memcpy(&c, col + i, sizeof c);
+      const V2 p = ujv * sv;
+      c = kSub ? c - p : c + p;
+      std::memcpy(col + i, &c, sizeof c);
+    }
+    if (K % 2) {
+      if (kSub) col[K - 1] -= uj * su[K - 1];
+      else col[K - 1] += uj * su[K - 1];
     }
   }
 }
 template <int K>
 void gemvK(const double* P, const double* x, double* g) {
+  // Column by column with the rows side by side, two per instruction: each row still sums its
+  // products in column order from 0.
+  typedef double V2 __attribute__((vector_size(16)));
+  constexpr int kPairs = K / 2;
+  V2 acc[kPairs > 0 ? kPairs : 1];
+  double last = 0.0;
+#pragma GCC unroll 4
+  for (int q = 0; q < kPairs; ++q) acc[q] = V2{0.0, 0.0};
 #pragma GCC unroll 8
-  for (int i = 0; i < K; ++i) {
-    double v = 0.0;
-#pragma GCC unroll 8
-    for (int j = 0; j < K; ++j) v += P[i + j * K] * x[j];
-    g[i] = v;
+  for (int j = 0; j < K; ++j) {
+    const double xj = x[j];
+    const V2 xv = {xj, xj};
+    const double* col = P + j * K;
+#pragma GCC unroll 4
+    for (int q = 0; q < kPairs; ++q) {
+      V2 c;
+      std::memcpy(&c, col + 2 * q, sizeof c);
+      acc[q] += c * xv;
+    }
+    if (K % 2) last += col[K - 1] * xj;
   }
+#pragma GCC unroll 4
+  for (int q = 0; q < kPairs; ++q) std::memcpy(g + 2 * q, &acc[q], sizeof acc[q]);
+  if (K % 2) g[K - 1] = last;
 }
-using SymOuterFn = void (*)(double*, double, const double*);
+using SquareOuterFn = void (*)(double*, double, const double*);
 using GemvFn = void (*)(const double*, const double*, double*);
 constexpr int kFixedMax = 8;
-constexpr SymOuterFn kSymOuter[kFixedMax + 1] = {nullptr, symOuterK<1>, symOuterK<2>, symOuterK<3>, symOuterK<4>,
-                                                 symOuterK<5>, symOuterK<6>, symOuterK<7>, symOuterK<8>};
+constexpr SquareOuterFn kAddOuter[kFixedMax + 1] = {
+    nullptr, squareOuterK<1, false>, squareOuterK<2, false>, squareOuterK<3, false>, squareOuterK<4, false>,
+    squareOuterK<5, false>, squareOuterK<6, false>, squareOuterK<7, false>, squareOuterK<8, false>};
+constexpr SquareOuterFn kSubOuter[kFixedMax + 1] = {
+    nullptr, squareOuterK<1, true>, squareOuterK<2, true>, squareOuterK<3, true>, squareOuterK<4, true>,
+    squareOuterK<5, true>, squareOuterK<6, true>, squareOuterK<7, true>, squareOuterK<8, true>};
 constexpr GemvFn kGemv[kFixedMax + 1] = {nullptr, gemvK<1>, gemvK<2>, gemvK<3>, gemvK<4>,
                                          gemvK<5>, gemvK<6>, gemvK<7>, gemvK<8>};
-
-inline void addSymOuter(double* S, int n, double s, const double* x) {
-  if (n >= 1 && n <= kFixedMax) kSymOuter[n](S, s, x);
-  else addSymOuterAny(S, n, s, x);
+/// M += (s u) u^T or M -= (s u) u^T for the n x n M.
+inline void addSquareOuter(double* M, int n, double s, const double* u) {
+  if (n >= 1 && n <= kFixedMax) kAddOuter[n](M, s, u);
+  else addOuter(M, n, s, u, n, u);
 }
-
-/// Makes the n x n S exactly symmetric from its lower triangle.
-inline void mirrorLower(double* S, int n) {
-  for (int j = 0; j < n; ++j)
-    for (int i = j + 1; i < n; ++i) S[j + static_cast<std::ptrdiff_t>(i) * n] = S[i + static_cast<std::ptrdiff_t>(j) * n];
+inline void subSquareOuter(double* M, int n, double s, const double* u) {
+  if (n >= 1 && n <= kFixedMax) kSubOuter[n](M, s, u);
+  else subOuter(M, n, s, u, n, u);
 }
 }  // namespace
 
@@ -279,9 +311,6 @@ void AdaptationGain::resync(Mat& theta) {
     return;
   }
   P_ = ldlt_.solve(Mat::Identity(A_.rows(), A_.cols()));
-  // The solve's columns differ from its rows in the last bits; the rank-one update keeps P
-  // exactly symmetric (addSymOuter), so it starts from an exactly symmetric P.
-  mirrorLower(P_.data(), static_cast<int>(P_.rows()));
   // Solved straight into Theta^T: no temporary, and the same numbers as the former
   // theta = solve(B^T).transpose() (solving into a k x m buffer and transposing it is not).
   theta.transpose() = ldlt_.solve(B_.transpose());
@@ -355,7 +384,7 @@ void AdaptationGain::errorModelStep(Mat& theta, const Vec& eps, const Eigen::Ref
   }
   const int k = static_cast<int>(xit.size()), m = static_cast<int>(target.size());
   const double* x = xit.data();
-  addSymOuter(A_.data(), k, wgt, x);
+  addSquareOuter(A_.data(), k, wgt, x);
   addOuter(B_.data(), m, wgt, target.data(), k, x);
   if (++since_resync_ >= p_.resync_steps) {
     // Theta = B A^{-1}; A is symmetric positive definite (sigma^-1 I + Gram), so LDLT.
@@ -378,14 +407,13 @@ void AdaptationGain::errorModelStep(Mat& theta, const Vec& eps, const Eigen::Ref
   }
   const double c = wgt / a;
   const double d = 1.0 + c * xit.dot(g_);
-  addSymOuter(P_.data(), k, -(c / d), g);
+  subSquareOuter(P_.data(), k, c / d, g);
   if (a != 1.0) P_ /= a;
   addOuter(theta.data(), m, wgt / (a * d), eps.data(), k, g);
 }
 
 void AdaptationGain::setInformation(const Mat& A, const Mat& B, Mat& theta) {
   A_ = A;
-  mirrorLower(A_.data(), static_cast<int>(A_.rows()));  // the triangle the LDLT reads
   B_ = B;
   resync(theta);
 }

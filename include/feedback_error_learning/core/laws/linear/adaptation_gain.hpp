@@ -17,10 +17,7 @@
 /// integrals), forward Euler for the gradient laws (their instability is real and must be
 /// reproduced, not damped). Between resyncs P = A^{-1} and Theta follow the Sherman-Morrison
 /// rank-one update; every resync_steps updates both are recomputed from A and B (LDLT), so
-/// round-off cannot accumulate. A and P are symmetric and kept exactly so: their rank-one terms
-/// are s (x_i x_j), computed once per pair on the lower triangle and copied to the upper one
-/// (half the work of the full outer product), and P is mirrored from its lower triangle after
-/// each resync.
+/// round-off cannot accumulate.
 ///
 /// Structure. By default every entry of Theta is learned (A, B as above: A is shared by the m
 /// rows, Z = A^{-1} of (72)). A ThetaStructure ties entries to common parameters (Noguchi Ch. 4:
