@@ -18,11 +18,11 @@ template <int R, int C>
 inline double rowProduct(const double* a, const double* x, int i) {
   if (R == 1) {
     double c = a[0] * x[0];
-    for (int j = 1; j < C; ++j) c += a[j] * x[j];
+    _Pragma("GCC unroll 4") for (int j = 1; j < C; ++j) c += a[j] * x[j];
     return c;
   }
   double c = 0.0;
-  for (int j = 0; j < C; ++j) c += a[i + j * R] * x[j];
+  _Pragma("GCC unroll 4") for (int j = 0; j < C; ++j) c += a[i + j * R] * x[j];
   return c;
 }
 
@@ -36,23 +36,33 @@ void addKernel(const double* a, const double* x, double* y) {
   for (int i = 0; i < R; ++i) y[i] += rowProduct<R, C>(a, x, i);
 }
 
-// x <- Ad x + Bd u as gemv then gemvAdd into a scratch: the new state is formed whole before x
-// is overwritten.
+// x <- Ad x + Bd u as gemv then gemvAdd: each new entry summed in that order from the old state
+// and input, which are copied first (x is overwritten entry by entry). Formed in registers and
+// stored once: a scratch array written entry by entry and copied back right away was read with
+// wider loads than its stores, which the CPU cannot forward from the store buffer (a stall of
+// every step, the largest single cost of these kernels).
 template <int N, int M>
 void ltiStepKernel(const double* ad, const double* bd, double* x, const double* u) {
-  double t[N];
-  for (int i = 0; i < N; ++i) t[i] = 0.0 + rowProduct<N, N>(ad, x, i);
-  for (int i = 0; i < N; ++i) t[i] += rowProduct<N, M>(bd, u, i);
-  for (int i = 0; i < N; ++i) x[i] = t[i];
+  double xs[N], us[M];
+  _Pragma("GCC unroll 4") for (int j = 0; j < N; ++j) xs[j] = x[j];
+  _Pragma("GCC unroll 4") for (int j = 0; j < M; ++j) us[j] = u[j];
+  _Pragma("GCC unroll 4") for (int i = 0; i < N; ++i) {
+    double v = 0.0 + rowProduct<N, N>(ad, xs, i);
+    v += rowProduct<N, M>(bd, us, i);
+    x[i] = v;
+  }
 }
 
 // The same with one input u, Bd's column added entry by entry (LtiBlock::stepScalar).
 template <int N>
 void ltiStepScalarKernel(const double* ad, const double* bd, double* x, double u) {
-  double t[N];
-  for (int i = 0; i < N; ++i) t[i] = 0.0 + rowProduct<N, N>(ad, x, i);
-  for (int i = 0; i < N; ++i) t[i] += bd[i] * u;
-  for (int i = 0; i < N; ++i) x[i] = t[i];
+  double xs[N];
+  _Pragma("GCC unroll 4") for (int j = 0; j < N; ++j) xs[j] = x[j];
+  _Pragma("GCC unroll 4") for (int i = 0; i < N; ++i) {
+    double v = 0.0 + rowProduct<N, N>(ad, xs, i);
+    v += bd[i] * u;
+    x[i] = v;
+  }
 }
 
 // y = C x + D u with one output row: gemv's 0 + C x, then gemvAdd's += D u (each a dot product).
