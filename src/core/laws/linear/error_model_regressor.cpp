@@ -87,18 +87,6 @@ void ErrorModelRegressor::DiagonalBlocks::build(const Mat& M) {
 }
 
 namespace {
-/// y = A x for a dense N x N block (column-major): each row summed in column order from 0.
-template <int N>
-inline void blockProduct(const double* a, const double* x, double* y) {
-#pragma GCC unroll 4
-  for (int i = 0; i < N; ++i) {
-    double s = 0.0;
-#pragma GCC unroll 4
-    for (int j = 0; j < N; ++j) s += a[i + j * N] * x[j];
-    y[i] = 0.0 + s;
-  }
-}
-
 /// y = 0 + A x or y += A x for a dense R x cols A (column-major, R <= 8), accumulated column by
 /// column: each row still sees its products in column order from 0 (the sparse rows' sums,
 /// with the zeros adding +-0), but the R rows go side by side, unrolled, without index loads.
@@ -155,11 +143,13 @@ inline void smallProduct(const Mat& M, const Rows& S, const double* x, double* y
   }
 }
 
+/// True when every entry is finite, without a branch per entry: d - d is 0 for a finite d and
+/// NaN for an infinite or NaN one, and a NaN stays in the sum.
 bool allFinite(const Vec& v) {
   const double* d = v.data();
-  for (Eigen::Index i = 0; i < v.size(); ++i)
-    if (!std::isfinite(d[i])) return false;
-  return true;
+  double z = 0.0;
+  for (Eigen::Index i = 0; i < v.size(); ++i) z += d[i] - d[i];
+  return z == 0.0;
 }
 }  // namespace
 
@@ -201,10 +191,10 @@ const Vec& ErrorModelRegressor::advance(const Vec& v) {
           const double* xb = x_.data() + o;
           double* yb = tmp_.data() + o;
           switch (n) {
-            case 1: blockProduct<1>(a, xb, yb); break;
-            case 2: blockProduct<2>(a, xb, yb); break;
-            case 3: blockProduct<3>(a, xb, yb); break;
-            default: blockProduct<4>(a, xb, yb); break;
+            case 1: denseColumns<1, false>(a, 1, xb, yb); break;
+            case 2: denseColumns<2, false>(a, 2, xb, yb); break;
+            case 3: denseColumns<3, false>(a, 3, xb, yb); break;
+            default: denseColumns<4, false>(a, 4, xb, yb); break;
           }
           a += n * n;
         }

@@ -70,9 +70,10 @@ class ErrorModelRegressor {
   };
   SparseRows sAd_, sB1_, sBp_, sC_, sD_;
   /// Ad as the dense diagonal blocks it is (one per realized column, the discretized companion
-  /// form is dense): each block's product unrolled at its size (<= 4), without the index loads
-  /// and the varying trip counts of the sparse rows. Each row is summed in column order from 0
-  /// as before; the zeros inside a block add +-0, which changes nothing for a finite state.
+  /// form is dense): each block's product unrolled at its size (<= 4), column by column with its
+  /// rows side by side, without the index loads and the varying trip counts of the sparse rows.
+  /// Each row is summed in column order from 0 as before; the zeros inside a block add +-0,
+  /// which changes nothing for a finite state.
   struct DiagonalBlocks {
     bool use = false;
     std::vector<int> start, size;  ///< block b: states [start[b], start[b] + size[b])
