@@ -106,8 +106,8 @@ void PitFelImprovedLaw::update(const LawInput& in, const LawOutput&, const LawFe
     bb_plant_->step(u2, Ts);
     bb_g_.step(u2);
   }
-  yu_.resize(2 * m_);
-  yu_ << fb.y, fb.u;
+  yu_.resize(fb.y.size() + fb.u.size());
+  put(put(yu_.data(), fb.y.data(), fb.y.size()), fb.u.data(), fb.u.size());  // [y; u]
   errorModelStep(Ts);
   stepV1(in.r);
   stepV2(fb.u);

@@ -88,7 +88,7 @@ void VfelLaw::outputInto(const LawInput& in, LawOutput& o) const {
 
 void VfelLaw::update(const LawInput& in, const LawOutput& out, const LawFeedback& fb, double Ts) {
   yu_.resize(2 * m_);
-  yu_ << fb.y, out.fb_reference;
+  put(put(yu_.data(), fb.y.data(), m_), out.fb_reference.data(), m_);  // [y; u~]
   errorModelStep(Ts);
   stepV1(in.r);
   stepV2(out.fb_reference);
