@@ -46,7 +46,18 @@ void PitFelLaw::update(const LawInput& in, const LawOutput&, const LawFeedback& 
   const Vec& xi = regressorBuffer(in);
   const int a = m_ * nu_;
   // u_g = F xi_f + G xi_g with Theta_k (the internal loop of (31), not the plant input).
-  if (nu_ > 0) ug_.noalias() = theta().leftCols(2 * a) * xi.head(2 * a);
+  if (nu_ > 0 && m_ == 1) {
+    // One output: Eigen's product takes its inner-product path, u_g = 0 + 1 (the dot summed from
+    // its first product); the same sums without its dispatch.
+    const double* th = theta().data();
+    const double* x = xi.data();
+    double s = th[0] * x[0];
+    for (int j = 1; j < 2 * a; ++j) s += th[j] * x[j];
+    ug_.resize(1);
+    ug_(0) = 0.0 + 1.0 * s;
+  } else if (nu_ > 0) {
+    ug_.noalias() = theta().leftCols(2 * a) * xi.head(2 * a);
+  }
   gradientStep(fb.u_fb, xi, Ts);
   stepV1(in.r);
   stepV2(ug_);
