@@ -181,7 +181,9 @@ void ErrorModelRegressor::loadState(const StateReader& r) {
 const Vec& ErrorModelRegressor::advance(const Vec& v) {
   require(v.size() == inputs(), "regressor: input has the wrong size");
   if (sparse_ && allFinite(v) && allFinite(x_) && (!has_prev_ || allFinite(prev_))) {
-    // The products below over the nonzero entries only (the same numbers, see SparseRows).
+    // The products below over the nonzero entries or dense blocks only (the same numbers, see
+    // SparseRows). Should the new state overflow, C's zeros make NaN of it here as in the dense
+    // products (the sparse rows skipped them); the divergence test stops the run either way.
     if (has_prev_) {
       tmp_.resize(x_.size());
       if (bAd_.use) {
