@@ -39,6 +39,28 @@ inline bool hasKernel(Eigen::Index rows, Eigen::Index cols) {
   return static_cast<unsigned long>(rows - 1) < static_cast<unsigned long>(kKernelMax) &&
          static_cast<unsigned long>(cols - 1) < static_cast<unsigned long>(kKernelMax);
 }
+
+/// y = 0 + A x (kAdd false) or y += A x (kAdd true) for a dense R x cols A (column-major), R a
+/// compile-time size: accumulated column by column with the R rows side by side (unrolled, so
+/// the compiler can pair them in vector instructions). Each row still sums its products in
+/// column order from 0, the numbers of the loops above.
+template <int R, bool kAdd>
+inline void gemvColumns(const double* a, int cols, const double* x, double* y) {
+  double acc[R];
+#pragma GCC unroll 8
+  for (int i = 0; i < R; ++i) acc[i] = 0.0;
+  for (int j = 0; j < cols; ++j) {
+    const double xj = x[j];
+    const double* col = a + j * R;
+#pragma GCC unroll 8
+    for (int i = 0; i < R; ++i) acc[i] += col[i] * xj;
+  }
+#pragma GCC unroll 8
+  for (int i = 0; i < R; ++i) {
+    if (kAdd) y[i] += acc[i];
+    else y[i] = 0.0 + acc[i];
+  }
+}
 }  // namespace detail
 
 /// y += A x. @pre x.size() == A.cols(), y.size() == A.rows(), x and y do not overlap.

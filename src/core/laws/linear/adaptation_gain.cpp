@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "feedback_error_learning/core/laws/linear/adaptation_gain.hpp"
+#include "feedback_error_learning/core/lti/gemv.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -133,9 +134,10 @@ inline void subOuter(double* M, int rows, double s, const double* u, int cols, c
 }
 /// The variable gain's per-step products at a fixed size K (the thesis's regressors have 3 to 8
 /// entries), fully unrolled: M (K x K) += or -= (s u) u^T as addOuter / subOuter do it
-/// (M(i, j) +-= u_j (s u_i), s u_i taken once per i: the same number each time), and g = P x with
-/// each row summed in column order from 0. The same operations in the same order as the loops,
-/// so the same numbers; only the loop control and the repeated products go.
+/// (M(i, j) +-= u_j (s u_i), s u_i taken once per i: the same number each time); g = P x is
+/// detail::gemvColumns of that size (each row summed in column order from 0). The same operations
+/// in the same order as the loops, so the same numbers; only the loop control and the repeated
+/// products go.
 ///
 /// Why not the symmetric form (one triangle as s (u_i u_j), copied to the other): it was
 /// measured, and is worse. On the coupled carts with the forgetting gain at lambda = 0.3 its
@@ -144,7 +146,7 @@ inline void subOuter(double* M, int rows, double s, const double* u, int cols, c
 /// there the two roundings part quickly.
 template <int K, bool kSub>
 void squareOuterK(double* M, double s, const double* u) {
-  alignas(16) double su[K + 1];
+  double su[K];
 #pragma GCC unroll 8
   for (int i = 0; i < K; ++i) su[i] = s * u[i];
 #pragma GCC unroll 8
@@ -170,35 +172,8 @@ void squareOuterK(double* M, double s, const double* u) {
     }
   }
 }
-template <int K>
-void gemvK(const double* P, const double* x, double* g) {
-  // Column by column with the rows side by side, two per instruction: each row still sums its
-  // products in column order from 0.
-  typedef double V2 __attribute__((vector_size(16)));
-  constexpr int kPairs = K / 2;
-  V2 acc[kPairs > 0 ? kPairs : 1];
-  double last = 0.0;
-#pragma GCC unroll 4
-  for (int q = 0; q < kPairs; ++q) acc[q] = V2{0.0, 0.0};
-#pragma GCC unroll 8
-  for (int j = 0; j < K; ++j) {
-    const double xj = x[j];
-    const V2 xv = {xj, xj};
-    const double* col = P + j * K;
-#pragma GCC unroll 4
-    for (int q = 0; q < kPairs; ++q) {
-      V2 c;
-      std::memcpy(&c, col + 2 * q, sizeof c);
-      acc[q] += c * xv;
-    }
-    if (K % 2) last += col[K - 1] * xj;
-  }
-#pragma GCC unroll 4
-  for (int q = 0; q < kPairs; ++q) std::memcpy(g + 2 * q, &acc[q], sizeof acc[q]);
-  if (K % 2) g[K - 1] = last;
-}
 using SquareOuterFn = void (*)(double*, double, const double*);
-using GemvFn = void (*)(const double*, const double*, double*);
+using GemvFn = void (*)(const double*, int, const double*, double*);
 constexpr int kFixedMax = 8;
 constexpr SquareOuterFn kAddOuter[kFixedMax + 1] = {
     nullptr, squareOuterK<1, false>, squareOuterK<2, false>, squareOuterK<3, false>, squareOuterK<4, false>,
@@ -206,8 +181,10 @@ constexpr SquareOuterFn kAddOuter[kFixedMax + 1] = {
 constexpr SquareOuterFn kSubOuter[kFixedMax + 1] = {
     nullptr, squareOuterK<1, true>, squareOuterK<2, true>, squareOuterK<3, true>, squareOuterK<4, true>,
     squareOuterK<5, true>, squareOuterK<6, true>, squareOuterK<7, true>, squareOuterK<8, true>};
-constexpr GemvFn kGemv[kFixedMax + 1] = {nullptr, gemvK<1>, gemvK<2>, gemvK<3>, gemvK<4>,
-                                         gemvK<5>, gemvK<6>, gemvK<7>, gemvK<8>};
+constexpr GemvFn kGemv[kFixedMax + 1] = {
+    nullptr, detail::gemvColumns<1, false>, detail::gemvColumns<2, false>, detail::gemvColumns<3, false>,
+    detail::gemvColumns<4, false>, detail::gemvColumns<5, false>, detail::gemvColumns<6, false>,
+    detail::gemvColumns<7, false>, detail::gemvColumns<8, false>};
 /// M += (s u) u^T or M -= (s u) u^T for the n x n M.
 inline void addSquareOuter(double* M, int n, double s, const double* u) {
   if (n >= 1 && n <= kFixedMax) kAddOuter[n](M, s, u);
@@ -397,7 +374,7 @@ void AdaptationGain::errorModelStep(Mat& theta, const Vec& eps, const Eigen::Ref
   double* g = g_.data();
   const double* P = P_.data();
   if (k >= 1 && k <= kFixedMax) {
-    kGemv[k](P, x, g);
+    kGemv[k](P, k, x, g);
   } else {
     for (int i = 0; i < k; ++i) {  // g = P xi~ as Eigen's gemv: each row summed in column order from 0
       double v = 0.0;

@@ -87,27 +87,6 @@ void ErrorModelRegressor::DiagonalBlocks::build(const Mat& M) {
 }
 
 namespace {
-/// y = 0 + A x or y += A x for a dense R x cols A (column-major, R <= 8), accumulated column by
-/// column: each row still sees its products in column order from 0 (the sparse rows' sums,
-/// with the zeros adding +-0), but the R rows go side by side, unrolled, without index loads.
-template <int R, bool kAdd>
-void denseColumns(const double* a, int cols, const double* x, double* y) {
-  double acc[R];
-#pragma GCC unroll 8
-  for (int i = 0; i < R; ++i) acc[i] = 0.0;
-  for (int j = 0; j < cols; ++j) {
-    const double xj = x[j];
-    const double* col = a + j * R;
-#pragma GCC unroll 8
-    for (int i = 0; i < R; ++i) acc[i] += col[i] * xj;
-  }
-#pragma GCC unroll 8
-  for (int i = 0; i < R; ++i) {
-    if (kAdd) y[i] += acc[i];
-    else y[i] = 0.0 + acc[i];
-  }
-}
-
 /// y_i = 0 + s_i or y_i += s_i, s_i the sum over the nonzero entries of row i in column order
 /// of M(i, j) x_j, started at 0 (the dense gemv's row sums; see SparseRows).
 template <bool kAdd>
@@ -124,21 +103,21 @@ inline void sparseProduct(const std::vector<int>& start, const std::vector<int>&
   }
 }
 
-/// M's product by denseColumns when it has at most 8 rows, else by its sparse rows S (the same
+/// M's product by detail::gemvColumns when it has at most 8 rows, else by its sparse rows S (the same
 /// numbers for a finite x).
 template <bool kAdd, class Rows>
 inline void smallProduct(const Mat& M, const Rows& S, const double* x, double* y) {
   const int cols = static_cast<int>(M.cols());
   const double* a = M.data();
   switch (M.rows()) {
-    case 1: denseColumns<1, kAdd>(a, cols, x, y); return;
-    case 2: denseColumns<2, kAdd>(a, cols, x, y); return;
-    case 3: denseColumns<3, kAdd>(a, cols, x, y); return;
-    case 4: denseColumns<4, kAdd>(a, cols, x, y); return;
-    case 5: denseColumns<5, kAdd>(a, cols, x, y); return;
-    case 6: denseColumns<6, kAdd>(a, cols, x, y); return;
-    case 7: denseColumns<7, kAdd>(a, cols, x, y); return;
-    case 8: denseColumns<8, kAdd>(a, cols, x, y); return;
+    case 1: detail::gemvColumns<1, kAdd>(a, cols, x, y); return;
+    case 2: detail::gemvColumns<2, kAdd>(a, cols, x, y); return;
+    case 3: detail::gemvColumns<3, kAdd>(a, cols, x, y); return;
+    case 4: detail::gemvColumns<4, kAdd>(a, cols, x, y); return;
+    case 5: detail::gemvColumns<5, kAdd>(a, cols, x, y); return;
+    case 6: detail::gemvColumns<6, kAdd>(a, cols, x, y); return;
+    case 7: detail::gemvColumns<7, kAdd>(a, cols, x, y); return;
+    case 8: detail::gemvColumns<8, kAdd>(a, cols, x, y); return;
     default: sparseProduct<kAdd>(S.start, S.col, S.val, x, y); return;
   }
 }
@@ -193,10 +172,10 @@ const Vec& ErrorModelRegressor::advance(const Vec& v) {
           const double* xb = x_.data() + o;
           double* yb = tmp_.data() + o;
           switch (n) {
-            case 1: denseColumns<1, false>(a, 1, xb, yb); break;
-            case 2: denseColumns<2, false>(a, 2, xb, yb); break;
-            case 3: denseColumns<3, false>(a, 3, xb, yb); break;
-            default: denseColumns<4, false>(a, 4, xb, yb); break;
+            case 1: detail::gemvColumns<1, false>(a, 1, xb, yb); break;
+            case 2: detail::gemvColumns<2, false>(a, 2, xb, yb); break;
+            case 3: detail::gemvColumns<3, false>(a, 3, xb, yb); break;
+            default: detail::gemvColumns<4, false>(a, 4, xb, yb); break;
           }
           a += n * n;
         }
